@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(trajopt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TRAJOPT_WERROR "Treat warnings as errors in project code" ON)
+option(TRAJOPT_BUILD_TESTS "Build the test suite" ON)
+option(TRAJOPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# ---- dependencies: Debian packages only (scripts/setup installs them) ----
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(Threads REQUIRED)
+
+# Warnings for the project's own code only (dependencies are SYSTEM includes).
+add_library(trajopt_warnings INTERFACE)
+target_compile_options(trajopt_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(TRAJOPT_WERROR)
+  target_compile_options(trajopt_warnings INTERFACE -Werror)
+endif()
+
+# ---- the library: one folder per concept under lib/, included as "concept/header.hpp" ----
+file(GLOB_RECURSE TRAJOPT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.cpp)
+add_library(trajopt_lib STATIC ${TRAJOPT_LIB_SOURCES})
+target_include_directories(trajopt_lib PUBLIC ${CMAKE_SOURCE_DIR}/lib)
+target_compile_definitions(trajopt_lib PUBLIC TRAJOPT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(trajopt_lib
+  PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
+  PRIVATE trajopt_warnings yaml-cpp PkgConfig::INIH NLopt::nlopt PkgConfig::IPOPT)
+
+add_subdirectory(app)
+
+if(TRAJOPT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

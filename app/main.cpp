@@ -1,0 +1,2 @@
+#include <cstdio>
+int main() { std::puts("trajopt " TRAJOPT_VERSION); return 0; }

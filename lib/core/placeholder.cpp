@@ -1,0 +1,1 @@
+// keeps trajopt_lib non-empty until the first real source lands

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest executable per folder under tests/ (tests/<concept>/*.cpp → test_<concept>).
+# Tests that run the real binary get its path as TRAJOPT_EXE, the source tree as TRAJOPT_SOURCE_DIR.
+file(GLOB TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${TEST_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(name ${dir} NAME)
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(sources)
+      add_executable(test_${name} ${sources})
+      target_link_libraries(test_${name} PRIVATE trajopt_lib trajopt_warnings GTest::gtest_main GTest::gmock)
+      target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+      target_compile_definitions(test_${name} PRIVATE
+        TRAJOPT_EXE="$<TARGET_FILE:trajopt>" TRAJOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+      add_dependencies(test_${name} trajopt)
+      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    endif()
+  endif()
+endforeach()
