@@ -1,1 +1,0 @@
-// keeps trajopt_lib non-empty until the first real source lands

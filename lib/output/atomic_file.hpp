@@ -1,0 +1,14 @@
+#pragma once
+// Atomic file output: content goes to a temporary file in the same directory, is flushed, and
+// is renamed over the target only when complete, so an interrupted or failed run never leaves
+// a half-written CSV (SPEC §2).
+#include <filesystem>
+#include <string_view>
+
+namespace trajopt::output {
+
+// Writes `content` to `path` atomically, creating parent directories. Throws
+// std::runtime_error naming the path on failure (the temporary file is removed).
+void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+}  // namespace trajopt::output
