@@ -1,2 +1,90 @@
+// trajopt — batch trajectory optimiser for rocket ascent. Command-line parsing and dispatch only;
+// each subcommand lives in its own file.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
 #include <cstdio>
-int main() { std::puts("trajopt " TRAJOPT_VERSION); return 0; }
+
+#include "commands.hpp"
+
+namespace {
+
+using namespace trajopt::app;
+
+void add_common(CLI::App* cmd, CommonOptions& o, bool with_scenario = true) {
+  if (with_scenario) cmd->add_option("scenario", o.scenario, "scenario file (.yaml or .ini)")->required();
+  cmd->add_option("--out", o.out_dir, "output directory (default results/<scenario name>/)");
+  cmd->add_option("--set", o.sets, "override a scenario key: --set integrator.method=tsi (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_option("--threads", o.threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet,-q", o.quiet, "no progress on stderr");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"trajopt — batch trajectory optimiser for rocket ascent (Mars Ascent Vehicle)", "trajopt"};
+  app.set_version_flag("--version", std::string("trajopt ") + TRAJOPT_VERSION);
+  app.require_subcommand(1);
+
+  RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "optimise the ascent (MBH around SLSQP/Ipopt) and write all results");
+  add_common(run_cmd, run.common);
+  run_cmd->add_option("--seed", run.seed, "random seed (overrides optimiser.seed)");
+
+  PropagateOptions prop;
+  auto* prop_cmd = app.add_subcommand("propagate", "propagate the nominal (or given) parameters once");
+  add_common(prop_cmd, prop.common);
+  prop_cmd->add_option("--params", prop.params_csv, "parameters.csv of an earlier run")
+      ->check(CLI::ExistingFile);
+
+  BenchOptions bench;
+  auto* bench_cmd = app.add_subcommand("bench", "CPU time and accuracy per integrator/order/tolerance");
+  add_common(bench_cmd, bench.common);
+  bench_cmd->add_option("--integrators", bench.integrators, "rk4,rkf45,rkf78,dopri87,tsi")->delimiter(',');
+  bench_cmd->add_option("--orders", bench.orders, "TSI orders, e.g. 10,15,20")->delimiter(',');
+  bench_cmd->add_option("--tolerances", bench.tolerances, "e.g. 1e-6,1e-8,1e-10")->delimiter(',');
+  bench_cmd->add_option("--steps", bench.steps, "RK4 step sizes [s], e.g. 0.1,0.05")->delimiter(',');
+  bench_cmd->add_option("--repeat", bench.repeat, "timed repetitions per setting (median reported)")
+      ->check(CLI::PositiveNumber);
+  bench_cmd->add_option("--mode", bench.mode, "propagate | run")->check(CLI::IsMember({"propagate", "run"}));
+
+  CommonOptions check;
+  auto* check_cmd = app.add_subcommand("check", "validate a scenario and print it fully resolved (YAML)");
+  check_cmd->add_option("scenario", check.scenario, "scenario file (.yaml or .ini)")->required();
+  check_cmd->add_option("--set", check.sets, "override a scenario key (repeatable)");
+
+  DiffOptions diff;
+  auto* diff_cmd = app.add_subcommand("diff", "compare two CSV files cell by cell (golden outputs)");
+  diff_cmd->add_option("expected", diff.expected, "expected (golden) CSV")->required();
+  diff_cmd->add_option("actual", diff.actual, "actual CSV")->required();
+  diff_cmd->add_option("--rtol", diff.rtol, "relative tolerance (default 1e-9)");
+  diff_cmd->add_option("--atol", diff.atol, "absolute tolerance (default 0)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // prints help on stdout, 0
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "trajopt: {}\nRun 'trajopt --help' for usage.\n", e.what());
+    return exit_usage;
+  }
+
+  try {
+    if (*run_cmd) return run_optimise(run);
+    if (*prop_cmd) return run_propagate(prop);
+    if (*bench_cmd) return run_bench(bench);
+    if (*check_cmd) return run_check(check);
+    if (*diff_cmd) return run_diff(diff);
+  } catch (const std::exception& e) {
+    // Last line of defence: every expected failure is handled inside the commands.
+    fmt::print(stderr, "trajopt: internal error: {}\n", e.what());
+    return exit_failed;
+  }
+  return exit_usage;
+}

@@ -133,3 +133,29 @@ TEST(AtomicFile, FailureNamesThePath) {
 }
 
 }  // namespace trajopt::output
+
+#include "output/result_tables.hpp"
+
+namespace trajopt::output {
+TEST(ResultTables, TrajectoryColumnsAreTheSpecColumns) {
+  // SPEC §3, trajectory.csv, verbatim.
+  const std::string spec =
+      "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,mass_kg,altitude_m,latitude_deg,longitude_deg,"
+      "ground_speed_mps,flight_path_angle_deg,heading_deg,mach,dynamic_pressure_pa,drag_n,"
+      "thrust_n,phase\r\n";
+  EXPECT_EQ(trajectory_table({}).text(), spec);
+  TrajectoryRow r;
+  r.phase = "vertical_rise";
+  EXPECT_EQ(trajectory_table({r}).rows(), 1u);
+}
+TEST(ResultTables, OtherHeadersAreTheSpecColumns) {
+  EXPECT_EQ(events_table({}).text(), "t_s,event,detail\r\n");
+  EXPECT_EQ(parameters_table({}).text(), "name,value,lower,upper,unit,active\r\n");
+  EXPECT_EQ(mbh_log_table({}).text(),
+            "hop,chain,start_objective,local_objective,constraint_violation,feasible,improved,"
+            "best_objective,local_evaluations,wall_s\r\n");
+  EXPECT_EQ(cpu_times_table({}).text(),
+            "integrator,order,tolerance,step_s,repeats,cpu_s_median,cpu_s_min,steps,"
+            "rhs_evaluations,position_error_m,velocity_error_mps,mass_error_kg\r\n");
+}
+}  // namespace trajopt::output

@@ -1,0 +1,51 @@
+#pragma once
+// One function per subcommand; main.cpp only parses the command line (CLI11) and dispatches.
+// Exit codes (SPEC §2): 0 success, 1 run finished but failed, 2 invalid input/usage, 130 interrupted.
+#include <string>
+#include <vector>
+
+namespace trajopt::app {
+
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_failed = 1;
+inline constexpr int exit_usage = 2;
+inline constexpr int exit_interrupted = 130;
+
+struct CommonOptions {
+  std::string scenario;
+  std::string out_dir;                // empty: results/<scenario name>/
+  std::vector<std::string> sets;      // --set KEY=VALUE
+  bool quiet = false;
+  int threads = 0;                    // 0: hardware concurrency
+};
+
+struct RunOptions {
+  CommonOptions common;
+  long long seed = -1;                // -1: scenario's optimiser.seed
+};
+
+struct PropagateOptions {
+  CommonOptions common;
+  std::string params_csv;             // --params parameters.csv
+};
+
+struct BenchOptions {
+  CommonOptions common;
+  std::vector<std::string> integrators, orders, tolerances, steps;
+  int repeat = 5;
+  std::string mode = "propagate";     // propagate | run
+};
+
+struct DiffOptions {
+  std::string expected, actual;
+  double rtol = 1e-9;
+  double atol = 0.0;
+};
+
+int run_check(const CommonOptions& o);
+int run_diff(const DiffOptions& o);
+int run_propagate(const PropagateOptions& o);
+int run_optimise(const RunOptions& o);
+int run_bench(const BenchOptions& o);
+
+}  // namespace trajopt::app
