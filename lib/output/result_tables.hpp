@@ -1,0 +1,63 @@
+#pragma once
+// The result files of SPEC §3 as tables: plain rows in, CsvTable out. Column names are the
+// contract with users' scripts and golden files; they are defined here and nowhere else.
+#include <string>
+#include <vector>
+
+#include "output/csv.hpp"
+
+namespace trajopt::output {
+
+struct TrajectoryRow {
+  double t_s = 0;
+  double x_m = 0, y_m = 0, z_m = 0;
+  double vx_mps = 0, vy_mps = 0, vz_mps = 0;
+  double mass_kg = 0;
+  double altitude_m = 0, latitude_deg = 0, longitude_deg = 0;
+  double ground_speed_mps = 0, flight_path_angle_deg = 0, heading_deg = 0;
+  double mach = 0, dynamic_pressure_pa = 0, drag_n = 0, thrust_n = 0;
+  std::string phase;
+};
+
+struct EventRow {
+  double t_s = 0;
+  std::string event;
+  std::string detail;
+};
+
+struct ParameterRow {
+  std::string name;
+  double value = 0, lower = 0, upper = 0;
+  std::string unit;
+  bool active = false;
+};
+
+struct MbhLogRow {
+  long long hop = 0;
+  int chain = 0;
+  double start_objective = 0, local_objective = 0, constraint_violation = 0;
+  bool feasible = false, improved = false;
+  double best_objective = 0;
+  long long local_evaluations = 0;
+  double wall_s = 0;
+};
+
+struct CpuTimeRow {
+  std::string integrator;
+  std::string order;  // TSI order, or empty
+  double tolerance = 0, step_s = 0;
+  int repeats = 0;
+  double cpu_s_median = 0, cpu_s_min = 0;
+  long long steps = 0, rhs_evaluations = 0;
+  double position_error_m = 0, velocity_error_mps = 0, mass_error_kg = 0;
+};
+
+const std::vector<std::string>& trajectory_columns();
+
+CsvTable trajectory_table(const std::vector<TrajectoryRow>& rows);  // also final_state.csv (1 row)
+CsvTable events_table(const std::vector<EventRow>& rows);
+CsvTable parameters_table(const std::vector<ParameterRow>& rows);
+CsvTable mbh_log_table(const std::vector<MbhLogRow>& rows);
+CsvTable cpu_times_table(const std::vector<CpuTimeRow>& rows);
+
+}  // namespace trajopt::output
