@@ -1,0 +1,124 @@
+#pragma once
+// Monotonic Basin Hopping (Leary 2000; seed 001 digest §7.6, pseudo-code after Englander &
+// Englander 2014), pagmo-style: an algorithm object with options, evolve() on a problem.
+//
+// A chain: local solve from a random point → the funnel's current point; then repeatedly
+// perturb the current point (clipped to the bounds), local solve, and accept the result when it
+// is better (feasibility first, problem.hpp). `stop` consecutive solves without a significant
+// improvement end the funnel; the chain restarts from a fresh uniform random point, keeping its
+// best. Several independent chains run on threads; chain c draws from Rng(splitmix64(seed + c))
+// and gets a fixed share of the hop and evaluation budgets, so the same seed and number of
+// chains give bit-identical results whatever the number of threads (only the wall-time limit
+// and the stop flag can make a run timing-dependent).
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optimise/local_solver.hpp"
+#include "optimise/problem.hpp"
+
+namespace trajopt::optimise {
+
+enum class Perturbation {
+  uniform,         // x_i + U(−1, 1)·σ_i                                (Leary 2000; pagmo)
+  cauchy,          // x_i + σ_i·tan(π(U − ½))                           (Englander & Englander 2014)
+  bipolar_pareto,  // x_i ± σ_i·((1 − U)^(−1/α) − 1), sign ±1 equally likely: a Lomax
+                   // (Pareto II) magnitude on either side — long tails, most hops small
+};
+
+// σ_i = perturb_i·(ub_i − lb_i).
+struct MbhOptions {
+  unsigned stop = 5;                       // consecutive non-improving local solves end a funnel
+  std::vector<double> perturb{0.05};       // one value for all variables, or one per variable
+  Perturbation perturbation = Perturbation::uniform;
+  double pareto_alpha = 1.4;               // shape α of the bipolar Pareto hop
+  std::size_t max_hops = 100;              // local solves in total, shared evenly by the chains
+  std::size_t max_evaluations = std::numeric_limits<std::size_t>::max();  // total, shared evenly
+  double max_wall_s = std::numeric_limits<double>::infinity();            // timing-dependent!
+  unsigned chains = 1;
+  unsigned threads = 0;                    // 0: min(chains, hardware threads)
+  std::uint64_t seed = 0;
+  double constraint_tolerance = 1e-6;      // MBH's own feasibility judgement of local results
+  double improvement_tolerance = 1e-9;     // relative; smaller gains do not reset the counter
+  std::optional<double> target_objective;  // a chain stops once it holds a feasible f <= target
+  std::vector<double> x0;                  // optional start of chain 0's first funnel
+  const std::atomic<bool>* stop_flag = nullptr;  // raised (e.g. by SIGINT) → "interrupted"
+};
+
+// One row per local solve (SPEC §3 mbh_log.csv columns, plus funnel/accepted/status).
+struct MbhLogRow {
+  std::size_t hop = 0;          // per chain, from 1
+  unsigned chain = 0;
+  std::size_t funnel = 0;       // per chain, from 1
+  double start_objective = 0;   // at the local solve's starting point
+  double local_objective = 0;
+  double constraint_violation = 0;
+  bool feasible = false;
+  bool accepted = false;        // became the funnel's current point
+  bool improved = false;        // significantly improved the chain's best
+  double best_objective = 0;    // the chain's best after this hop
+  bool best_feasible = false;
+  std::size_t local_evaluations = 0;
+  double wall_s = 0;            // since the start of evolve()
+  LocalStatus local_status = LocalStatus::failure;
+  std::string message;          // the local solver's message (failures are logged, survived)
+};
+
+// Passed to the progress callback after every hop (serialised: never two calls at once).
+struct MbhProgress {
+  const MbhLogRow* row = nullptr;  // the hop just finished
+  std::size_t hops = 0, max_hops = 0;
+  std::size_t evaluations = 0, max_evaluations = 0;
+  double best_objective = 0, best_violation = 0;  // over all chains so far
+  bool best_feasible = false;
+  double elapsed_s = 0;
+  double eta_s = 0;  // from the most consumed budget (hops, evaluations, time); inf if unknown
+};
+
+enum class MbhStatus { hop_limit, evaluation_limit, time_limit, interrupted, target_reached };
+const char* to_string(MbhStatus s);
+
+struct MbhChainSummary {
+  unsigned chain = 0;
+  std::uint64_t seed = 0;
+  MbhStatus status = MbhStatus::hop_limit;
+  std::size_t hops = 0, funnels = 0, evaluations = 0;
+  Assessment best;
+};
+
+struct MbhResult {
+  std::vector<double> x;  // the best point over all chains
+  double objective = HUGE_VAL, violation = HUGE_VAL;
+  bool feasible = false;
+  unsigned best_chain = 0;
+  MbhStatus status = MbhStatus::hop_limit;
+  std::size_t hops = 0, funnels = 0, evaluations = 0;
+  double wall_s = 0;
+  std::vector<MbhChainSummary> chains;
+  std::vector<MbhLogRow> log;  // chain 0's hops in order, then chain 1's, …
+
+  std::string brief_report() const;
+};
+
+class Mbh {
+ public:
+  Mbh(const LocalSolver& local, MbhOptions options) : local_(local), options_(std::move(options)) {}
+  void set_progress(std::function<void(const MbhProgress&)> cb) { progress_ = std::move(cb); }
+  const MbhOptions& options() const { return options_; }
+
+  // Never throws for problem or solver failures; throws std::invalid_argument for unusable
+  // options or bounds (infinite bounds, wrong perturb size).
+  MbhResult evolve(const Problem& problem) const;
+
+ private:
+  const LocalSolver& local_;
+  MbhOptions options_;
+  std::function<void(const MbhProgress&)> progress_;
+};
+
+}  // namespace trajopt::optimise
