@@ -1,0 +1,4 @@
+# Classical fixed-step Runge-Kutta 4.
+integrator:
+  method: rk4
+  step_s: 0.1

@@ -1,0 +1,10 @@
+# Taylor series integration; order from the tolerance unless set (e.g. --set integrator.order=20).
+integrator:
+  method: tsi
+  order: auto
+  tolerance: 1.0e-10
+  step_s: 0.2            # initial step (seed-000 code default, digest §10.4)
+  atol_position_m: 1.0e-6
+  atol_velocity_mps: 1.0e-9
+  atol_mass_kg: 1.0e-9
+  tsi_step_rule: jorba_zou

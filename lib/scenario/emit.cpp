@@ -1,0 +1,234 @@
+#include "scenario/emit.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace trajopt::scenario {
+
+namespace {
+
+// Shortest decimal that parses back to the identical double (std::to_chars), i.e. the same
+// round-trip guarantee as %.17g without the noise digits (0.1 stays 0.1).
+std::string num(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char buf[64];
+  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  (void)ec;
+  return std::string(buf, p);
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string list(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + "]";
+}
+
+std::string angle(const AngleProgram& a) {
+  if (a.is_constant()) return num(a.deg[0]);
+  return "{t_s: " + list(a.t_s) + ", deg: " + list(a.deg) + "}";
+}
+
+class Out {
+ public:
+  void line(int indent, const std::string& text) {
+    s_ << std::string(static_cast<std::size_t>(indent) * 2, ' ') << text << '\n';
+  }
+  void kv(int indent, const std::string& k, const std::string& v) { line(indent, k + ": " + v); }
+  std::string str() const { return s_.str(); }
+
+ private:
+  std::ostringstream s_;
+};
+
+}  // namespace
+
+std::string to_yaml(const Scenario& s) {
+  Out o;
+  o.line(0, "# trajopt resolved scenario (includes and --set applied, all defaults written)");
+  o.kv(0, "name", quote(s.name));
+  o.kv(0, "kind", std::string(to_string(s.kind)));
+  o.line(0, "body:");
+  o.kv(1, "name", quote(s.body.name));
+  o.kv(1, "mu_m3ps2", num(s.body.mu_m3ps2));
+  o.kv(1, "radius_m", num(s.body.radius_m));
+  o.kv(1, "rotation_rate_radps", num(s.body.rotation_rate_radps));
+  o.kv(1, "j2", num(s.body.j2));
+
+  if (s.kind == Kind::ascent) {
+    const Atmosphere& a = s.atmosphere;
+    o.line(0, "atmosphere:");
+    o.kv(1, "model", std::string(to_string(a.model)));
+    switch (a.model) {
+      case AtmosphereModel::none: break;
+      case AtmosphereModel::mars_gram_2005_fit: {
+        const auto& m = a.mars_gram_2005_fit;
+        o.line(1, "mars_gram_2005_fit:");
+        o.line(2, "temperature_sections:");
+        for (const auto& t : m.temperature_sections)
+          o.line(3, "- {lower_altitude_km: " + num(t.lower_altitude_km) +
+                        ", upper_altitude_km: " + num(t.upper_altitude_km) +
+                        ", coefficients_k: " + list(t.coefficients_k) + "}");
+        o.kv(2, "log_density_coefficients", list(m.log_density_coefficients));
+        o.kv(2, "upper_density_scale_height_m", num(m.upper_density_scale_height_m));
+        o.kv(2, "upper_temperature_k", num(m.upper_temperature_k));
+        break;
+      }
+      case AtmosphereModel::exponential:
+        o.line(1, "exponential:");
+        o.kv(2, "surface_density_kgpm3", num(a.exponential.surface_density_kgpm3));
+        o.kv(2, "scale_height_m", num(a.exponential.scale_height_m));
+        o.kv(2, "reference_altitude_m", num(a.exponential.reference_altitude_m));
+        o.kv(2, "temperature_k", num(a.exponential.temperature_k));
+        break;
+      case AtmosphereModel::table:
+        o.line(1, "table:  # [altitude_m, temperature_k, density_kgpm3]");
+        for (const auto& r : a.table)
+          o.line(2, "- " + list({r.altitude_m, r.temperature_k, r.density_kgpm3}));
+        break;
+    }
+    o.line(1, "gas:");
+    o.kv(2, "adiabatic_index", num(a.gas.adiabatic_index));
+    o.kv(2, "molar_mass_kgpmol", num(a.gas.molar_mass_kgpmol));
+    o.kv(2, "universal_gas_constant_jpmolk", num(a.gas.universal_gas_constant_jpmolk));
+
+    if (!s.aerodynamics.cd_mach.empty()) {
+      o.line(0, "aerodynamics:");
+      o.kv(1, "reference_area_m2", num(s.aerodynamics.reference_area_m2));
+      o.line(1, "cd_mach:  # [mach, cd]");
+      for (const auto& p : s.aerodynamics.cd_mach) o.line(2, "- " + list({p.mach, p.cd}));
+    }
+    o.line(0, "launch:");
+    o.kv(1, "latitude_deg", num(s.launch.latitude_deg));
+    o.kv(1, "longitude_deg", num(s.launch.longitude_deg));
+    o.kv(1, "altitude_m", num(s.launch.altitude_m));
+
+    const Vehicle& v = s.vehicle;
+    o.line(0, "vehicle:");
+    o.kv(1, "payload_kg", num(v.payload_kg));
+    if (v.initial_mass_kg) o.kv(1, "initial_mass_kg", num(*v.initial_mass_kg));
+    o.line(1, "stages:");
+    for (const auto& st : v.stages) {
+      o.line(2, "- name: " + quote(st.name));
+      o.kv(3, "inert_kg", num(st.inert_kg));
+      if (st.propellant_kg) o.kv(3, "propellant_kg", num(*st.propellant_kg));
+      o.kv(3, "thrust_n", num(st.thrust_n));
+      o.kv(3, "isp_s", num(st.isp_s));
+      if (!st.thrust_table.empty()) {
+        o.line(3, "thrust_table:  # [time_s, thrust_n, isp_s]");
+        for (const auto& p : st.thrust_table) o.line(4, "- " + list({p.time_s, p.thrust_n, p.isp_s}));
+      }
+      if (st.separation_s) o.kv(3, "separation_s", num(*st.separation_s));
+    }
+    if (!s.burns.empty()) {
+      o.line(0, "burns:");
+      for (const auto& b : s.burns)
+        o.line(1, "- {stage: " + std::to_string(b.stage) + ", start_s: " + num(b.start_s) +
+                      ", duration_s: " + num(b.duration_s) + ", throttle: " + num(b.throttle) + "}");
+    }
+    if (!s.guidance.phases.empty()) {
+      o.line(0, "guidance:");
+      o.line(1, "phases:");
+      for (const auto& p : s.guidance.phases) {
+        o.line(2, "- name: " + quote(p.name));
+        if (std::isfinite(p.until_s)) o.kv(3, "until_s", num(p.until_s));
+        o.kv(3, "steering", std::string(to_string(p.steering)));
+        if (p.elevation_deg.used()) o.kv(3, "elevation_deg", angle(p.elevation_deg));
+        if (p.azimuth_deg.used()) o.kv(3, "azimuth_deg", angle(p.azimuth_deg));
+        if (p.epsilon_deg.used()) o.kv(3, "epsilon_deg", angle(p.epsilon_deg));
+        if (p.psi_deg.used()) o.kv(3, "psi_deg", angle(p.psi_deg));
+      }
+    }
+    if (!s.ascent_parameters.empty()) {
+      o.line(0, "ascent_parameters:");
+      for (const auto& p : s.ascent_parameters)
+        o.kv(1, p.name,
+             "{value: " + num(p.value) + ", lower: " + num(p.lower) + ", upper: " + num(p.upper) +
+                 ", active: " + (p.active ? "true" : "false") + ", unit: " + quote(p.unit) +
+                 ", scale: " + num(p.scale) + "}");
+    }
+    if (s.target) {
+      const Target& t = *s.target;
+      o.line(0, "target:");
+      o.kv(1, "periapsis_altitude_m", num(t.periapsis_altitude_m));
+      o.kv(1, "apoapsis_altitude_m", num(t.apoapsis_altitude_m));
+      o.kv(1, "inclination_deg", num(t.inclination_deg));
+      o.kv(1, "inclination_tolerance_deg", num(t.inclination_tolerance_deg));
+      o.kv(1, "max_launch_angle_from_vertical_deg", num(t.max_launch_angle_from_vertical_deg));
+      if (t.max_dynamic_pressure_pa) o.kv(1, "max_dynamic_pressure_pa", num(*t.max_dynamic_pressure_pa));
+    }
+  }
+
+  const Propagation& p = s.propagation;
+  o.line(0, "propagation:");
+  o.kv(1, "stop_at", std::string(to_string(p.stop_at)));
+  if (s.kind != Kind::kepler && p.stop_at == StopAt::time) o.kv(1, "end_time_s", num(p.end_time_s));
+  o.kv(1, "max_time_s", num(p.max_time_s));
+  if (s.kind == Kind::falling_body) {
+    o.line(1, "falling_body:");
+    o.kv(2, "g_mps2", num(p.falling_body.g_mps2));
+    o.kv(2, "initial_height_m", num(p.falling_body.initial_height_m));
+    o.kv(2, "initial_velocity_mps", num(p.falling_body.initial_velocity_mps));
+  }
+  if (s.kind == Kind::kepler) {
+    const KeplerOrbit& k = p.kepler;
+    o.line(1, "kepler:  # end_time_s = periods x Keplerian period = " + num(p.end_time_s));
+    o.kv(2, "periapsis_altitude_m", num(k.periapsis_altitude_m));
+    o.kv(2, "apoapsis_altitude_m", num(k.apoapsis_altitude_m));
+    o.kv(2, "inclination_deg", num(k.inclination_deg));
+    o.kv(2, "raan_deg", num(k.raan_deg));
+    o.kv(2, "arg_periapsis_deg", num(k.arg_periapsis_deg));
+    o.kv(2, "true_anomaly_deg", num(k.true_anomaly_deg));
+    o.kv(2, "periods", num(k.periods));
+  }
+
+  const Integrator& i = s.integrator;
+  o.line(0, "integrator:");
+  o.kv(1, "method", std::string(to_string(i.method)));
+  o.kv(1, "order", i.order == 0 ? std::string("auto") : std::to_string(i.order));
+  o.kv(1, "tolerance", num(i.tolerance));
+  o.kv(1, "step_s", num(i.step_s));
+  o.kv(1, "atol_position_m", num(i.atol_position_m));
+  o.kv(1, "atol_velocity_mps", num(i.atol_velocity_mps));
+  o.kv(1, "atol_mass_kg", num(i.atol_mass_kg));
+  o.kv(1, "min_step_s", num(i.min_step_s));
+  o.kv(1, "max_step_s", num(i.max_step_s));
+  o.kv(1, "safety", num(i.safety));
+  o.kv(1, "max_growth", num(i.max_growth));
+  o.kv(1, "min_shrink", num(i.min_shrink));
+  o.kv(1, "max_steps", std::to_string(i.max_steps));
+  o.kv(1, "tsi_step_rule", std::string(to_string(i.tsi_step_rule)));
+
+  const Optimiser& x = s.optimiser;
+  o.line(0, "optimiser:");
+  o.kv(1, "local", std::string(to_string(x.local)));
+  o.kv(1, "seed", std::to_string(x.seed));
+  o.kv(1, "hops", std::to_string(x.hops));
+  o.kv(1, "stop", std::to_string(x.stop));
+  o.kv(1, "perturb", x.perturb.size() == 1 ? num(x.perturb[0]) : list(x.perturb));
+  o.kv(1, "perturbation", std::string(to_string(x.perturbation)));
+  o.kv(1, "chains", std::to_string(x.chains));
+  o.kv(1, "max_evaluations", std::to_string(x.max_evaluations));
+  o.kv(1, "max_wall_s", num(x.max_wall_s));
+  o.kv(1, "xtol_rel", num(x.xtol_rel));
+  o.kv(1, "ftol_rel", num(x.ftol_rel));
+  o.kv(1, "constraint_tolerance", num(x.constraint_tolerance));
+  o.kv(1, "local_max_evaluations", std::to_string(x.local_max_evaluations));
+  o.kv(1, "gradient", std::string(to_string(x.gradient)));
+
+  o.line(0, "output:");
+  o.kv(1, "sample_step_s", num(s.output.sample_step_s));
+  if (!s.output.times_s.empty()) o.kv(1, "times_s", list(s.output.times_s));
+  return o.str();
+}
+
+}  // namespace trajopt::scenario

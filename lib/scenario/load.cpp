@@ -1,0 +1,1016 @@
+#include "scenario/load.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "scenario/tree.hpp"
+
+namespace trajopt::scenario {
+
+namespace fs = std::filesystem;
+
+// ------------------------------------------------------------------------ enum name tables --
+
+namespace {
+
+template <class E>
+struct EnumName {
+  const char* name;
+  E value;
+};
+
+constexpr EnumName<Kind> kind_names[] = {
+    {"ascent", Kind::ascent}, {"falling_body", Kind::falling_body}, {"kepler", Kind::kepler}};
+constexpr EnumName<AtmosphereModel> atmosphere_names[] = {
+    {"mars_gram_2005_fit", AtmosphereModel::mars_gram_2005_fit},
+    {"exponential", AtmosphereModel::exponential},
+    {"table", AtmosphereModel::table},
+    {"none", AtmosphereModel::none}};
+constexpr EnumName<Steering> steering_names[] = {
+    {"vertical", Steering::vertical},
+    {"angles", Steering::angles},
+    {"along_ground_velocity", Steering::along_ground_velocity},
+    {"gimbal", Steering::gimbal}};
+constexpr EnumName<StopAt> stop_names[] = {
+    {"time", StopAt::time}, {"apoapsis", StopAt::apoapsis}, {"insertion", StopAt::insertion}};
+constexpr EnumName<Method> method_names[] = {{"rk4", Method::rk4},
+                                             {"rkf45", Method::rkf45},
+                                             {"rkf78", Method::rkf78},
+                                             {"dopri87", Method::dopri87},
+                                             {"tsi", Method::tsi}};
+constexpr EnumName<TsiStepRule> step_rule_names[] = {
+    {"jorba_zou", TsiStepRule::jorba_zou}, {"scott_martini", TsiStepRule::scott_martini}};
+constexpr EnumName<LocalSolver> local_names[] = {{"slsqp", LocalSolver::slsqp},
+                                                 {"ipopt", LocalSolver::ipopt}};
+constexpr EnumName<Perturbation> perturbation_names[] = {{"uniform", Perturbation::uniform},
+                                                         {"cauchy", Perturbation::cauchy},
+                                                         {"pareto", Perturbation::pareto}};
+constexpr EnumName<Gradient> gradient_names[] = {{"forward", Gradient::forward},
+                                                 {"central", Gradient::central}};
+
+template <class E, std::size_t N>
+std::string_view name_of(const EnumName<E> (&table)[N], E v) {
+  for (const auto& e : table)
+    if (e.value == v) return e.name;
+  return "?";
+}
+
+}  // namespace
+
+std::string_view to_string(Kind v) { return name_of(kind_names, v); }
+std::string_view to_string(AtmosphereModel v) { return name_of(atmosphere_names, v); }
+std::string_view to_string(Steering v) { return name_of(steering_names, v); }
+std::string_view to_string(StopAt v) { return name_of(stop_names, v); }
+std::string_view to_string(Method v) { return name_of(method_names, v); }
+std::string_view to_string(TsiStepRule v) { return name_of(step_rule_names, v); }
+std::string_view to_string(LocalSolver v) { return name_of(local_names, v); }
+std::string_view to_string(Perturbation v) { return name_of(perturbation_names, v); }
+std::string_view to_string(Gradient v) { return name_of(gradient_names, v); }
+
+const std::vector<std::string>& ascent_parameter_names() {
+  static const std::vector<std::string> names{"t_v",  "t_T1", "T_T1",   "eps_T1", "psi_T1",
+                                              "t_1",  "t_c1", "t_2",    "t_T2",   "eps_T2",
+                                              "T_T2", "a",    "e",      "i"};
+  return names;
+}
+
+std::string ascent_parameter_unit(const std::string& n) {
+  if (n == "T_T1" || n == "T_T2") return "N";
+  if (n == "eps_T1" || n == "psi_T1" || n == "eps_T2" || n == "i") return "deg";
+  if (n == "a") return "m";
+  if (n == "e") return "1";
+  return "s";
+}
+
+// ------------------------------------------------------------------------ scalar readers ----
+
+namespace {
+
+[[noreturn]] void fail(const SourcePos& p, const std::string& key, const std::string& msg) {
+  throw ScenarioError(p.file, p.line, key, msg);
+}
+
+std::string show(const Node& n) {
+  if (n.is_scalar()) return "'" + n.text + "'";
+  return std::string(kind_name(n));
+}
+
+std::string fmt_num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string trim(std::string_view s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string_view::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return std::string(s.substr(b, e - b + 1));
+}
+
+// Numbers: decimal/exponent notation, .inf / -.inf (YAML); NaN is never a valid input.
+bool parse_double(std::string_view text, double& out) {
+  std::string t = trim(text);
+  if (t.empty()) return false;
+  bool neg = false;
+  std::string_view s = t;
+  if (s[0] == '+' || s[0] == '-') { neg = s[0] == '-'; s.remove_prefix(1); }
+  if (s == ".inf" || s == ".Inf" || s == ".INF") {
+    out = neg ? -unbounded : unbounded;
+    return true;
+  }
+  if (s.empty() || !(std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '.')) return false;
+  if (s.find_first_not_of("0123456789.eE+-") != std::string_view::npos) return false;
+  double v = 0;
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::general);
+  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) return false;
+  out = neg ? -v : v;
+  return true;
+}
+
+double to_double(const Node& n, const std::string& key) {
+  double v = 0;
+  if (!n.is_scalar() || n.quoted || !parse_double(n.text, v))
+    fail(n.pos, key, "expected a number, found " + show(n));
+  return v;
+}
+
+double to_finite(const Node& n, const std::string& key) {
+  const double v = to_double(n, key);
+  if (!std::isfinite(v)) fail(n.pos, key, "must be finite, found " + show(n));
+  return v;
+}
+
+long long to_int(const Node& n, const std::string& key) {
+  long long v = 0;
+  const std::string t = n.is_scalar() ? trim(n.text) : std::string{};
+  std::string_view s = t;
+  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (!n.is_scalar() || n.quoted || s.empty() || ec != std::errc() || ptr != s.data() + s.size())
+    fail(n.pos, key, "expected an integer, found " + show(n));
+  return v;
+}
+
+bool to_bool(const Node& n, const std::string& key) {
+  if (n.is_scalar() && !n.quoted) {
+    const std::string t = trim(n.text);
+    if (t == "true" || t == "True" || t == "TRUE") return true;
+    if (t == "false" || t == "False" || t == "FALSE") return false;
+  }
+  fail(n.pos, key, "expected true or false, found " + show(n));
+}
+
+std::string to_string_value(const Node& n, const std::string& key) {
+  if (!n.is_scalar() || trim(n.text).empty())
+    fail(n.pos, key, "expected a text value, found " + show(n));
+  return trim(n.text);
+}
+
+template <class E, std::size_t N>
+E to_enum(const Node& n, const std::string& key, const EnumName<E> (&table)[N], const char* what) {
+  std::string valid;
+  std::vector<std::string> names;
+  for (const auto& e : table) {
+    valid += (valid.empty() ? "" : ", ") + std::string(e.name);
+    names.emplace_back(e.name);
+  }
+  if (n.is_scalar() && !trim(n.text).empty()) {
+    const std::string t = trim(n.text);
+    for (const auto& e : table)
+      if (t == e.name) return e.value;
+    const std::string guess = closest(t, names);
+    fail(n.pos, key,
+         "unknown " + std::string(what) + " '" + t + "'" +
+             (guess.empty() ? "" : "; did you mean '" + guess + "'?") + " (valid: " + valid + ")");
+  }
+  fail(n.pos, key, "expected one of " + valid + ", found " + show(n));
+}
+
+// Lists: a YAML sequence, or an INI value "a, b, c".
+std::vector<Node> to_list(const Node& n, const std::string& key) {
+  if (n.is_seq()) return n.items;
+  if (n.is_scalar() && n.ini_value) {
+    std::vector<Node> out;
+    std::size_t start = 0;
+    while (true) {
+      const auto p = n.text.find(',', start);
+      Node s = n;
+      s.text = trim(n.text.substr(start, p == std::string::npos ? std::string::npos : p - start));
+      out.push_back(s);
+      if (p == std::string::npos) break;
+      start = p + 1;
+    }
+    return out;
+  }
+  fail(n.pos, key, "expected a list, found " + show(n));
+}
+
+std::vector<double> to_doubles(const Node& n, const std::string& key) {
+  std::vector<double> out;
+  const auto items = to_list(n, key);
+  for (std::size_t i = 0; i < items.size(); ++i) out.push_back(to_finite(items[i], key));
+  return out;
+}
+
+// --------------------------------------------------------------------- map/section reader ---
+
+class Section {
+ public:
+  // node == nullptr: the section is absent (behaves as empty; `where` locates errors).
+  Section(const Node* node, std::string path, SourcePos where)
+      : node_(node), path_(std::move(path)), where_(std::move(where)) {
+    if (node_ && !node_->is_map())
+      fail(node_->pos, path_, "expected a mapping of keys, found " + show(*node_));
+    if (node_) where_ = node_->pos;
+  }
+
+  bool present() const { return node_ != nullptr; }
+  const std::string& path() const { return path_; }
+  const SourcePos& where() const { return where_; }
+  std::string key(std::string_view k) const {
+    return path_.empty() ? std::string(k) : path_ + "." + std::string(k);
+  }
+
+  // Unknown-key check with did-you-mean.
+  void allow(const std::vector<std::string>& keys) const {
+    if (!node_) return;
+    for (const auto& e : node_->entries) {
+      if (std::find(keys.begin(), keys.end(), e.key) != keys.end()) continue;
+      const std::string guess = closest(e.key, keys);
+      std::string valid;
+      for (const auto& k : keys) valid += (valid.empty() ? "" : ", ") + k;
+      fail(e.key_pos, key(e.key),
+           "unknown key '" + e.key + "'" +
+               (guess.empty() ? " (valid keys here: " + valid + ")"
+                              : "; did you mean '" + guess + "'?"));
+    }
+  }
+
+  const MapEntry* entry(std::string_view k) const { return node_ ? node_->find(k) : nullptr; }
+  const Node* get(std::string_view k) const {
+    const MapEntry* e = entry(k);
+    return e ? &e->value : nullptr;
+  }
+  bool has(std::string_view k) const { return get(k) != nullptr; }
+  [[noreturn]] void missing(std::string_view k) const {
+    fail(where_, key(k), "missing required key");
+  }
+  const Node& require(std::string_view k) const {
+    const Node* n = get(k);
+    if (!n) missing(k);
+    return *n;
+  }
+  void forbid(std::string_view k, const std::string& why) const {
+    if (const MapEntry* e = entry(k)) fail(e->key_pos, key(k), why);
+  }
+
+  double num(std::string_view k) const { return to_finite(require(k), key(k)); }
+  double num(std::string_view k, double def) const {
+    const Node* n = get(k);
+    return n ? to_finite(*n, key(k)) : def;
+  }
+  std::optional<double> opt_num(std::string_view k) const {
+    const Node* n = get(k);
+    if (!n) return std::nullopt;
+    return to_finite(*n, key(k));
+  }
+  std::string str(std::string_view k) const { return to_string_value(require(k), key(k)); }
+  std::string str(std::string_view k, const std::string& def) const {
+    const Node* n = get(k);
+    return n ? to_string_value(*n, key(k)) : def;
+  }
+  Section sub(std::string_view k) const {
+    const MapEntry* e = entry(k);
+    SourcePos w = e ? e->key_pos : where_;
+    return Section(e ? &e->value : nullptr, key(k), w);
+  }
+  Section require_sub(std::string_view k) const {
+    if (!has(k)) fail(where_, key(k), "missing required section");
+    return sub(k);
+  }
+  const SourcePos& pos_of(std::string_view k) const {
+    const Node* n = get(k);
+    return n ? n->pos : where_;
+  }
+
+ private:
+  const Node* node_;
+  std::string path_;
+  SourcePos where_;
+};
+
+// Value checks: the error points at the value's own line.
+void check(bool ok, const Section& s, std::string_view k, const std::string& msg) {
+  if (!ok) fail(s.pos_of(k), s.key(k), msg);
+}
+double positive(const Section& s, std::string_view k, double v) {
+  check(v > 0, s, k, "must be > 0, found " + fmt_num(v));
+  return v;
+}
+double non_negative(const Section& s, std::string_view k, double v, const char* what = "") {
+  check(v >= 0, s, k, std::string("must be >= 0") + what + ", found " + fmt_num(v));
+  return v;
+}
+double in_range(const Section& s, std::string_view k, double v, double lo, double hi) {
+  check(v >= lo && v <= hi, s, k,
+        "must be in [" + fmt_num(lo) + ", " + fmt_num(hi) + "], found " + fmt_num(v));
+  return v;
+}
+
+// ---------------------------------------------------------------------------------- tables --
+
+struct Row {
+  std::vector<double> v;
+  SourcePos pos;
+};
+
+std::vector<Row> read_csv(const Node& n, const std::string& key, std::size_t min_cols,
+                          std::size_t max_cols) {
+  fs::path p(trim(n.text));
+  if (p.is_relative()) p = fs::path(n.pos.dir.empty() ? "." : n.pos.dir) / p;
+  const std::string file = p.lexically_normal().string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(n.pos, key, "cannot open table file '" + file + "'");
+  std::vector<Row> rows;
+  std::string line;
+  int lineno = 0;
+  bool header_allowed = true;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::size_t start = 0;
+    while (true) {
+      const auto c = t.find(',', start);
+      cells.push_back(trim(t.substr(start, c == std::string::npos ? std::string::npos : c - start)));
+      if (c == std::string::npos) break;
+      start = c + 1;
+    }
+    SourcePos rp{file, lineno, n.pos.dir};
+    double first = 0;
+    if (header_allowed && !parse_double(cells[0], first)) {  // a header row names the columns
+      header_allowed = false;
+      continue;
+    }
+    header_allowed = false;
+    if (cells.size() < min_cols || cells.size() > max_cols)
+      fail(rp, key,
+           "expected " + std::to_string(min_cols) +
+               (max_cols > min_cols ? " or " + std::to_string(max_cols) : std::string{}) +
+               " columns, found " + std::to_string(cells.size()));
+    Row r;
+    r.pos = rp;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      double v = 0;
+      if (!parse_double(cells[i], v) || !std::isfinite(v))
+        fail(rp, key, "column " + std::to_string(i + 1) + ": '" + cells[i] + "' is not a number");
+      r.v.push_back(v);
+    }
+    if (!rows.empty() && rows.front().v.size() != r.v.size())
+      fail(rp, key, "row has " + std::to_string(r.v.size()) + " columns, the first row has " +
+                        std::to_string(rows.front().v.size()));
+    rows.push_back(std::move(r));
+  }
+  if (rows.empty()) fail(SourcePos{file, 0, ""}, key, "table file has no data rows");
+  return rows;
+}
+
+// A table: inline list of rows [[x, y], ...] or a CSV path relative to the file it is written in.
+std::vector<Row> read_table(const Node& n, const std::string& key, std::size_t min_cols,
+                            std::size_t max_cols) {
+  if (n.is_scalar()) {
+    double dummy = 0;
+    if (!n.quoted && parse_double(n.text, dummy))
+      fail(n.pos, key, "expected a table (list of rows) or a CSV file path, found " + show(n));
+    return read_csv(n, key, min_cols, max_cols);
+  }
+  if (!n.is_seq() || n.items.empty())
+    fail(n.pos, key, "expected a table (list of rows) or a CSV file path, found " + show(n));
+  std::vector<Row> rows;
+  for (std::size_t i = 0; i < n.items.size(); ++i) {
+    const Node& item = n.items[i];
+    const std::string rk = key + " row " + std::to_string(i + 1);
+    if (!item.is_seq()) fail(item.pos, key, "row " + std::to_string(i + 1) + ": expected a list of numbers, found " + show(item));
+    if (item.items.size() < min_cols || item.items.size() > max_cols)
+      fail(item.pos, key,
+           "row " + std::to_string(i + 1) + ": expected " + std::to_string(min_cols) +
+               (max_cols > min_cols ? " or " + std::to_string(max_cols) : std::string{}) +
+               " columns, found " + std::to_string(item.items.size()));
+    Row r;
+    r.pos = item.pos;
+    for (const auto& c : item.items) r.v.push_back(to_finite(c, key));
+    if (!rows.empty() && rows.front().v.size() != r.v.size())
+      fail(item.pos, key, "row " + std::to_string(i + 1) + " has " + std::to_string(r.v.size()) +
+                              " columns, the first row has " + std::to_string(rows.front().v.size()));
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+void strictly_increasing(const std::vector<Row>& rows, std::size_t col, const std::string& key,
+                         const char* colname) {
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    if (!(rows[i].v[col] > rows[i - 1].v[col]))
+      fail(rows[i].pos, key,
+           "row " + std::to_string(i + 1) + ": " + colname + " " + fmt_num(rows[i].v[col]) +
+               " does not increase (previous " + fmt_num(rows[i - 1].v[col]) +
+               "); the table must be strictly increasing in " + colname);
+}
+
+void column_check(const std::vector<Row>& rows, std::size_t col, const std::string& key,
+                  const char* colname, bool strict_positive) {
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double v = rows[i].v[col];
+    if (strict_positive ? !(v > 0) : !(v >= 0))
+      fail(rows[i].pos, key,
+           "row " + std::to_string(i + 1) + ": " + colname + " must be " +
+               (strict_positive ? "> 0" : ">= 0") + ", found " + fmt_num(v));
+  }
+}
+
+// ------------------------------------------------------------------------------- sections ---
+
+Body read_body(const Section& s) {
+  s.allow({"name", "mu_m3ps2", "radius_m", "rotation_rate_radps", "j2"});
+  Body b;
+  b.name = s.str("name");
+  b.mu_m3ps2 = positive(s, "mu_m3ps2", s.num("mu_m3ps2"));
+  b.radius_m = positive(s, "radius_m", s.num("radius_m"));
+  b.rotation_rate_radps = s.num("rotation_rate_radps");
+  b.j2 = s.num("j2", 0.0);
+  return b;
+}
+
+Atmosphere read_atmosphere(const Section& s) {
+  s.allow({"model", "mars_gram_2005_fit", "exponential", "table", "gas"});
+  Atmosphere a;
+  a.model = to_enum(s.require("model"), s.key("model"), atmosphere_names, "atmosphere model");
+  // Blocks of models that are not selected may stay (presets); only the selected one is read.
+  switch (a.model) {
+    case AtmosphereModel::none: break;
+    case AtmosphereModel::mars_gram_2005_fit: {
+      const Section f = s.require_sub("mars_gram_2005_fit");
+      f.allow({"temperature_sections", "log_density_coefficients", "upper_density_scale_height_m",
+               "upper_temperature_k"});
+      auto& m = a.mars_gram_2005_fit;
+      const Node& secs = f.require("temperature_sections");
+      const auto items = to_list(secs, f.key("temperature_sections"));
+      if (items.empty()) fail(secs.pos, f.key("temperature_sections"), "needs at least one section");
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const Section t(&items[i], f.key("temperature_sections") + "." + std::to_string(i + 1),
+                        items[i].pos);
+        t.allow({"lower_altitude_km", "upper_altitude_km", "coefficients_k"});
+        TemperatureSection ts;
+        ts.lower_altitude_km = t.num("lower_altitude_km");
+        ts.upper_altitude_km = t.num("upper_altitude_km");
+        check(ts.lower_altitude_km < ts.upper_altitude_km, t, "upper_altitude_km",
+              "upper_altitude_km " + fmt_num(ts.upper_altitude_km) +
+                  " must be greater than lower_altitude_km " + fmt_num(ts.lower_altitude_km));
+        if (!m.temperature_sections.empty())
+          check(ts.lower_altitude_km == m.temperature_sections.back().upper_altitude_km, t,
+                "lower_altitude_km",
+                "sections must be contiguous: lower_altitude_km " + fmt_num(ts.lower_altitude_km) +
+                    " differs from the previous upper_altitude_km " +
+                    fmt_num(m.temperature_sections.back().upper_altitude_km));
+        ts.coefficients_k = to_doubles(t.require("coefficients_k"), t.key("coefficients_k"));
+        check(!ts.coefficients_k.empty(), t, "coefficients_k", "needs at least one coefficient");
+        m.temperature_sections.push_back(std::move(ts));
+      }
+      m.log_density_coefficients =
+          to_doubles(f.require("log_density_coefficients"), f.key("log_density_coefficients"));
+      check(!m.log_density_coefficients.empty(), f, "log_density_coefficients",
+            "needs at least one coefficient");
+      m.upper_density_scale_height_m =
+          positive(f, "upper_density_scale_height_m", f.num("upper_density_scale_height_m", 25.0e3));
+      m.upper_temperature_k = positive(f, "upper_temperature_k", f.num("upper_temperature_k", 136.5));
+      break;
+    }
+    case AtmosphereModel::exponential: {
+      const Section e = s.require_sub("exponential");
+      e.allow({"surface_density_kgpm3", "scale_height_m", "reference_altitude_m", "temperature_k"});
+      auto& x = a.exponential;
+      x.surface_density_kgpm3 = positive(e, "surface_density_kgpm3", e.num("surface_density_kgpm3"));
+      x.scale_height_m = positive(e, "scale_height_m", e.num("scale_height_m"));
+      x.reference_altitude_m = e.num("reference_altitude_m", 0.0);
+      x.temperature_k = positive(e, "temperature_k", e.num("temperature_k"));
+      break;
+    }
+    case AtmosphereModel::table: {
+      const std::string k = s.key("table");
+      if (!s.has("table")) s.missing("table");
+      const auto rows = read_table(s.require("table"), k, 3, 3);
+      if (rows.size() < 2) fail(s.pos_of("table"), k, "needs at least 2 rows");
+      strictly_increasing(rows, 0, k, "altitude_m");
+      column_check(rows, 1, k, "temperature_k", true);
+      column_check(rows, 2, k, "density_kgpm3", true);
+      for (const auto& r : rows) a.table.push_back({r.v[0], r.v[1], r.v[2]});
+      break;
+    }
+  }
+  const Section g = s.sub("gas");
+  g.allow({"adiabatic_index", "molar_mass_kgpmol", "universal_gas_constant_jpmolk"});
+  a.gas.adiabatic_index = g.num("adiabatic_index", 1.35);
+  check(a.gas.adiabatic_index > 1, g, "adiabatic_index",
+        "must be > 1, found " + fmt_num(a.gas.adiabatic_index));
+  a.gas.molar_mass_kgpmol = positive(g, "molar_mass_kgpmol", g.num("molar_mass_kgpmol", 0.04334));
+  a.gas.universal_gas_constant_jpmolk =
+      positive(g, "universal_gas_constant_jpmolk", g.num("universal_gas_constant_jpmolk", 8.3144598));
+  return a;
+}
+
+Aerodynamics read_aerodynamics(const Section& s) {
+  s.allow({"reference_area_m2", "cd_mach"});
+  Aerodynamics a;
+  a.reference_area_m2 = non_negative(s, "reference_area_m2", s.num("reference_area_m2"));
+  const std::string k = s.key("cd_mach");
+  const auto rows = read_table(s.require("cd_mach"), k, 2, 2);
+  column_check(rows, 0, k, "mach", false);
+  strictly_increasing(rows, 0, k, "mach");
+  column_check(rows, 1, k, "cd", false);
+  for (const auto& r : rows) a.cd_mach.push_back({r.v[0], r.v[1]});
+  return a;
+}
+
+Launch read_launch(const Section& s) {
+  s.allow({"latitude_deg", "longitude_deg", "altitude_m"});
+  Launch l;
+  l.latitude_deg = in_range(s, "latitude_deg", s.num("latitude_deg"), -90, 90);
+  l.longitude_deg = in_range(s, "longitude_deg", s.num("longitude_deg"), -360, 360);
+  l.altitude_m = s.num("altitude_m");
+  return l;
+}
+
+Vehicle read_vehicle(const Section& s) {
+  s.allow({"payload_kg", "initial_mass_kg", "stages"});
+  Vehicle v;
+  v.payload_kg = non_negative(s, "payload_kg", s.num("payload_kg"), " (a mass)");
+  if (auto m = s.opt_num("initial_mass_kg")) v.initial_mass_kg = positive(s, "initial_mass_kg", *m);
+  const Node& list = s.require("stages");
+  const auto items = to_list(list, s.key("stages"));
+  if (items.empty()) fail(list.pos, s.key("stages"), "needs at least one stage");
+  double dry = v.payload_kg;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
+    st.allow({"name", "inert_kg", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
+              "separation_s"});
+    Stage g;
+    g.name = st.str("name", "stage" + std::to_string(i + 1));
+    g.inert_kg = non_negative(st, "inert_kg", st.num("inert_kg"), " (a mass)");
+    if (auto p = st.opt_num("propellant_kg"))
+      g.propellant_kg = non_negative(st, "propellant_kg", *p, " (a mass)");
+    g.thrust_n = non_negative(st, "thrust_n", st.num("thrust_n"));
+    g.isp_s = positive(st, "isp_s", st.num("isp_s"));
+    if (const Node* t = st.get("thrust_table")) {
+      const std::string k = st.key("thrust_table");
+      const auto rows = read_table(*t, k, 2, 3);
+      column_check(rows, 0, k, "time_s", false);
+      strictly_increasing(rows, 0, k, "time_s");
+      column_check(rows, 1, k, "thrust_n", false);
+      if (rows.front().v.size() == 3) column_check(rows, 2, k, "isp_s", true);
+      for (const auto& r : rows)
+        g.thrust_table.push_back({r.v[0], r.v[1], r.v.size() == 3 ? r.v[2] : g.isp_s});
+    }
+    if (auto sep = st.opt_num("separation_s")) {
+      if (i + 1 == items.size())
+        fail(st.pos_of("separation_s"), st.key("separation_s"),
+             "the last stage is never separated (it carries the payload into orbit)");
+      g.separation_s = non_negative(st, "separation_s", *sep);
+    }
+    dry += g.inert_kg;
+    v.stages.push_back(std::move(g));
+  }
+  if (v.initial_mass_kg)
+    check(*v.initial_mass_kg >= dry, s, "initial_mass_kg",
+          "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses " +
+              fmt_num(dry));
+  return v;
+}
+
+std::vector<Burn> read_burns(const Node& list, const std::string& key, Vehicle& vehicle) {
+  std::vector<Burn> burns;
+  const auto items = to_list(list, key);
+  if (items.empty()) fail(list.pos, key, "needs at least one burn");
+  const int n_stages = static_cast<int>(vehicle.stages.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Section b(&items[i], key + "." + std::to_string(i + 1), items[i].pos);
+    b.allow({"stage", "start_s", "duration_s", "throttle"});
+    Burn burn;
+    const long long st = to_int(b.require("stage"), b.key("stage"));
+    check(st >= 1 && st <= n_stages, b, "stage",
+          "stage " + std::to_string(st) + " does not exist (stages are numbered 1.." +
+              std::to_string(n_stages) + ")");
+    burn.stage = static_cast<int>(st);
+    burn.start_s = non_negative(b, "start_s", b.num("start_s"));
+    burn.duration_s = positive(b, "duration_s", b.num("duration_s"));
+    burn.throttle = b.num("throttle", 1.0);
+    check(burn.throttle > 0 && burn.throttle <= 1, b, "throttle",
+          "must be in (0, 1], found " + fmt_num(burn.throttle));
+    if (!burns.empty()) {
+      const Burn& prev = burns.back();
+      check(burn.start_s >= prev.start_s + prev.duration_s, b, "start_s",
+            "burn starts at " + fmt_num(burn.start_s) + " s, before burn " + std::to_string(i) +
+                " ends at " + fmt_num(prev.start_s + prev.duration_s) +
+                " s (burns are listed in time order and never overlap)");
+      check(burn.stage >= prev.stage, b, "stage",
+            "stage " + std::to_string(burn.stage) + " fires after stage " +
+                std::to_string(prev.stage) + " has been used (stages fire in order)");
+    }
+    burns.push_back(burn);
+  }
+  // Separation defaults to the end of the stage's last burn.
+  for (int k = 0; k + 1 < n_stages; ++k) {
+    double last_end = -1;
+    for (const auto& b : burns)
+      if (b.stage == k + 1) last_end = b.start_s + b.duration_s;
+    Stage& st = vehicle.stages[static_cast<std::size_t>(k)];
+    if (st.separation_s) {
+      if (last_end >= 0 && *st.separation_s < last_end)
+        throw ScenarioError(list.pos.file, list.pos.line,
+                            "vehicle.stages." + std::to_string(k + 1) + ".separation_s",
+                            "separation at " + fmt_num(*st.separation_s) +
+                                " s is before the end of the stage's last burn at " +
+                                fmt_num(last_end) + " s");
+    } else if (last_end >= 0) {
+      st.separation_s = last_end;
+    }
+  }
+  return burns;
+}
+
+AngleProgram read_angle(const Node& n, const std::string& key) {
+  AngleProgram a;
+  if (n.is_scalar()) {
+    a.deg.push_back(to_finite(n, key));
+    return a;
+  }
+  const Section s(&n, key, n.pos);  // rejects lists etc. with "expected a mapping"
+  s.allow({"t_s", "deg"});
+  a.t_s = to_doubles(s.require("t_s"), s.key("t_s"));
+  a.deg = to_doubles(s.require("deg"), s.key("deg"));
+  check(!a.t_s.empty(), s, "t_s", "needs at least one node");
+  check(a.t_s.size() == a.deg.size(), s, "deg",
+        "has " + std::to_string(a.deg.size()) + " values but t_s has " +
+            std::to_string(a.t_s.size()));
+  for (std::size_t i = 1; i < a.t_s.size(); ++i)
+    check(a.t_s[i] > a.t_s[i - 1], s, "t_s",
+          "node times must be strictly increasing (" + fmt_num(a.t_s[i]) + " after " +
+              fmt_num(a.t_s[i - 1]) + ")");
+  return a;
+}
+
+Guidance read_guidance(const Section& s) {
+  s.allow({"phases"});
+  Guidance g;
+  const Node& list = s.require("phases");
+  const auto items = to_list(list, s.key("phases"));
+  if (items.empty()) fail(list.pos, s.key("phases"), "needs at least one phase");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Section p(&items[i], s.key("phases") + "." + std::to_string(i + 1), items[i].pos);
+    p.allow({"name", "until_s", "steering", "elevation_deg", "azimuth_deg", "epsilon_deg",
+             "psi_deg"});
+    Phase ph;
+    ph.name = p.str("name", "phase" + std::to_string(i + 1));
+    const bool last = i + 1 == items.size();
+    if (last) {
+      ph.until_s = p.has("until_s") ? to_double(p.require("until_s"), p.key("until_s")) : unbounded;
+    } else {
+      ph.until_s = p.num("until_s");  // only the last phase may be unbounded
+    }
+    check(ph.until_s > 0, p, "until_s", "must be > 0, found " + fmt_num(ph.until_s));
+    if (!g.phases.empty())
+      check(ph.until_s > g.phases.back().until_s, p, "until_s",
+            "phases must end in increasing time order (" + fmt_num(ph.until_s) +
+                " s is not after " + fmt_num(g.phases.back().until_s) + " s)");
+    ph.steering = to_enum(p.require("steering"), p.key("steering"), steering_names, "steering");
+    const std::string sname(to_string(ph.steering));
+    auto angle = [&](const char* k, bool wanted, bool required, double def) {
+      AngleProgram a;
+      if (!wanted) {
+        p.forbid(k, "not used by steering '" + sname + "'");
+        return a;
+      }
+      if (const Node* n = p.get(k)) return read_angle(*n, p.key(k));
+      if (required) p.missing(k);
+      a.deg.push_back(def);
+      return a;
+    };
+    const bool ang = ph.steering == Steering::angles;
+    const bool gim = ph.steering == Steering::gimbal;
+    ph.elevation_deg = angle("elevation_deg", ang, true, 0);
+    ph.azimuth_deg = angle("azimuth_deg", ang, true, 0);
+    ph.epsilon_deg = angle("epsilon_deg", gim, false, 0);
+    ph.psi_deg = angle("psi_deg", gim, false, 0);
+    g.phases.push_back(std::move(ph));
+  }
+  return g;
+}
+
+Target read_target(const Section& s) {
+  s.allow({"periapsis_altitude_m", "apoapsis_altitude_m", "inclination_deg",
+           "inclination_tolerance_deg", "max_launch_angle_from_vertical_deg",
+           "max_dynamic_pressure_pa"});
+  Target t;
+  t.periapsis_altitude_m = positive(s, "periapsis_altitude_m", s.num("periapsis_altitude_m"));
+  t.apoapsis_altitude_m = positive(s, "apoapsis_altitude_m", s.num("apoapsis_altitude_m"));
+  check(t.apoapsis_altitude_m >= t.periapsis_altitude_m, s, "apoapsis_altitude_m",
+        "apoapsis_altitude_m " + fmt_num(t.apoapsis_altitude_m) +
+            " is below periapsis_altitude_m " + fmt_num(t.periapsis_altitude_m));
+  t.inclination_deg = in_range(s, "inclination_deg", s.num("inclination_deg"), 0, 180);
+  t.inclination_tolerance_deg =
+      positive(s, "inclination_tolerance_deg", s.num("inclination_tolerance_deg", 0.2));
+  t.max_launch_angle_from_vertical_deg = s.num("max_launch_angle_from_vertical_deg", 90.0);
+  check(t.max_launch_angle_from_vertical_deg > 0 && t.max_launch_angle_from_vertical_deg <= 90, s,
+        "max_launch_angle_from_vertical_deg",
+        "must be in (0, 90], found " + fmt_num(t.max_launch_angle_from_vertical_deg));
+  if (auto q = s.opt_num("max_dynamic_pressure_pa"))
+    t.max_dynamic_pressure_pa = positive(s, "max_dynamic_pressure_pa", *q);
+  return t;
+}
+
+std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const Body& body,
+                                       const std::optional<Target>& target) {
+  const auto& names = ascent_parameter_names();
+  s.allow(names);
+  if (v.stages.size() != 2)
+    fail(s.where(), s.path(),
+         "the ascent parameters describe a two-stage vehicle; vehicle.stages has " +
+             std::to_string(v.stages.size()));
+  if (!target) fail(s.where(), "target", "missing required section (needed by ascent_parameters)");
+  const double rp = body.radius_m + target->periapsis_altitude_m;
+  const double ra = body.radius_m + target->apoapsis_altitude_m;
+  std::map<std::string, double> defaults{
+      {"t_v", 0},  {"t_T1", 0},   {"T_T1", v.stages[0].thrust_n}, {"eps_T1", 0},
+      {"psi_T1", 0}, {"t_c1", 0}, {"t_T2", 0},   {"eps_T2", 0},
+      {"T_T2", v.stages[1].thrust_n}, {"a", 0.5 * (rp + ra)},  {"e", (ra - rp) / (ra + rp)},
+      {"i", target->inclination_deg}};
+  std::vector<Parameter> out;
+  for (const auto& name : names) {
+    Parameter p;
+    p.name = name;
+    p.unit = ascent_parameter_unit(name);
+    const Node* n = s.get(name);
+    const std::string key = s.key(name);
+    if (!n) {
+      if (name == "t_1" || name == "t_2") s.missing(name);
+      p.value = p.lower = p.upper = defaults.at(name);
+      p.active = false;
+    } else if (n->is_scalar()) {  // shorthand: a fixed value
+      p.value = p.lower = p.upper = to_finite(*n, key);
+    } else {
+      const Section q(n, key, n->pos);
+      q.allow({"value", "lower", "upper", "active", "unit", "scale"});
+      p.value = q.num("value");
+      p.lower = q.num("lower", p.value);
+      p.upper = q.num("upper", p.value);
+      p.active = q.has("active") ? to_bool(q.require("active"), q.key("active")) : false;
+      if (q.has("unit")) {
+        const std::string u = q.str("unit");
+        check(u == p.unit, q, "unit", "the unit of " + name + " is '" + p.unit + "', found '" + u + "'");
+      }
+      check(p.lower <= p.upper, q, "upper",
+            "lower bound " + fmt_num(p.lower) + " is greater than upper bound " + fmt_num(p.upper));
+      check(p.value >= p.lower && p.value <= p.upper, q, "value",
+            "value " + fmt_num(p.value) + " is outside the bounds [" + fmt_num(p.lower) + ", " +
+                fmt_num(p.upper) + "]");
+      if (p.active)
+        check(p.lower < p.upper, q, "upper", "an active parameter needs lower < upper");
+      const double width = p.upper - p.lower;
+      p.scale = q.num("scale", width > 0 ? width : std::max(std::abs(p.value), 1.0));
+      check(p.scale > 0, q, "scale", "must be > 0, found " + fmt_num(p.scale));
+      out.push_back(p);
+      continue;
+    }
+    p.scale = std::max(std::abs(p.value), 1.0);
+    out.push_back(p);
+  }
+  return out;
+}
+
+Integrator read_integrator(const Section& s) {
+  s.allow({"method", "order", "tolerance", "step_s", "atol_position_m", "atol_velocity_mps",
+           "atol_mass_kg", "min_step_s", "max_step_s", "safety", "max_growth", "min_shrink",
+           "max_steps", "tsi_step_rule"});
+  Integrator x;
+  if (const Node* n = s.get("method")) x.method = to_enum(*n, s.key("method"), method_names, "integrator method");
+  if (const Node* n = s.get("order")) {
+    if (n->is_scalar() && !n->quoted && trim(n->text) == "auto") {
+      x.order = 0;
+    } else {
+      long long o = 0;
+      if (!n->is_scalar() || n->quoted) fail(n->pos, s.key("order"), "expected an integer >= 1 or 'auto', found " + show(*n));
+      const std::string t = trim(n->text);
+      auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), o);
+      if (ec != std::errc() || ptr != t.data() + t.size())
+        fail(n->pos, s.key("order"), "expected an integer >= 1 or 'auto', found " + show(*n));
+      if (o < 1 || o > 100)
+        fail(n->pos, s.key("order"), "TSI order must be in 1..100 or 'auto', found " + t);
+      x.order = static_cast<int>(o);
+    }
+  }
+  x.tolerance = s.num("tolerance", x.tolerance);
+  check(x.tolerance > 0 && x.tolerance < 1, s, "tolerance",
+        "must be in (0, 1), found " + fmt_num(x.tolerance));
+  x.step_s = positive(s, "step_s", s.num("step_s", x.step_s));
+  x.atol_position_m = positive(s, "atol_position_m", s.num("atol_position_m", x.atol_position_m));
+  x.atol_velocity_mps = positive(s, "atol_velocity_mps", s.num("atol_velocity_mps", x.atol_velocity_mps));
+  x.atol_mass_kg = positive(s, "atol_mass_kg", s.num("atol_mass_kg", x.atol_mass_kg));
+  x.min_step_s = positive(s, "min_step_s", s.num("min_step_s", x.min_step_s));
+  x.max_step_s = positive(s, "max_step_s", s.num("max_step_s", x.max_step_s));
+  check(x.min_step_s <= x.max_step_s, s, s.has("max_step_s") ? "max_step_s" : "min_step_s",
+        "min_step_s " + fmt_num(x.min_step_s) + " is greater than max_step_s " + fmt_num(x.max_step_s));
+  x.safety = s.num("safety", x.safety);
+  check(x.safety > 0 && x.safety <= 1, s, "safety", "must be in (0, 1], found " + fmt_num(x.safety));
+  x.max_growth = s.num("max_growth", x.max_growth);
+  check(x.max_growth >= 1, s, "max_growth", "must be >= 1, found " + fmt_num(x.max_growth));
+  x.min_shrink = s.num("min_shrink", x.min_shrink);
+  check(x.min_shrink > 0 && x.min_shrink <= 1, s, "min_shrink",
+        "must be in (0, 1], found " + fmt_num(x.min_shrink));
+  if (const Node* n = s.get("max_steps")) {
+    x.max_steps = to_int(*n, s.key("max_steps"));
+    check(x.max_steps >= 1, s, "max_steps", "must be >= 1, found " + std::to_string(x.max_steps));
+  }
+  if (const Node* n = s.get("tsi_step_rule"))
+    x.tsi_step_rule = to_enum(*n, s.key("tsi_step_rule"), step_rule_names, "TSI step rule");
+  return x;
+}
+
+Optimiser read_optimiser(const Section& s, std::size_t n_active) {
+  s.allow({"local", "seed", "hops", "stop", "perturb", "perturbation", "chains", "max_evaluations",
+           "max_wall_s", "xtol_rel", "ftol_rel", "constraint_tolerance", "local_max_evaluations",
+           "gradient"});
+  Optimiser o;
+  auto integer = [&](const char* k, long long def, long long lo, long long hi) {
+    const Node* n = s.get(k);
+    if (!n) return def;
+    const long long v = to_int(*n, s.key(k));
+    check(v >= lo && v <= hi, s, k,
+          "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", found " + std::to_string(v));
+    return v;
+  };
+  if (const Node* n = s.get("local")) o.local = to_enum(*n, s.key("local"), local_names, "local solver");
+  o.seed = static_cast<std::uint64_t>(integer("seed", 1, 0, std::numeric_limits<long long>::max()));
+  o.hops = static_cast<int>(integer("hops", o.hops, 1, 100'000'000));
+  o.stop = static_cast<int>(integer("stop", o.stop, 1, 100'000'000));
+  if (const Node* n = s.get("perturb")) {
+    o.perturb = (n->is_seq() || (n->is_scalar() && n->ini_value && n->text.find(',') != std::string::npos))
+                    ? to_doubles(*n, s.key("perturb"))
+                    : std::vector<double>{to_finite(*n, s.key("perturb"))};
+    check(!o.perturb.empty(), s, "perturb", "needs at least one value");
+    for (double p : o.perturb)
+      check(p > 0 && p <= 1, s, "perturb",
+            "must be in (0, 1] (a fraction of upper − lower), found " + fmt_num(p));
+    if (o.perturb.size() > 1 && n_active > 0)
+      check(o.perturb.size() == n_active, s, "perturb",
+            "has " + std::to_string(o.perturb.size()) + " values but there are " +
+                std::to_string(n_active) + " active parameters");
+  }
+  if (const Node* n = s.get("perturbation"))
+    o.perturbation = to_enum(*n, s.key("perturbation"), perturbation_names, "perturbation");
+  o.chains = static_cast<int>(integer("chains", o.chains, 1, 1024));
+  o.max_evaluations = integer("max_evaluations", o.max_evaluations, 1, std::numeric_limits<long long>::max());
+  o.max_wall_s = positive(s, "max_wall_s", s.num("max_wall_s", o.max_wall_s));
+  o.xtol_rel = positive(s, "xtol_rel", s.num("xtol_rel", o.xtol_rel));
+  o.ftol_rel = positive(s, "ftol_rel", s.num("ftol_rel", o.ftol_rel));
+  o.constraint_tolerance = positive(s, "constraint_tolerance", s.num("constraint_tolerance", o.constraint_tolerance));
+  o.local_max_evaluations = static_cast<int>(integer("local_max_evaluations", o.local_max_evaluations, 1, 100'000'000));
+  if (const Node* n = s.get("gradient")) o.gradient = to_enum(*n, s.key("gradient"), gradient_names, "gradient");
+  return o;
+}
+
+Output read_output(const Section& s) {
+  s.allow({"sample_step_s", "times_s"});
+  Output o;
+  o.sample_step_s = positive(s, "sample_step_s", s.num("sample_step_s", 1.0));
+  if (const Node* n = s.get("times_s")) {
+    o.times_s = to_doubles(*n, s.key("times_s"));
+    for (std::size_t i = 0; i < o.times_s.size(); ++i) {
+      check(o.times_s[i] >= 0, s, "times_s", "must be >= 0, found " + fmt_num(o.times_s[i]));
+      if (i > 0)
+        check(o.times_s[i] > o.times_s[i - 1], s, "times_s",
+              "must be strictly increasing (" + fmt_num(o.times_s[i]) + " after " +
+                  fmt_num(o.times_s[i - 1]) + ")");
+    }
+  }
+  return o;
+}
+
+const std::vector<std::string> all_sections{
+    "name",   "kind",     "body",   "atmosphere",        "aerodynamics", "launch",
+    "vehicle", "burns",   "guidance", "ascent_parameters", "target",      "propagation",
+    "integrator", "optimiser", "output"};
+
+}  // namespace
+
+Scenario scenario_from_tree(const Node& root) {
+  const Section r(&root, "", root.pos);
+  r.allow(all_sections);
+  Scenario sc;
+  sc.name = r.str("name");
+  for (char c : sc.name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      fail(r.pos_of("name"), "name",
+           "'" + sc.name + "' may contain only letters, digits, '_', '-' and '.' (it names the output folder)");
+  if (const Node* k = r.get("kind")) sc.kind = to_enum(*k, "kind", kind_names, "kind");
+  const std::string kind(to_string(sc.kind));
+
+  if (sc.kind != Kind::ascent)
+    for (const char* k : {"atmosphere", "aerodynamics", "launch", "vehicle", "burns", "guidance",
+                          "ascent_parameters", "target"})
+      r.forbid(k, "section not used by kind '" + kind + "'");
+
+  if (sc.kind == Kind::falling_body) {
+    if (r.has("body")) sc.body = read_body(r.sub("body"));
+  } else {
+    sc.body = read_body(r.require_sub("body"));
+  }
+
+  std::size_t n_active = 0;
+  if (sc.kind == Kind::ascent) {
+    sc.atmosphere = read_atmosphere(r.require_sub("atmosphere"));
+    if (sc.atmosphere.model != AtmosphereModel::none || r.has("aerodynamics"))
+      sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"));
+    sc.launch = read_launch(r.require_sub("launch"));
+    sc.vehicle = read_vehicle(r.require_sub("vehicle"));
+    if (r.has("target")) sc.target = read_target(r.sub("target"));
+    if (r.has("ascent_parameters")) {
+      for (const char* k : {"burns", "guidance"})
+        r.forbid(k, "not allowed together with ascent_parameters (the parameters define the "
+                    "burns and guidance phases of SPEC §6)");
+      sc.ascent_parameters =
+          read_parameters(r.sub("ascent_parameters"), sc.vehicle, sc.body, sc.target);
+      for (const auto& p : sc.ascent_parameters) n_active += p.active ? 1 : 0;
+    } else {
+      if (!r.has("burns")) fail(r.where(), "burns", "missing required section (or give ascent_parameters)");
+      sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);
+      sc.guidance = read_guidance(r.require_sub("guidance"));
+    }
+  }
+
+  // propagation
+  {
+    const Section p = r.sub("propagation");
+    p.allow({"end_time_s", "stop_at", "max_time_s", "falling_body", "kepler"});
+    Propagation& pr = sc.propagation;
+    pr.stop_at = sc.parameter_mode() ? StopAt::insertion : StopAt::time;
+    if (const Node* n = p.get("stop_at")) pr.stop_at = to_enum(*n, p.key("stop_at"), stop_names, "stop condition");
+    if (sc.kind != Kind::ascent)
+      check(pr.stop_at == StopAt::time, p, "stop_at", "kind '" + kind + "' stops at a time only");
+    pr.max_time_s = positive(p, "max_time_s", p.num("max_time_s", pr.max_time_s));
+    if (sc.kind != Kind::falling_body) p.forbid("falling_body", "only for kind falling_body");
+    if (sc.kind != Kind::kepler) p.forbid("kepler", "only for kind kepler");
+    if (sc.kind == Kind::kepler) {
+      p.forbid("end_time_s", "kind kepler ends after propagation.kepler.periods orbits");
+      const Section k = p.require_sub("kepler");
+      k.allow({"periapsis_altitude_m", "apoapsis_altitude_m", "inclination_deg", "raan_deg",
+               "arg_periapsis_deg", "true_anomaly_deg", "periods"});
+      KeplerOrbit& o = pr.kepler;
+      o.periapsis_altitude_m = k.num("periapsis_altitude_m");
+      check(o.periapsis_altitude_m > -sc.body.radius_m, k, "periapsis_altitude_m",
+            "periapsis is inside the body centre");
+      o.apoapsis_altitude_m = k.num("apoapsis_altitude_m");
+      check(o.apoapsis_altitude_m >= o.periapsis_altitude_m, k, "apoapsis_altitude_m",
+            "apoapsis_altitude_m " + fmt_num(o.apoapsis_altitude_m) + " is below periapsis_altitude_m " +
+                fmt_num(o.periapsis_altitude_m));
+      o.inclination_deg = in_range(k, "inclination_deg", k.num("inclination_deg"), 0, 180);
+      o.raan_deg = k.num("raan_deg", 0.0);
+      o.arg_periapsis_deg = k.num("arg_periapsis_deg", 0.0);
+      o.true_anomaly_deg = k.num("true_anomaly_deg", 0.0);
+      o.periods = positive(k, "periods", k.num("periods", 1.0));
+      const double a = sc.body.radius_m + 0.5 * (o.periapsis_altitude_m + o.apoapsis_altitude_m);
+      pr.end_time_s = o.periods * 2.0 * 3.14159265358979323846 * std::sqrt(a * a * a / sc.body.mu_m3ps2);
+    } else if (pr.stop_at == StopAt::time) {
+      pr.end_time_s = positive(p, "end_time_s", p.num("end_time_s"));
+    } else {
+      p.forbid("end_time_s", "not used with stop_at '" + std::string(to_string(pr.stop_at)) +
+                                 "' (use max_time_s for the time limit)");
+    }
+    if (sc.kind == Kind::falling_body) {
+      const Section f = p.require_sub("falling_body");
+      f.allow({"g_mps2", "initial_height_m", "initial_velocity_mps"});
+      pr.falling_body.g_mps2 = positive(f, "g_mps2", f.num("g_mps2"));
+      pr.falling_body.initial_height_m = f.num("initial_height_m", 0.0);
+      pr.falling_body.initial_velocity_mps = f.num("initial_velocity_mps", 0.0);
+    }
+  }
+  sc.integrator = read_integrator(r.sub("integrator"));
+  sc.optimiser = read_optimiser(r.sub("optimiser"), n_active);
+  sc.output = read_output(r.sub("output"));
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& set_overrides) {
+  Node root = load_tree(path);
+  std::string dir = fs::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  for (const auto& s : set_overrides) apply_set(root, s, dir);
+  return scenario_from_tree(root);
+}
+
+}  // namespace trajopt::scenario

@@ -1,0 +1,304 @@
+#pragma once
+// The typed, validated scenario: plain structs, every default applied (see SCHEMA.md).
+// Produced only by load_scenario() (load.hpp); printed back by to_yaml() (emit.hpp).
+// Units are SI unless the field name says otherwise (_deg, _km).
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string_view>
+#include <string>
+#include <vector>
+
+namespace trajopt::scenario {
+
+inline constexpr double unbounded = std::numeric_limits<double>::infinity();
+
+enum class Kind { ascent, falling_body, kepler };
+
+struct Body {
+  std::string name = "mars";
+  double mu_m3ps2 = 4.2828314e13;
+  double radius_m = 3396.0e3;           // reference sphere, altitude h = |r| − R
+  double rotation_rate_radps = 7.088e-5;  // about +z
+  double j2 = 0.0;
+  friend bool operator==(const Body&, const Body&) = default;
+};
+
+// T(h) = Σ coefficients_k[i] · h_km^i on [lower_altitude_km, upper_altitude_km).
+struct TemperatureSection {
+  double lower_altitude_km = 0;
+  double upper_altitude_km = 0;
+  std::vector<double> coefficients_k;
+  friend bool operator==(const TemperatureSection&, const TemperatureSection&) = default;
+};
+
+// seed-000 §7.2.1 fit: ln ρ(h) = Σ log_density_coefficients[i] · h_km^i, h in km MOLA, valid up
+// to the top of the last temperature section; above it ρ = ρ(top)·exp(−(h − top)/H), T = const.
+struct MarsGramFit {
+  std::vector<TemperatureSection> temperature_sections;
+  std::vector<double> log_density_coefficients;
+  double upper_density_scale_height_m = 25.0e3;
+  double upper_temperature_k = 136.5;
+  double top_altitude_km() const {
+    return temperature_sections.empty() ? 0.0 : temperature_sections.back().upper_altitude_km;
+  }
+  friend bool operator==(const MarsGramFit&, const MarsGramFit&) = default;
+};
+
+// ρ = surface_density · exp(−(h − reference_altitude)/scale_height), T constant.
+struct ExponentialAtmosphere {
+  double surface_density_kgpm3 = 0;
+  double scale_height_m = 0;
+  double reference_altitude_m = 0;
+  double temperature_k = 0;
+  friend bool operator==(const ExponentialAtmosphere&, const ExponentialAtmosphere&) = default;
+};
+
+struct AtmosphereRow {
+  double altitude_m = 0;
+  double temperature_k = 0;
+  double density_kgpm3 = 0;
+  friend bool operator==(const AtmosphereRow&, const AtmosphereRow&) = default;
+};
+
+struct Gas {
+  double adiabatic_index = 1.35;
+  double molar_mass_kgpmol = 0.04334;
+  double universal_gas_constant_jpmolk = 8.3144598;
+  friend bool operator==(const Gas&, const Gas&) = default;
+};
+
+enum class AtmosphereModel { none, mars_gram_2005_fit, exponential, table };
+
+struct Atmosphere {
+  AtmosphereModel model = AtmosphereModel::none;
+  MarsGramFit mars_gram_2005_fit;       // filled iff model == mars_gram_2005_fit
+  ExponentialAtmosphere exponential;    // filled iff model == exponential
+  std::vector<AtmosphereRow> table;     // filled iff model == table (altitude strictly increasing)
+  Gas gas;
+  friend bool operator==(const Atmosphere&, const Atmosphere&) = default;
+};
+
+struct CdPoint {
+  double mach = 0;
+  double cd = 0;
+  friend bool operator==(const CdPoint&, const CdPoint&) = default;
+};
+
+struct Aerodynamics {
+  double reference_area_m2 = 0;
+  std::vector<CdPoint> cd_mach;  // piecewise linear, constant outside; empty = no drag
+  friend bool operator==(const Aerodynamics&, const Aerodynamics&) = default;
+};
+
+struct Launch {
+  double latitude_deg = 0;
+  double longitude_deg = 0;
+  double altitude_m = 0;
+  friend bool operator==(const Launch&, const Launch&) = default;
+};
+
+struct ThrustPoint {
+  double time_s = 0;  // since ignition of the stage
+  double thrust_n = 0;
+  double isp_s = 0;   // the stage isp_s when the table has only two columns
+  friend bool operator==(const ThrustPoint&, const ThrustPoint&) = default;
+};
+
+struct Stage {
+  std::string name;
+  double inert_kg = 0;                  // dropped at separation (except the last stage)
+  std::optional<double> propellant_kg;  // absent: loaded propellant follows from the burns
+  double thrust_n = 0;                  // vacuum-free constant thrust (seed: pressure-regulated)
+  double isp_s = 0;
+  std::vector<ThrustPoint> thrust_table;  // empty: constant thrust_n, isp_s
+  // Absent: end of the stage's last burn (if it has burns in `burns`), otherwise decided by
+  // the ascent problem (end of t_1 / t_2). Never applies to the last stage.
+  std::optional<double> separation_s;
+  friend bool operator==(const Stage&, const Stage&) = default;
+};
+
+struct Vehicle {
+  double payload_kg = 0;
+  std::optional<double> initial_mass_kg;  // override of payload + Σ(inert + propellant)
+  std::vector<Stage> stages;
+  friend bool operator==(const Vehicle&, const Vehicle&) = default;
+};
+
+struct Burn {
+  int stage = 1;  // 1-based index into vehicle.stages
+  double start_s = 0;
+  double duration_s = 0;
+  double throttle = 1.0;
+  friend bool operator==(const Burn&, const Burn&) = default;
+};
+
+// Constant angle: t_s empty, deg = {value}. Program: piecewise linear through (t_s[i], deg[i]),
+// constant outside; t_s strictly increasing. Empty deg: not used by the phase's steering.
+struct AngleProgram {
+  std::vector<double> t_s;
+  std::vector<double> deg;
+  bool is_constant() const { return t_s.empty() && deg.size() == 1; }
+  bool used() const { return !deg.empty(); }
+  friend bool operator==(const AngleProgram&, const AngleProgram&) = default;
+};
+
+enum class Steering { vertical, angles, along_ground_velocity, gimbal };
+
+struct Phase {
+  std::string name;
+  double until_s = unbounded;  // phase ends at this time (the last phase may be unbounded)
+  Steering steering = Steering::vertical;
+  AngleProgram elevation_deg;  // angles: above local horizontal
+  AngleProgram azimuth_deg;    // angles: clockwise from north
+  AngleProgram epsilon_deg;    // gimbal: seed ε_T relative to V_G
+  AngleProgram psi_deg;        // gimbal: seed ψ_T relative to V_G
+  friend bool operator==(const Phase&, const Phase&) = default;
+};
+
+struct Guidance {
+  std::vector<Phase> phases;
+  friend bool operator==(const Guidance&, const Guidance&) = default;
+};
+
+// One of the seed's 14 ascent parameters (seed-001 digest §2.7).
+struct Parameter {
+  std::string name;  // t_v t_T1 T_T1 eps_T1 psi_T1 t_1 t_c1 t_2 t_T2 eps_T2 T_T2 a e i
+  double value = 0;
+  double lower = 0;
+  double upper = 0;
+  bool active = false;
+  std::string unit;  // s, N, deg, m, 1 (fixed per name)
+  double scale = 1;  // typical magnitude for the optimiser's scaling (> 0)
+  friend bool operator==(const Parameter&, const Parameter&) = default;
+};
+
+struct Target {
+  double periapsis_altitude_m = 0;
+  double apoapsis_altitude_m = 0;
+  double inclination_deg = 0;
+  double inclination_tolerance_deg = 0.2;
+  double max_launch_angle_from_vertical_deg = 90;
+  std::optional<double> max_dynamic_pressure_pa;  // absent: unconstrained
+  friend bool operator==(const Target&, const Target&) = default;
+};
+
+enum class StopAt { time, apoapsis, insertion };
+
+struct KeplerOrbit {
+  double periapsis_altitude_m = 0;
+  double apoapsis_altitude_m = 0;
+  double inclination_deg = 0;
+  double raan_deg = 0;
+  double arg_periapsis_deg = 0;
+  double true_anomaly_deg = 0;
+  double periods = 1;
+  friend bool operator==(const KeplerOrbit&, const KeplerOrbit&) = default;
+};
+
+struct FallingBody {
+  double g_mps2 = 9.81;  // constant, downwards
+  double initial_height_m = 0;
+  double initial_velocity_mps = 0;  // positive up
+  friend bool operator==(const FallingBody&, const FallingBody&) = default;
+};
+
+struct Propagation {
+  // kind ascent/falling_body: the end time for stop_at time (required then);
+  // kind kepler: computed here as periods × Keplerian period of `kepler`.
+  double end_time_s = 0;
+  StopAt stop_at = StopAt::time;
+  double max_time_s = 7200;  // hard limit for event-terminated propagations
+  FallingBody falling_body;  // kind falling_body
+  KeplerOrbit kepler;        // kind kepler
+  friend bool operator==(const Propagation&, const Propagation&) = default;
+};
+
+enum class Method { rk4, rkf45, rkf78, dopri87, tsi };
+enum class TsiStepRule { jorba_zou, scott_martini };
+
+struct Integrator {
+  Method method = Method::rkf78;
+  int order = 0;  // TSI order ≥ 1; 0 means "auto" (chosen from the tolerance)
+  double tolerance = 1e-10;  // relative tolerance of adaptive methods
+  double step_s = 1.0;       // RK4 step; initial step of adaptive methods
+  double atol_position_m = 1e-6;
+  double atol_velocity_mps = 1e-9;
+  double atol_mass_kg = 1e-9;
+  double min_step_s = 1e-12;
+  double max_step_s = 1e6;
+  double safety = 0.9;
+  double max_growth = 5.0;
+  double min_shrink = 0.2;
+  std::int64_t max_steps = 10'000'000;
+  TsiStepRule tsi_step_rule = TsiStepRule::jorba_zou;
+  friend bool operator==(const Integrator&, const Integrator&) = default;
+};
+
+enum class LocalSolver { slsqp, ipopt };
+enum class Perturbation { uniform, cauchy, pareto };
+enum class Gradient { forward, central };
+
+struct Optimiser {
+  LocalSolver local = LocalSolver::slsqp;
+  std::uint64_t seed = 1;
+  int hops = 100;              // total MBH hops (all chains)
+  int stop = 5;                // consecutive non-improving local solves ending a funnel
+  std::vector<double> perturb{0.1};  // one value for all active parameters, or one each
+  Perturbation perturbation = Perturbation::uniform;
+  int chains = 1;
+  std::int64_t max_evaluations = 1'000'000;
+  double max_wall_s = 50.0;
+  double xtol_rel = 1e-8;
+  double ftol_rel = 1e-10;
+  double constraint_tolerance = 1e-6;
+  int local_max_evaluations = 500;
+  Gradient gradient = Gradient::forward;
+  friend bool operator==(const Optimiser&, const Optimiser&) = default;
+};
+
+struct Output {
+  double sample_step_s = 1.0;
+  std::vector<double> times_s;  // extra sample instants (strictly increasing, ≥ 0)
+  friend bool operator==(const Output&, const Output&) = default;
+};
+
+struct Scenario {
+  std::string name;
+  Kind kind = Kind::ascent;
+  Body body;
+  Atmosphere atmosphere;        // ascent only (model none otherwise)
+  Aerodynamics aerodynamics;    // ascent only
+  Launch launch;                // ascent only
+  Vehicle vehicle;              // ascent only
+  std::vector<Burn> burns;      // ascent, explicit mode (empty in parameter mode)
+  Guidance guidance;            // ascent, explicit mode (empty in parameter mode)
+  std::vector<Parameter> ascent_parameters;  // ascent, parameter mode: all 14, seed order
+  std::optional<Target> target;              // required in parameter mode
+  Propagation propagation;
+  Integrator integrator;
+  Optimiser optimiser;
+  Output output;
+
+  // Explicit mode: burns + guidance.phases given; parameter mode: SPEC §6 phase structure
+  // driven by ascent_parameters.
+  bool parameter_mode() const { return !ascent_parameters.empty(); }
+  const Parameter* parameter(const std::string& n) const {
+    for (const auto& p : ascent_parameters)
+      if (p.name == n) return &p;
+    return nullptr;
+  }
+  friend bool operator==(const Scenario&, const Scenario&) = default;
+};
+
+std::string_view to_string(Kind);
+std::string_view to_string(AtmosphereModel);
+std::string_view to_string(Steering);
+std::string_view to_string(StopAt);
+std::string_view to_string(Method);
+std::string_view to_string(TsiStepRule);
+std::string_view to_string(LocalSolver);
+std::string_view to_string(Perturbation);
+std::string_view to_string(Gradient);
+
+}  // namespace trajopt::scenario
