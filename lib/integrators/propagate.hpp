@@ -1,0 +1,528 @@
+#pragma once
+// Event-aware propagation driver, generic over the Stepper contract (integrators/stepper.hpp):
+// works with rk::FixedStepper / rk::EmbeddedStepper and any other stepper (TSI) that provides
+//
+//   void reset(double t0, const State& x0, double h0);   h0 ≤ 0 ⇒ the stepper's own default
+//   StepStatus step(const Sys&, const Mode&, double t, const State& x, double h_max,
+//                   double& h_taken, State& x_new);        0 < h_taken ≤ h_max
+//   void dense(double t, State& x) const;                  t ∈ [t, t + h_taken] of the last step
+//   StepStatus state_at(const Sys&, const Mode&, double t, State& x);   full accuracy, same range
+//   const IntegratorCounters& counters() const;
+//   optional: double suggested_step() const;               next step proposal (used for reset)
+//
+// What the driver calls, in order, per iteration:
+//   1. if t ≥ next time event: sample(before), sys.on_time_event, event, sample(after),
+//      stepper.reset(t, x, h_ref); if t ≥ t_end: sample(end), stop.
+//   2. stepper.step(sys, mode, t, x, h_max = min(next time event, t_end) − t, h, x_new) —
+//      so no step ever straddles a time event; the step that reaches it ends exactly on it
+//      (t_new is set to the event time, not t + h, to avoid rounding drift).
+//   3. sys.switching at (t_new, x_new). For every switch whose sign differs from the step
+//      start: a root of g_i(τ, dense(τ)) is bracketed on the dense output (cheap), the earliest
+//      one is then refined on g_i(τ, state_at(τ)) (full accuracy) by bracket_root() until the
+//      bracket is ≤ event_time_tolerance; the driver lands on the *post-crossing* end of the
+//      bracket (g_i already has its new sign there, so a system that selects its mode from
+//      the state sees the new side). If another switch also changed sign by then, its root
+//      is refined too and the earlier one wins (dense output may misorder close roots).
+//   4. on the event: dense()/state_at() samples on the grid before the event, sample(before),
+//      sys.on_switch(i, direction, t_e, x, mode) for the located switch and — while the mode
+//      stays unchanged (byte compare) — for every other switch that crossed at the same
+//      instant, event(...) for each, sample(after), stepper.reset(t_e, x, h_ref).
+//   Re-triggering: after an event, the switches just handled (and any g that is exactly 0)
+//   have no sign at the new start; their reference sign is taken at t + δ on the dense output
+//   of the next step, δ = min(h/2, max(16·event_time_tolerance, 1e-6·h)). A switch that
+//   re-crosses within δ of an event it just produced is therefore not reported.
+//   Limitation: two crossings of the same g_i inside one step (no sign change at the ends) are
+//   not seen; the step-size control keeps such steps rare, and systems can split such
+//   features into separate switches.
+// Numerical trouble never throws: the result carries a status and a message.
+#include <fmt/format.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <string_view>
+
+#include "integrators/events.hpp"
+#include "integrators/stepper.hpp"
+#include "ode/hybrid_system.hpp"
+
+namespace trajopt::integrators {
+
+enum class PropagationStatus {
+  ok,              // reached t_end
+  terminated,      // an event returned EventAction::terminate
+  step_underflow,  // the stepper needed a step below its minimum
+  non_finite,      // NaN/Inf in the state, the right-hand side or a switching function
+  max_steps,       // PropagateOptions::max_steps accepted steps without finishing
+};
+
+constexpr std::string_view to_string(PropagationStatus s) {
+  switch (s) {
+    case PropagationStatus::ok: return "ok";
+    case PropagationStatus::terminated: return "terminated";
+    case PropagationStatus::step_underflow: return "step_underflow";
+    case PropagationStatus::non_finite: return "non_finite";
+    case PropagationStatus::max_steps: return "max_steps";
+  }
+  return "unknown";
+}
+
+struct PropagateOptions {
+  double t_end = ode::never;           // hard stop; the last step lands exactly on it
+  double sample_step_s = 0.0;          // output grid t0 + k·sample_step_s; 0 = events and ends only
+  std::int64_t max_steps = 10'000'000; // accepted steps in this propagation
+  double event_time_tolerance = 1e-12; // final bracket width of a located state event [s]
+  double initial_step_s = 0.0;         // passed to Stepper::reset; ≤ 0 = stepper default
+  bool exact_samples = false;          // grid samples by state_at() (full accuracy) instead of dense()
+};
+
+enum class SampleKind { start, grid, event_before, event_after, end };
+enum class EventSource { time_event, state_event, end_time };
+
+struct EventRecord {
+  double t = 0.0;
+  EventSource source = EventSource::time_event;
+  int switch_index = -1;  // state events: i of g_i (in the mode before the event)
+  int direction = 0;      // state events: +1 rising, −1 falling
+  ode::EventAction action;  // end_time: {terminate, record = false, name "end_time"}
+};
+
+template <ode::HybridSystem Sys>
+struct PropagationResult {
+  using State = Eigen::Matrix<double, Sys::N, 1>;
+  PropagationStatus status = PropagationStatus::ok;
+  std::string message;
+  double t = 0.0;  // final time (last good state on failure)
+  State x = State::Zero();
+  typename Sys::Mode mode{};
+  IntegratorCounters counters;    // of this propagation only (includes event refinement)
+  std::int64_t events = 0;        // on_switch + on_time_event calls
+  std::int64_t state_events = 0;
+  std::int64_t time_events = 0;
+  bool success() const {
+    return status == PropagationStatus::ok || status == PropagationStatus::terminated;
+  }
+};
+
+// Observer: receives samples (t, x, mode, kind) and events. Called from the driver only.
+template <class Obs, class Sys>
+concept PropagationObserver =
+    requires(Obs& o, double t, const Eigen::Matrix<double, Sys::N, 1>& x,
+             const typename Sys::Mode& m, const EventRecord& e) {
+      o.sample(t, x, m, SampleKind::grid);
+      o.event(e);
+    };
+
+struct NullObserver {
+  template <class X, class M>
+  void sample(double, const X&, const M&, SampleKind) {}
+  void event(const EventRecord&) {}
+};
+
+template <class St, class Sys>
+concept StepperFor = requires(St& s, const St& cs, const Sys& sys, const typename Sys::Mode& m,
+                              double t, const Eigen::Matrix<double, Sys::N, 1>& x,
+                              Eigen::Matrix<double, Sys::N, 1>& xo, double& h) {
+  s.reset(t, x, t);
+  { s.step(sys, m, t, x, t, h, xo) } -> std::same_as<StepStatus>;
+  cs.dense(t, xo);
+  { s.state_at(sys, m, t, xo) } -> std::same_as<StepStatus>;
+  { cs.counters() } -> std::convertible_to<const IntegratorCounters&>;
+};
+
+namespace detail {
+
+template <ode::HybridSystem Sys, class St, class Obs>
+class Propagator {
+ public:
+  using State = Eigen::Matrix<double, Sys::N, 1>;
+  using Mode = typename Sys::Mode;
+  static constexpr int MS = Sys::max_switches > 0 ? Sys::max_switches : 1;
+  using G = std::array<double, MS>;
+
+  Propagator(const Sys& sys, St& st, const PropagateOptions& opt, Obs& obs)
+      : sys_(sys), st_(st), opt_(opt), obs_(obs) {}
+
+  PropagationResult<Sys> run(double t0, const State& x0) {
+    c0_ = st_.counters();
+    t0_ = t_ = t0;
+    x_ = x0;
+    mode_ = sys_.initial_mode(t0, x0.data());
+    if (!x_.allFinite()) return finish(PropagationStatus::non_finite, "initial state is not finite");
+    st_.reset(t_, x_, opt_.initial_step_s);
+    obs_.sample(t_, x_, mode_, SampleKind::start);
+    if (!rebase()) return finish(PropagationStatus::non_finite, msg("switching function not finite"));
+    std::int64_t steps = 0;
+    for (;;) {
+      if (t_ >= t_te_) {
+        if (!handle_time_event()) return result_;
+        continue;
+      }
+      if (t_ >= opt_.t_end) {
+        obs_.sample(t_, x_, mode_, SampleKind::end);
+        EventRecord e{t_, EventSource::end_time, -1, 0, {true, false, "end_time", ""}};
+        obs_.event(e);
+        return finish(PropagationStatus::ok, "reached t_end");
+      }
+      if (steps >= opt_.max_steps)
+        return finish(PropagationStatus::max_steps,
+                      msg(fmt::format("max_steps = {} reached", opt_.max_steps)));
+      const double t_stop = std::min(t_te_, opt_.t_end);
+      const double h_max = t_stop - t_;
+      double h = 0.0;
+      const StepStatus s = st_.step(sys_, mode_, t_, x_, h_max, h, x_new_);
+      if (s != StepStatus::ok) return finish(map(s), msg(fmt::format("stepper: {}", to_string(s))));
+      const double t1 = h >= h_max ? t_stop : t_ + h;
+      if (!(h > 0.0) || !(t1 > t_))
+        return finish(PropagationStatus::step_underflow, msg("step below the time resolution"));
+      ++steps;
+      if (h < h_max) h_ref_ = h;
+      if (!after_step(t1, t1 == t_stop)) return result_;
+    }
+  }
+
+ private:
+  // ---- helpers ----
+  std::string msg(std::string_view what) const { return fmt::format("{} at t = {:.17g} s", what, t_); }
+
+  static PropagationStatus map(StepStatus s) {
+    switch (s) {
+      case StepStatus::step_underflow: return PropagationStatus::step_underflow;
+      case StepStatus::non_finite: return PropagationStatus::non_finite;
+      case StepStatus::max_steps: return PropagationStatus::max_steps;
+      default: return PropagationStatus::ok;
+    }
+  }
+
+  const PropagationResult<Sys>& finish(PropagationStatus s, std::string m) {
+    result_.status = s;
+    result_.message = std::move(m);
+    result_.t = t_;
+    result_.x = x_;
+    result_.mode = mode_;
+    const IntegratorCounters& c = st_.counters();
+    result_.counters.steps = c.steps - c0_.steps;
+    result_.counters.rejected_steps = c.rejected_steps - c0_.rejected_steps;
+    result_.counters.rhs_evaluations = c.rhs_evaluations - c0_.rhs_evaluations;
+    return result_;
+  }
+
+  double h_restart() const {
+    if constexpr (requires { st_.suggested_step(); }) {
+      const double h = st_.suggested_step();
+      if (h > 0.0) return h;
+    }
+    return h_ref_;
+  }
+
+  void eval_g(double t, const State& x, G& g) const {
+    if (nsw_ > 0) sys_.switching(t, x.data(), mode_, g.data());
+  }
+
+  bool g_finite(const G& g) const {
+    for (int i = 0; i < nsw_; ++i)
+      if (!std::isfinite(g[i])) return false;
+    return true;
+  }
+
+  // New reference after the start or an event: switches, their signs, the next time event.
+  bool rebase() {
+    nsw_ = std::clamp(static_cast<int>(sys_.num_switches(mode_)), 0, Sys::max_switches);
+    eval_g(t_, x_, g0_);
+    for (int i = 0; i < nsw_; ++i) s0_[i] = events::sign_of(g0_[i]);
+    t_te_ = sys_.next_time_event(t_, mode_);
+    if (!(t_te_ > t_)) t_te_ = ode::never;  // contract: the first time event strictly after t
+    return g_finite(g0_);
+  }
+
+  void sample_state(double tk, State& xs) {
+    if (opt_.exact_samples && st_.state_at(sys_, mode_, tk, xs) == StepStatus::ok) return;
+    st_.dense(tk, xs);
+  }
+
+  // Grid samples in (t_, t_hi) or (t_, t_hi], from the last step.
+  void emit_grid(double t_hi, bool inclusive) {
+    if (!(opt_.sample_step_s > 0.0)) return;
+    for (;;) {
+      const double tk = t0_ + static_cast<double>(k_grid_) * opt_.sample_step_s;
+      if (tk <= t_) {
+        ++k_grid_;
+        continue;
+      }
+      if (tk > t_hi || (!inclusive && tk == t_hi)) return;
+      sample_state(tk, xs_);
+      obs_.sample(tk, xs_, mode_, SampleKind::grid);
+      ++k_grid_;
+    }
+  }
+
+  bool handle_time_event() {
+    obs_.sample(t_, x_, mode_, SampleKind::event_before);
+    EventRecord e;
+    e.t = t_;
+    e.source = EventSource::time_event;
+    e.action = sys_.on_time_event(t_, x_.data(), mode_);
+    ++result_.events;
+    ++result_.time_events;
+    obs_.event(e);
+    obs_.sample(t_, x_, mode_, SampleKind::event_after);
+    if (e.action.terminate) {
+      finish(PropagationStatus::terminated, msg(fmt::format("terminated by event '{}'", e.action.name)));
+      return false;
+    }
+    if (!x_.allFinite()) {
+      finish(PropagationStatus::non_finite, msg("state not finite after time event"));
+      return false;
+    }
+    st_.reset(t_, x_, h_restart());
+    if (!rebase()) {
+      finish(PropagationStatus::non_finite, msg("switching function not finite"));
+      return false;
+    }
+    return true;
+  }
+
+  // Exact refinement of switch i on [ta, tb] of the last step; returns the post-crossing time
+  // and state in (te, xe). False if the state or g became non-finite.
+  bool refine(int i, double ta, double ga, double tb, double gb, const State& xb, double guess,
+              double& te, State& xe) {
+    xe = xb;
+    auto gx = [&](double tau) {
+      if (st_.state_at(sys_, mode_, tau, xr_) != StepStatus::ok) return std::nan("");
+      eval_g(tau, xr_, gr_);
+      return gr_[i];
+    };
+    auto on_post = [&](double) { xe = xr_; };
+    const events::RootBracket rb =
+        events::bracket_root(gx, ta, ga, tb, gb, opt_.event_time_tolerance, guess, on_post);
+    te = rb.tb;
+    return rb.finite;
+  }
+
+  void accept_plain(double t1, bool at_stop) {
+    emit_grid(t1, !at_stop);
+    t_ = t1;
+    x_ = x_new_;
+    for (int i = 0; i < nsw_; ++i) {
+      g0_[i] = g1_[i];
+      s0_[i] = events::sign_of(g1_[i]);
+    }
+  }
+
+  bool after_step(double t1, bool at_stop) {
+    if constexpr (Sys::max_switches == 0) {
+      accept_plain(t1, at_stop);
+      return true;
+    } else {
+      return after_step_switches(t1, at_stop);
+    }
+  }
+
+  bool after_step_switches(double t1, bool at_stop) {
+    crossed_.fill(false);
+    eval_g(t1, x_new_, g1_);
+    if (!g_finite(g1_)) {
+      finish(PropagationStatus::non_finite, msg("switching function not finite"));
+      return false;
+    }
+    // left bracket end per switch
+    bool any_undetermined = false;
+    for (int i = 0; i < nsw_; ++i) {
+      ta_[i] = t_;
+      ga_[i] = g0_[i];
+      if (s0_[i] == 0) any_undetermined = true;
+    }
+    if (any_undetermined) {
+      const double hs = t1 - t_;
+      const double delta = std::min(0.5 * hs, std::max(16.0 * opt_.event_time_tolerance, 1e-6 * hs));
+      const double td = t_ + delta;
+      st_.dense(td, xs_);
+      eval_g(td, xs_, gr_);
+      for (int i = 0; i < nsw_; ++i) {
+        if (s0_[i] != 0) continue;
+        const int sd = std::isfinite(gr_[i]) ? events::sign_of(gr_[i]) : 0;
+        if (sd != 0) {
+          s0_[i] = sd;
+          ta_[i] = td;
+          ga_[i] = gr_[i];
+        } else {
+          s0_[i] = events::sign_of(g1_[i]);  // no information: no crossing in this step
+        }
+      }
+    }
+    // candidates: sign at the end differs from the reference sign
+    int best = -1;
+    double best_td = 0.0;
+    for (int i = 0; i < nsw_; ++i) {
+      if (s0_[i] == 0 || events::sign_of(g1_[i]) == s0_[i]) continue;
+      auto gd = [&](double tau) {
+        st_.dense(tau, xs_);
+        eval_g(tau, xs_, gr_);
+        return gr_[i];
+      };
+      const events::RootBracket rb =
+          events::bracket_root(gd, ta_[i], ga_[i], t1, g1_[i], opt_.event_time_tolerance);
+      const double td = 0.5 * (rb.ta + rb.tb);
+      crossed_[i] = true;
+      td_[i] = td;
+      if (best < 0 || td < best_td) {
+        best = i;
+        best_td = td;
+      }
+    }
+    if (best < 0) {  // no state event: accept the step as it is
+      accept_plain(t1, at_stop);
+      return true;
+    }
+    // exact refinement of the earliest dense root
+    double te = 0.0;
+    if (!refine_switch(best, t1, te, xe_)) return false;
+    eval_g(te, xe_, ge_);
+    for (int pass = 0; pass < nsw_; ++pass) {  // an exactly earlier crossing of another switch?
+      bool changed = false;
+      for (int j = 0; j < nsw_; ++j) {
+        if (j == best || s0_[j] == 0 || events::sign_of(ge_[j]) == s0_[j]) continue;
+        double tj = 0.0;
+        if (!refine_switch_to(j, te, ge_[j], xe_, tj, xj_)) return false;
+        if (tj < te - opt_.event_time_tolerance) {
+          best = j;
+          te = tj;
+          xe_ = xj_;
+          eval_g(te, xe_, ge_);
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    if (!g_finite(ge_) || !xe_.allFinite()) {
+      finish(PropagationStatus::non_finite, msg("state not finite at an event"));
+      return false;
+    }
+    // the event
+    emit_grid(te, false);
+    t_ = te;
+    x_ = xe_;
+    obs_.sample(t_, x_, mode_, SampleKind::event_before);
+    std::array<int, MS> handled{};
+    int n_handled = 0;
+    std::array<int, MS> order{};
+    int n_order = 0;
+    order[static_cast<std::size_t>(n_order++)] = best;
+    for (int j = 0; j < nsw_; ++j)
+      if (j != best && s0_[j] != 0 && events::sign_of(ge_[j]) != s0_[j] && n_order < MS)
+        order[static_cast<std::size_t>(n_order++)] = j;
+    bool terminate = false;
+    std::string term_name;
+    for (int q = 0; q < n_order; ++q) {
+      const int j = order[q];
+      const Mode before = mode_;
+      EventRecord e;
+      e.t = t_;
+      e.source = EventSource::state_event;
+      e.switch_index = j;
+      e.direction = -s0_[j];
+      e.action = sys_.on_switch(j, e.direction, t_, x_.data(), mode_);
+      ++result_.events;
+      ++result_.state_events;
+      handled[static_cast<std::size_t>(n_handled++)] = j;
+      obs_.event(e);
+      if (e.action.terminate) {
+        terminate = true;
+        term_name = e.action.name;
+        break;
+      }
+      if (std::memcmp(static_cast<const void*>(&before), static_cast<const void*>(&mode_),
+                      sizeof(Mode)) != 0)
+        break;  // indices of the remaining switches may mean something else now
+    }
+    obs_.sample(t_, x_, mode_, SampleKind::event_after);
+    if (terminate) {
+      finish(PropagationStatus::terminated, msg(fmt::format("terminated by event '{}'", term_name)));
+      return false;
+    }
+    if (!x_.allFinite()) {
+      finish(PropagationStatus::non_finite, msg("state not finite after event"));
+      return false;
+    }
+    st_.reset(t_, x_, h_restart());
+    if (!rebase()) {
+      finish(PropagationStatus::non_finite, msg("switching function not finite"));
+      return false;
+    }
+    for (int q = 0; q < n_handled; ++q)
+      if (handled[q] < nsw_) s0_[handled[q]] = 0;
+    return true;
+  }
+
+  // refine switch i over [ta_i, t1] (end state x_new_) starting from its dense root
+  bool refine_switch(int i, double t1, double& te, State& xe) {
+    double ga = ga_[i];
+    if (ta_[i] != t_) {  // reference point from the dense output: make it exact if possible
+      if (st_.state_at(sys_, mode_, ta_[i], xr_) == StepStatus::ok) {
+        eval_g(ta_[i], xr_, gr_);
+        if (events::sign_of(gr_[i]) == s0_[i]) ga = gr_[i];
+      }
+    }
+    if (!refine(i, ta_[i], ga, t1, g1_[i], x_new_, td_[i], te, xe)) {
+      finish(PropagationStatus::non_finite, msg("non-finite value while locating an event"));
+      return false;
+    }
+    return true;
+  }
+
+  // refine switch j over [ta_j, tb] where its exact value at tb is gb (state xb)
+  bool refine_switch_to(int j, double tb, double gb, const State& xb, double& tj, State& xj) {
+    const double guess = crossed_[j] ? td_[j] : 0.5 * (ta_[j] + tb);
+    if (!refine(j, ta_[j], ga_[j], tb, gb, xb, guess, tj, xj)) {
+      finish(PropagationStatus::non_finite, msg("non-finite value while locating an event"));
+      return false;
+    }
+    return true;
+  }
+
+  const Sys& sys_;
+  St& st_;
+  const PropagateOptions& opt_;
+  Obs& obs_;
+  PropagationResult<Sys> result_;
+  IntegratorCounters c0_;
+
+  double t0_ = 0.0, t_ = 0.0, t_te_ = ode::never, h_ref_ = 0.0;
+  std::int64_t k_grid_ = 1;
+  State x_ = State::Zero(), x_new_ = State::Zero(), xs_ = State::Zero(), xr_ = State::Zero(),
+        xe_ = State::Zero(), xj_ = State::Zero();
+  Mode mode_{};
+  int nsw_ = 0;
+  G g0_{}, g1_{}, gr_{}, ge_{}, ga_{}, ta_{}, td_{};
+  std::array<int, MS> s0_{};
+  std::array<bool, MS> crossed_{};
+};
+
+}  // namespace detail
+
+// Propagates from (t0, x0) in the system's initial mode until t_end, a terminating event or a
+// failure. See the header comment for exactly what is called on the stepper and the system.
+template <ode::HybridSystem Sys, class Stepper, class Observer = NullObserver>
+  requires StepperFor<Stepper, Sys> && PropagationObserver<Observer, Sys>
+PropagationResult<Sys> propagate(const Sys& sys, Stepper& stepper, double t0,
+                                 const Eigen::Matrix<double, Sys::N, 1>& x0,
+                                 const PropagateOptions& opt, Observer& obs) {
+  detail::Propagator<Sys, Stepper, Observer> p(sys, stepper, opt, obs);
+  return p.run(t0, x0);
+}
+
+template <ode::HybridSystem Sys, class Stepper>
+  requires StepperFor<Stepper, Sys>
+PropagationResult<Sys> propagate(const Sys& sys, Stepper& stepper, double t0,
+                                 const Eigen::Matrix<double, Sys::N, 1>& x0,
+                                 const PropagateOptions& opt) {
+  NullObserver obs;
+  return propagate(sys, stepper, t0, x0, opt, obs);
+}
+
+}  // namespace trajopt::integrators
