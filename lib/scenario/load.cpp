@@ -227,7 +227,6 @@ class Section {
       : node_(node), path_(std::move(path)), where_(std::move(where)) {
     if (node_ && !node_->is_map())
       fail(node_->pos, path_, "expected a mapping of keys, found " + show(*node_));
-    if (node_) where_ = node_->pos;
   }
 
   bool present() const { return node_ != nullptr; }

@@ -159,8 +159,13 @@ std::vector<YAML::Node> yaml_documents(std::string_view text, const std::string&
   try {
     return YAML::LoadAll(std::string(text));
   } catch (const YAML::Exception& e) {
-    const int line = (e.mark.line >= 0 ? e.mark.line + 1 : 1) + line_offset;
-    throw ScenarioError(file, line, "", "YAML syntax error: " + e.msg);
+    int line = (e.mark.line >= 0 ? e.mark.line + 1 : 1) + line_offset;
+    // yaml-cpp reports truncation one past the last line; point at the last line instead.
+    const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n')) +
+                      (text.empty() || text.back() == '\n' ? 0 : 1);
+    std::string where;
+    if (line > lines) { line = std::max(lines, 1); where = " (at end of file: truncated?)"; }
+    throw ScenarioError(file, line, "", "YAML syntax error: " + e.msg + where);
   }
 }
 
