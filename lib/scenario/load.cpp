@@ -1005,11 +1005,18 @@ Scenario scenario_from_tree(const Node& root) {
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& set_overrides) {
-  Node root = load_tree(path);
-  std::string dir = fs::path(path).parent_path().string();
-  if (dir.empty()) dir = ".";
-  for (const auto& s : set_overrides) apply_set(root, s, dir);
-  return scenario_from_tree(root);
+  try {
+    Node root = load_tree(path);
+    std::string dir = fs::path(path).parent_path().string();
+    if (dir.empty()) dir = ".";
+    for (const auto& s : set_overrides) apply_set(root, s, dir);
+    return scenario_from_tree(root);
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // Safety net: a scenario never crashes the program (SPEC §4); report instead of aborting.
+    throw ScenarioError(path, 0, "", std::string("cannot load scenario: ") + e.what());
+  }
 }
 
 }  // namespace trajopt::scenario

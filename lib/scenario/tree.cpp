@@ -369,6 +369,9 @@ void ini_maps_to_lists(Node& n, const std::string& path) {
   std::vector<std::pair<long, MapEntry*>> idx;
   for (auto& e : n.entries) {
     if (e.key.empty() || e.key.find_first_not_of("0123456789") != std::string::npos) return;
+    if (e.key.size() > 6)
+      throw ScenarioError(e.key_pos.file, e.key_pos.line, path + "." + e.key,
+                          "list index " + e.key + " is too large");
     idx.emplace_back(std::stol(e.key), &e);
   }
   std::sort(idx.begin(), idx.end(), [](auto& a, auto& b) { return a.first < b.first; });
@@ -443,6 +446,11 @@ void merge_into(Node& base, const Node& over) {
 namespace {
 
 std::string read_file(const std::string& path, const SourcePos* from, const std::string& key) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    if (from) throw ScenarioError(from->file, from->line, key, "'" + path + "' is a directory");
+    throw ScenarioError(path, 0, "", "is a directory, not a scenario file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     if (from)
@@ -567,7 +575,7 @@ void apply_set(Node& root, const std::string& assignment, const std::string& bas
         throw ScenarioError(origin, 0, here,
                             "'" + path + "' is a list: address its elements as " + path +
                                 ".1 … " + path + "." + std::to_string(cur->items.size()));
-      const unsigned long k = std::stoul(part);
+      const unsigned long k = part.size() > 6 ? 0 : std::stoul(part);
       if (k < 1 || k > cur->items.size())
         throw ScenarioError(origin, 0, here,
                             "index " + part + " out of range (the list has " +

@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <random>
 
 #include "scenario/emit.hpp"
 #include "scenario/load.hpp"
@@ -292,4 +294,22 @@ TEST(ScenarioGood, ErrorSuggestionHelpers) {
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
   EXPECT_EQ(closest("metod", {"method", "order"}), "method");
   EXPECT_EQ(closest("zzzzzz", {"method", "order"}), "");
+}
+
+TEST(ScenarioGood, ToYamlDoublesRoundTripBitForBit) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(1e-15, 1.0);
+  TempDir t;
+  for (int k = 0; k < 200; ++k) {
+    const double tol = u(rng) * 0.999;
+    const double lat = u(rng) * 90.0 - 45.0;
+    char a[64], b[64];
+    std::snprintf(a, sizeof a, "integrator.tolerance=%.17g", tol);
+    std::snprintf(b, sizeof b, "launch.latitude_deg=%.17g", lat);
+    const Scenario s = load_scenario(scen("verification/mav_open_loop.yaml"), {a, b});
+    ASSERT_EQ(s.integrator.tolerance, tol);
+    ASSERT_EQ(s.launch.latitude_deg, lat);
+    const Scenario r = load_scenario(t.write("r.yaml", to_yaml(s)));
+    ASSERT_TRUE(r == s) << a << " " << b;
+  }
 }
