@@ -1,0 +1,536 @@
+#pragma once
+// The MAV ascent ODE (SPEC §5–§6) as a trajopt::ode::HybridSystem.
+//
+// State (frame I, Mars-centred inertial, coincides with Mars-fixed at t = 0):
+//   x = (r_x, r_y, r_z, v_x, v_y, v_z, m)  [m, m/s, kg]
+//   ṙ = v,  v̇ = a_gravity + a_drag + a_thrust,  ṁ = −T/(g0 Isp)
+//
+// Everything piecewise is selected by the Mode, never by a branch on a traced value:
+//   * guidance phase, active burn (stage), thrust-table interval, angle-programme segments,
+//     drag on/off                         → changed at time events;
+//   * atmosphere section (temperature sections, above-320-km continuation), C_D(M) segment,
+//     impact, apoapsis in the final coast → changed at zero crossings of switching functions.
+// After an altitude-section event the Mach number is re-evaluated with the new section's
+// temperature before the C_D segment is re-selected (T jumps at the fit boundaries, SPEC §5).
+//
+// Switching functions, in this order, present only where meaningful for the mode:
+//   altitude lower / upper section boundary  g = (h − b)/1000 m
+//   Mach lower / upper C_D knot              g = V_G²/a² − M_k²  (no square root: smooth on the pad)
+//   impact                                   g = (h − h_pad + margin)/1000 m
+//   apoapsis (final coast only)              g = r·v / R   (radial velocity × |r|/R)
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/constants.hpp"
+#include "core/elements.hpp"
+#include "core/frames.hpp"
+#include "core/vec3.hpp"
+#include "models/aerodynamics.hpp"
+#include "models/atmosphere.hpp"
+#include "models/gravity.hpp"
+#include "models/guidance.hpp"
+#include "models/propulsion.hpp"
+#include "ode/ascent_config.hpp"
+#include "ode/hybrid_system.hpp"
+
+namespace trajopt::ode {
+
+struct AscentMode {
+  int phase = 0;               // index into AscentConfig::phases
+  int burn = -1;               // index into AscentConfig::burns, −1 when coasting
+  int stage = -1;              // burning stage, −1 when coasting
+  int thrust_interval = 0;     // thrust-table interval (−1: outside the table, no thrust)
+  int elevation_segment = 0;   // AngleProgram segments of the current phase
+  int azimuth_segment = 0;
+  int atmosphere_section = 0;  // Atmosphere section (mars fit: 0–4 temperature, 5 above 320 km)
+  int cd_segment = 0;          // DragCoefficient segment
+  bool drag_on = true;
+  bool coast_to_apoapsis = false;  // after the last burnout, with apoapsis stop or insertion
+  int next_event = 0;              // index of the next unprocessed time event (time_events())
+};
+
+enum class AscentSwitch { altitude_lower, altitude_upper, mach_lower, mach_upper, impact, apoapsis };
+
+// Every trajectory.csv column of SPEC §3 that is not the raw state.
+struct AscentDiagnostics {
+  double altitude_m = 0;
+  double latitude_deg = 0;   // Mars-fixed, spherical (planetocentric)
+  double longitude_deg = 0;  // Mars-fixed, east positive, (−180, 180]
+  double ground_speed_mps = 0;
+  double flight_path_angle_deg = 0;  // of V_G above the local horizontal (90 when V_G = 0)
+  double heading_deg = 0;            // of V_G clockwise from north (0 when V_G = 0)
+  double mach = 0;
+  double dynamic_pressure_pa = 0;
+  double drag_n = 0;
+  double thrust_n = 0;
+  std::string_view phase;  // name of the guidance phase (points into the config)
+};
+
+struct InsertionResult {
+  bool feasible = false;       // 2/r − 1/a_target > 0
+  double delta_v_mps = 0;      // sqrt(μ (2/r − 1/a_target)) − |v| (seed-001 eq. 6.14, corrected)
+  double propellant_kg = 0;    // m (1 − exp(−|ΔV|/(g0 Isp)))
+  double mass_after_kg = 0;
+};
+
+class AscentSystem {
+ public:
+  static constexpr int N = 7;
+  static constexpr int max_switches = 6;
+  static constexpr std::array<StateKind, N> state_kinds{StateKind::position, StateKind::position, StateKind::position,
+                                                        StateKind::velocity, StateKind::velocity, StateKind::velocity,
+                                                        StateKind::mass};
+  using Mode = AscentMode;
+
+  explicit AscentSystem(AscentConfig cfg)
+      : cfg_(std::move(cfg)), atm_(cfg_.atmosphere), cd_(cfg_.aerodynamics.drag_coefficient) {
+    validate();
+    build_time_events();
+    const auto site = frames::cartesian_from_spherical(cfg_.launch.latitude_deg * constants::deg,
+                                                       cfg_.launch.longitude_deg * constants::deg,
+                                                       cfg_.launch.altitude_m, cfg_.body.reference_radius_m);
+    pad_r_ = site;
+  }
+
+  const AscentConfig& config() const { return cfg_; }
+  const models::Atmosphere& atmosphere() const { return atm_; }
+  const models::DragCoefficient& drag_coefficient() const { return cd_; }
+  const std::vector<double>& time_events() const { return events_; }
+
+  // On the pad at t = 0 with V_G = 0: v = Ω × r, m = GLOM.
+  std::array<double, N> initial_state() const {
+    const auto v = frames::rotation_velocity(pad_r_, cfg_.body.rotation_rate_radps);
+    return {pad_r_.x, pad_r_.y, pad_r_.z, v.x, v.y, v.z, cfg_.initial_mass_kg};
+  }
+
+  Mode initial_mode(double t, const double* x) const {
+    Mode m;
+    refresh_time_dependent(t, m);
+    m.next_event = static_cast<int>(std::upper_bound(events_.begin(), events_.end(), t + time_tolerance(t)) - events_.begin());
+    m.atmosphere_section = atm_.section_at(altitude(x));
+    m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
+    m.coast_to_apoapsis = coast_to_apoapsis_at(t, m);
+    return m;
+  }
+
+  // ---- right-hand side ------------------------------------------------------------------------
+  template <class S>
+  void rhs(const S& t, const S* x, S* dxdt, const Mode& m) const {
+    const Vec3<S> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
+    const S& mass = x[6];
+    Vec3<S> a = models::gravity_acceleration(r, cfg_.body.gravity);
+    const bool need_vg = m.drag_on || (m.burn >= 0 && needs_ground_velocity(m));
+    if (need_vg) {
+      const Vec3<S> vg = frames::ground_velocity(r, v, cfg_.body.rotation_rate_radps);
+      const S vgs = sm::sqrt(squared_norm(vg));
+      if (m.drag_on) {
+        const S h = norm(r) - cfg_.body.reference_radius_m;
+        const S rho = atm_.density(h, m.atmosphere_section);
+        S cdv = S(cd_.constant_value(m.cd_segment));
+        if (!cd_.is_constant(m.cd_segment)) cdv = cd_.value(vgs / atm_.speed_of_sound(h, m.atmosphere_section), m.cd_segment);
+        a += models::drag_acceleration(vg, vgs, rho, cdv, cfg_.aerodynamics.reference_area_m2, mass);
+      }
+      if (m.burn >= 0) add_thrust(t, r, vg, vgs, mass, m, a, dxdt[6]);
+    } else if (m.burn >= 0) {
+      // vertical / angles laws: V_G is not used (r stands in for it, never read)
+      add_thrust(t, r, r, S(0.0), mass, m, a, dxdt[6]);
+    }
+    if (m.burn < 0) dxdt[6] = S(0.0);
+    dxdt[0] = x[3];
+    dxdt[1] = x[4];
+    dxdt[2] = x[5];
+    dxdt[3] = a.x;
+    dxdt[4] = a.y;
+    dxdt[5] = a.z;
+  }
+
+  // ---- switching functions --------------------------------------------------------------------
+  int switch_layout(const Mode& m, AscentSwitch* out) const {
+    int n = 0;
+    if (m.atmosphere_section > 0) out[n++] = AscentSwitch::altitude_lower;
+    if (m.atmosphere_section < atm_.num_sections() - 1) out[n++] = AscentSwitch::altitude_upper;
+    if (m.drag_on) {
+      if (m.cd_segment > 0) out[n++] = AscentSwitch::mach_lower;
+      if (m.cd_segment < cd_.num_segments() - 1) out[n++] = AscentSwitch::mach_upper;
+    }
+    if (cfg_.end.stop_at_impact) out[n++] = AscentSwitch::impact;
+    if (m.coast_to_apoapsis) out[n++] = AscentSwitch::apoapsis;
+    return n;
+  }
+  int num_switches(const Mode& m) const {
+    std::array<AscentSwitch, max_switches> k{};
+    return switch_layout(m, k.data());
+  }
+
+  template <class S>
+  void switching(const S& /*t*/, const S* x, const Mode& m, S* g) const {
+    std::array<AscentSwitch, max_switches> kinds{};
+    const int n = switch_layout(m, kinds.data());
+    const Vec3<S> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
+    const S h = norm(r) - cfg_.body.reference_radius_m;
+    for (int i = 0; i < n; ++i) {
+      switch (kinds[i]) {
+        case AscentSwitch::altitude_lower: g[i] = (h - atm_.lower_boundary_m(m.atmosphere_section)) * 1e-3; break;
+        case AscentSwitch::altitude_upper: g[i] = (h - atm_.upper_boundary_m(m.atmosphere_section)) * 1e-3; break;
+        case AscentSwitch::mach_lower:
+        case AscentSwitch::mach_upper: {
+          const double mk = kinds[i] == AscentSwitch::mach_lower ? cd_.lower_mach(m.cd_segment) : cd_.upper_mach(m.cd_segment);
+          const Vec3<S> vg = frames::ground_velocity(r, v, cfg_.body.rotation_rate_radps);
+          g[i] = squared_norm(vg) / atm_.speed_of_sound_squared(h, m.atmosphere_section) - mk * mk;
+          break;
+        }
+        case AscentSwitch::impact: g[i] = (h - (cfg_.launch.altitude_m - cfg_.end.impact_margin_m)) * 1e-3; break;
+        case AscentSwitch::apoapsis: g[i] = dot(r, v) / cfg_.body.reference_radius_m; break;
+      }
+    }
+  }
+
+  // ---- events ---------------------------------------------------------------------------------
+  // The Mode remembers which time events have been handled, so an event is processed exactly
+  // once even when the integrator's clock is a few ulps off the event instant.
+  double next_time_event(double /*t*/, const Mode& m) const {
+    return m.next_event < static_cast<int>(events_.size()) ? events_[m.next_event] : never;
+  }
+
+  // Handles the time event events_[m.next_event] (the instant next_time_event returned); the
+  // passed t is only expected to be that instant up to rounding.
+  EventAction on_time_event(double /*t*/, double* x, Mode& m) const {
+    EventAction act;
+    if (m.next_event >= static_cast<int>(events_.size())) {
+      act.record = false;
+      return act;
+    }
+    const double t = events_[m.next_event++];
+    const double tt = time_tolerance(t);
+    for (const auto& sep : cfg_.separations) {
+      if (std::abs(sep.time_s - t) <= tt) {
+        x[6] -= cfg_.stages[sep.stage].inert_mass_kg;
+        append(act, "staging", "stage " + stage_label(sep.stage) + " inert " + fmt(cfg_.stages[sep.stage].inert_mass_kg) + " kg");
+      }
+    }
+    const Mode before = m;
+    refresh_time_dependent(t, m);
+    if (before.burn >= 0 && before.burn != m.burn)
+      append(act, "burnout", "stage " + stage_label(cfg_.burns[before.burn].stage));
+    if (m.burn >= 0 && before.burn != m.burn) append(act, "ignition", "stage " + stage_label(m.stage));
+    if (m.phase != before.phase) append(act, "phase", cfg_.phases[before.phase].name + " -> " + cfg_.phases[m.phase].name);
+    if (m.drag_on && !before.drag_on) append(act, "drag_on", "");
+    if (m.drag_on) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
+    if (std::abs(t - cfg_.end.end_time_s) <= tt) {
+      append(act, "end", "end time");
+      act.terminate = true;
+      return act;
+    }
+    m.coast_to_apoapsis = coast_to_apoapsis_at(t, m);
+    if (m.coast_to_apoapsis && !before.coast_to_apoapsis) {
+      const Vec3<double> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
+      if (dot(r, v) <= 0.0) {  // already descending at the last burnout: apoapsis is now
+        EventAction ap = apoapsis_action(x, " (already descending at burnout)");
+        append(act, ap.name, ap.detail);
+        act.terminate = true;
+      }
+    }
+    if (act.name.empty()) act.record = false;
+    return act;
+  }
+
+  EventAction on_switch(int i, int direction, double /*t*/, double* x, Mode& m) const {
+    std::array<AscentSwitch, max_switches> kinds{};
+    const int n = switch_layout(m, kinds.data());
+    EventAction act;
+    if (i < 0 || i >= n) {
+      act.record = false;
+      return act;
+    }
+    const AscentSwitch k = kinds[i];
+    if ((k == AscentSwitch::altitude_upper && direction > 0) || (k == AscentSwitch::altitude_lower && direction < 0)) {
+      const double b = direction > 0 ? atm_.upper_boundary_m(m.atmosphere_section) : atm_.lower_boundary_m(m.atmosphere_section);
+      const int from = m.atmosphere_section;
+      m.atmosphere_section += direction > 0 ? 1 : -1;
+      // T jumps here: re-evaluate Mach with the new section before choosing the C_D segment.
+      if (m.drag_on) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
+      act.name = "altitude_section";
+      act.detail = "h=" + fmt(b * 1e-3) + " km " + (direction > 0 ? "rising" : "falling") + ", section " +
+                   std::to_string(from) + "->" + std::to_string(m.atmosphere_section);
+    } else if ((k == AscentSwitch::mach_upper && direction > 0) || (k == AscentSwitch::mach_lower && direction < 0)) {
+      const double mk = direction > 0 ? cd_.upper_mach(m.cd_segment) : cd_.lower_mach(m.cd_segment);
+      m.cd_segment += direction > 0 ? 1 : -1;
+      act.name = "mach_section";
+      act.detail = "M=" + fmt(mk) + (direction > 0 ? " rising" : " falling");
+    } else if (k == AscentSwitch::impact && direction < 0) {
+      act.name = "impact";
+      act.detail = "altitude below the pad";
+      act.terminate = true;
+    } else if (k == AscentSwitch::apoapsis && direction < 0) {
+      act = apoapsis_action(x, "");
+      act.terminate = true;
+    } else {
+      act.record = false;  // a grazing or wrong-way crossing: nothing changes
+    }
+    return act;
+  }
+
+  // ---- insertion and diagnostics ---------------------------------------------------------------
+  InsertionResult insertion_at(const double* x) const {
+    InsertionResult res;
+    const Vec3<double> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
+    const double mu = cfg_.body.gravity.mu;
+    const double a_t = cfg_.insertion.target_semi_major_axis_m(cfg_.body.reference_radius_m);
+    const double rn = norm(r);
+    res.feasible = (2.0 / rn - 1.0 / a_t) > 0.0;
+    if (!res.feasible) return res;
+    res.delta_v_mps = elements::insertion_delta_v(rn, norm(v), a_t, mu);
+    res.propellant_kg = models::propellant_for_delta_v(x[6], res.delta_v_mps, insertion_isp());
+    res.mass_after_kg = x[6] - res.propellant_kg;
+    return res;
+  }
+
+  AscentDiagnostics diagnose(double t, const double* x, const Mode& m) const {
+    AscentDiagnostics d;
+    const double w = cfg_.body.rotation_rate_radps;
+    const Vec3<double> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
+    const auto sp = frames::spherical_from_cartesian(frames::inertial_to_fixed(r, t, w), cfg_.body.reference_radius_m);
+    d.altitude_m = sp.altitude_m;
+    d.latitude_deg = sp.latitude_rad / constants::deg;
+    d.longitude_deg = sp.longitude_rad / constants::deg;
+    const Vec3<double> vg = frames::ground_velocity(r, v, w);
+    d.ground_speed_mps = norm(vg);
+    if (d.ground_speed_mps > 0.0) {
+      d.flight_path_angle_deg = elements::flight_path_angle(r, vg) / constants::deg;
+      d.heading_deg = elements::heading(r, vg) / constants::deg;
+    } else {
+      d.flight_path_angle_deg = 90.0;  // on the pad: vertical rise convention (seed-001 §2.1)
+      d.heading_deg = 0.0;
+    }
+    const double rho = atm_.density(d.altitude_m, m.atmosphere_section);
+    d.mach = d.ground_speed_mps / atm_.speed_of_sound(d.altitude_m, m.atmosphere_section);
+    d.dynamic_pressure_pa = models::dynamic_pressure(rho, d.ground_speed_mps * d.ground_speed_mps);
+    if (m.drag_on) d.drag_n = d.dynamic_pressure_pa * cd_.value(d.mach, m.cd_segment) * cfg_.aerodynamics.reference_area_m2;
+    if (m.burn >= 0) d.thrust_n = thrust_magnitude(t, m);
+    d.phase = cfg_.phases[m.phase].name;
+    return d;
+  }
+
+  std::string_view phase_name(const Mode& m) const { return cfg_.phases[m.phase].name; }
+  double altitude(const double* x) const { return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) - cfg_.body.reference_radius_m; }
+  double mach_number(const double* x, int section) const {
+    const Vec3<double> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
+    return norm(frames::ground_velocity(r, v, cfg_.body.rotation_rate_radps)) / atm_.speed_of_sound(altitude(x), section);
+  }
+  double insertion_isp() const {
+    const int s = cfg_.insertion.stage >= 0 ? cfg_.insertion.stage : static_cast<int>(cfg_.stages.size()) - 1;
+    const auto& st = cfg_.stages[s];
+    if (st.isp_s > 0) return st.isp_s;
+    return st.table.isp_s.empty() ? 0.0 : st.table.isp_s.back();
+  }
+
+ private:
+  static double time_tolerance(double t) { return 1e-11 * std::max(1.0, std::abs(t)); }
+
+  static std::string fmt(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+  }
+  std::string stage_label(int s) const {
+    return cfg_.stages[s].name.empty() ? std::to_string(s + 1) : cfg_.stages[s].name;
+  }
+  static void append(EventAction& a, const std::string& name, const std::string& detail) {
+    a.name = a.name.empty() ? name : a.name + "+" + name;
+    if (!detail.empty()) a.detail = a.detail.empty() ? detail : a.detail + "; " + detail;
+  }
+
+  bool needs_ground_velocity(const Mode& m) const {
+    const auto law = cfg_.phases[m.phase].law;
+    return law == models::SteeringLaw::along_ground_velocity || law == models::SteeringLaw::gimbal;
+  }
+
+  double thrust_magnitude(double t, const Mode& m) const {
+    const auto& ph = cfg_.phases[m.phase];
+    if (ph.thrust_n) return *ph.thrust_n;
+    return models::stage_thrust(cfg_.stages[m.stage], t - cfg_.burns[m.burn].start_s, m.thrust_interval);
+  }
+
+  template <class S>
+  void add_thrust(const S& t, const Vec3<S>& r, const Vec3<S>& vg, const S& vgs, const S& mass, const Mode& m, Vec3<S>& a,
+                  S& mdot) const {
+    const auto& ph = cfg_.phases[m.phase];
+    const auto& st = cfg_.stages[m.stage];
+    const S tau = t - cfg_.burns[m.burn].start_s;
+    const S thrust = ph.thrust_n ? S(*ph.thrust_n) : models::stage_thrust(st, tau, m.thrust_interval);
+    const S isp = models::stage_isp(st, tau, m.thrust_interval);
+    Vec3<S> u;
+    switch (ph.law) {
+      case models::SteeringLaw::vertical: u = models::thrust_direction_vertical(r); break;
+      case models::SteeringLaw::angles:
+        u = models::thrust_direction_angles(r, ph.elevation.value_rad(t, m.elevation_segment), ph.azimuth.value_rad(t, m.azimuth_segment));
+        break;
+      case models::SteeringLaw::along_ground_velocity: u = models::thrust_direction_along(vg, vgs); break;
+      case models::SteeringLaw::gimbal:
+        u = models::thrust_direction_gimbal(r, vg, vgs, ph.elevation.value_rad(t, m.elevation_segment),
+                                            ph.azimuth.value_rad(t, m.azimuth_segment));
+        break;
+    }
+    a += u * (thrust / mass);
+    mdot = -models::mass_flow(thrust, isp);
+  }
+
+  // Phase, burn, table interval, angle segments and drag flag valid just after time t.
+  void refresh_time_dependent(double t, Mode& m) const {
+    const double te = t + time_tolerance(t);
+    m.phase = 0;
+    for (int i = 0; i < static_cast<int>(cfg_.phases.size()); ++i)
+      if (cfg_.phases[i].start_s <= te) m.phase = i;
+    const auto& ph = cfg_.phases[m.phase];
+    m.elevation_segment = ph.elevation.segment_at(te);
+    m.azimuth_segment = ph.azimuth.segment_at(te);
+    m.burn = -1;
+    m.stage = -1;
+    m.thrust_interval = 0;
+    for (int i = 0; i < static_cast<int>(cfg_.burns.size()); ++i) {
+      const auto& b = cfg_.burns[i];
+      if (b.start_s <= te && te < b.start_s + b.duration_s) {
+        m.burn = i;
+        m.stage = b.stage;
+        m.thrust_interval = models::thrust_interval_at(cfg_.stages[b.stage], te - b.start_s);
+        if (m.thrust_interval < 0 && !cfg_.phases[m.phase].thrust_n) {  // outside the table: no thrust
+          m.burn = -1;
+          m.stage = -1;
+          m.thrust_interval = 0;
+        }
+      }
+    }
+    m.drag_on = cfg_.drag_enabled && te >= cfg_.drag_start_s;
+  }
+
+  bool coast_to_apoapsis_at(double t, const Mode& m) const {
+    if (!(cfg_.end.stop_at_apoapsis || cfg_.insertion.enabled) || m.burn >= 0) return false;
+    return t + time_tolerance(t) >= last_burnout_;
+  }
+
+  EventAction apoapsis_action(double* x, const std::string& note) const {
+    EventAction act;
+    if (!cfg_.insertion.enabled) {
+      act.name = "apoapsis";
+      act.detail = "r=" + fmt(altitude(x) * 1e-3) + " km" + note;
+      return act;
+    }
+    const InsertionResult ins = insertion_at(x);
+    act.name = "apoapsis+insertion";
+    if (!ins.feasible) {
+      act.detail = "target orbit unreachable from apoapsis" + note;
+      return act;
+    }
+    Vec3<double> v{x[3], x[4], x[5]};
+    v += v * (ins.delta_v_mps / norm(v));
+    x[3] = v.x;
+    x[4] = v.y;
+    x[5] = v.z;
+    x[6] = ins.mass_after_kg;
+    act.detail = "dv=" + fmt(ins.delta_v_mps) + " m/s propellant=" + fmt(ins.propellant_kg) + " kg" + note;
+    return act;
+  }
+
+  void validate() const {
+    auto fail = [](const std::string& msg) { throw std::invalid_argument("ascent config: " + msg); };
+    if (!(cfg_.initial_mass_kg > 0)) fail("initial_mass_kg must be > 0");
+    if (cfg_.phases.empty()) fail("phases: at least one guidance phase is required");
+    if (cfg_.phases.front().start_s != 0.0) fail("phases[0].start_s must be 0");
+    const int ns = static_cast<int>(cfg_.stages.size());
+    for (const auto& s : cfg_.stages) models::validate_stage(s);
+    for (std::size_t i = 0; i < cfg_.phases.size(); ++i) {
+      const auto& p = cfg_.phases[i];
+      const std::string where = "phases[" + std::to_string(i) + "] '" + p.name + "'";
+      if (i > 0 && !(p.start_s > cfg_.phases[i - 1].start_s)) fail(where + ": start_s must increase strictly");
+      if (p.law == models::SteeringLaw::angles || p.law == models::SteeringLaw::gimbal) {
+        p.elevation.validate(where + " elevation");
+        p.azimuth.validate(where + " azimuth");
+      }
+      if (p.thrust_n && !(*p.thrust_n >= 0)) fail(where + ": thrust_n must be ≥ 0");
+    }
+    std::vector<models::Burn> sorted = cfg_.burns;
+    std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.start_s < b.start_s; });
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      const auto& b = sorted[i];
+      if (b.stage < 0 || b.stage >= ns) fail("burns: stage index out of range");
+      if (!(b.start_s >= 0) || !(b.duration_s >= 0)) fail("burns: start_s and duration_s must be ≥ 0");
+      if (i > 0 && b.start_s < sorted[i - 1].start_s + sorted[i - 1].duration_s) fail("burns: burns overlap");
+      for (const auto& sep : cfg_.separations)
+        if (sep.stage == b.stage && sep.time_s < b.start_s + b.duration_s) fail("separations: stage separated before its burn ends");
+    }
+    double dropped = 0;
+    for (const auto& sep : cfg_.separations) {
+      if (sep.stage < 0 || sep.stage >= ns) fail("separations: stage index out of range");
+      dropped += cfg_.stages[sep.stage].inert_mass_kg;
+    }
+    if (!(dropped < cfg_.initial_mass_kg)) fail("separations drop more than the initial mass");
+    // V_G = 0 on the pad: laws that divide by |V_G| cannot fly the first phase from lift-off.
+    const auto law0 = cfg_.phases.front().law;
+    const bool burn_at_zero = std::any_of(cfg_.burns.begin(), cfg_.burns.end(), [](const auto& b) { return b.start_s == 0.0; });
+    if (burn_at_zero && (law0 == models::SteeringLaw::along_ground_velocity || law0 == models::SteeringLaw::gimbal))
+      fail("phases[0] cannot steer along V_G (V_G = 0 on the pad): start with a vertical or angles phase");
+    if (cfg_.insertion.enabled) {
+      if (ns == 0) fail("insertion needs a stage for its Isp");
+      if (cfg_.insertion.stage >= ns) fail("insertion.stage out of range");
+      if (!(cfg_.insertion.target_apoapsis_altitude_m >= cfg_.insertion.target_periapsis_altitude_m))
+        fail("insertion: target apoapsis below target periapsis");
+      if (!(insertion_isp() > 0)) fail("insertion: the stage has no positive Isp");
+    }
+    if (!(cfg_.end.impact_margin_m > 0)) fail("end.impact_margin_m must be > 0");
+    if (!(cfg_.drag_start_s >= 0)) fail("drag_start_s must be ≥ 0");
+  }
+
+  void build_time_events() {
+    std::vector<double> ev;
+    last_burnout_ = 0;
+    for (std::size_t i = 0; i < cfg_.phases.size(); ++i) {
+      const auto& p = cfg_.phases[i];
+      const double t0 = p.start_s;
+      const double t1 = i + 1 < cfg_.phases.size() ? cfg_.phases[i + 1].start_s : never;
+      if (t0 > 0) ev.push_back(t0);
+      if (p.law == models::SteeringLaw::angles || p.law == models::SteeringLaw::gimbal) {
+        for (const auto* prog : {&p.elevation, &p.azimuth})
+          for (double tn : prog->time_s)
+            if (tn > t0 && tn < t1 && prog->time_s.size() > 1) ev.push_back(tn);
+      }
+    }
+    for (const auto& b : cfg_.burns) {
+      const double end = b.start_s + b.duration_s;
+      ev.push_back(b.start_s);
+      ev.push_back(end);
+      last_burnout_ = std::max(last_burnout_, end);
+      const auto& st = cfg_.stages[b.stage];
+      if (st.has_table())
+        for (double tk : st.table.time_s)
+          if (b.start_s + tk > b.start_s && b.start_s + tk < end) ev.push_back(b.start_s + tk);
+    }
+    for (const auto& s : cfg_.separations) ev.push_back(s.time_s);
+    if (cfg_.drag_enabled && cfg_.drag_start_s > 0) ev.push_back(cfg_.drag_start_s);
+    if (std::isfinite(cfg_.end.end_time_s)) ev.push_back(cfg_.end.end_time_s);
+    std::sort(ev.begin(), ev.end());
+    events_.clear();
+    for (double e : ev) {
+      if (!(e > 0)) continue;
+      if (!events_.empty() && e - events_.back() <= time_tolerance(e)) continue;
+      if (e > cfg_.end.end_time_s + time_tolerance(e)) continue;
+      events_.push_back(e);
+    }
+  }
+
+  AscentConfig cfg_;
+  models::Atmosphere atm_;
+  models::DragCoefficient cd_;
+  std::vector<double> events_;
+  double last_burnout_ = 0;
+  Vec3<double> pad_r_;
+};
+
+static_assert(HybridSystem<AscentSystem>);
+
+}  // namespace trajopt::ode

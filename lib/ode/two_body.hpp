@@ -1,0 +1,72 @@
+#pragma once
+// Verification system "kepler" (SPEC §7): unperturbed two-body motion, optional J2, state
+// (r, v) in frame I. Analytic reference: core/elements.hpp (Kepler's equation).
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "core/elements.hpp"
+#include "models/gravity.hpp"
+#include "ode/hybrid_system.hpp"
+
+namespace trajopt::ode {
+
+struct TwoBodyConfig {
+  models::GravityModel gravity;
+  elements::KeplerElements initial_elements{3909.5e3, 0.015347, 45.0 * constants::deg, 0.0, 0.0, 0.0};
+  double end_time_s = std::numeric_limits<double>::infinity();
+};
+
+class TwoBodySystem {
+ public:
+  static constexpr int N = 6;
+  static constexpr int max_switches = 0;
+  static constexpr std::array<StateKind, N> state_kinds{StateKind::position, StateKind::position, StateKind::position,
+                                                        StateKind::velocity, StateKind::velocity, StateKind::velocity};
+  struct Mode {};
+
+  explicit TwoBodySystem(TwoBodyConfig c = {}) : cfg_(c) {}
+  const TwoBodyConfig& config() const { return cfg_; }
+  std::array<double, N> initial_state() const {
+    const auto s = elements::cartesian_from_kepler(cfg_.initial_elements, cfg_.gravity.mu);
+    return {s.r.x, s.r.y, s.r.z, s.v.x, s.v.y, s.v.z};
+  }
+  double period_s() const {
+    const double a = cfg_.initial_elements.semi_major_axis_m;
+    return constants::two_pi * std::sqrt(a * a * a / cfg_.gravity.mu);
+  }
+  // Analytic Kepler solution at time t (unperturbed only).
+  elements::CartesianState analytic_state(double t) const {
+    auto el = cfg_.initial_elements;
+    const double e = el.eccentricity, a = el.semi_major_axis_m;
+    const double M0 = elements::mean_from_eccentric_anomaly(elements::eccentric_from_true_anomaly(el.true_anomaly_rad, e), e);
+    const double M = M0 + std::sqrt(cfg_.gravity.mu / (a * a * a)) * t;
+    el.true_anomaly_rad = elements::true_from_eccentric_anomaly(elements::solve_kepler(M, e), e);
+    return elements::cartesian_from_kepler(el, cfg_.gravity.mu);
+  }
+
+  Mode initial_mode(double, const double*) const { return {}; }
+  template <class S>
+  void rhs(const S& /*t*/, const S* x, S* dxdt, const Mode&) const {
+    const Vec3<S> a = models::gravity_acceleration(Vec3<S>{x[0], x[1], x[2]}, cfg_.gravity);
+    dxdt[0] = x[3];
+    dxdt[1] = x[4];
+    dxdt[2] = x[5];
+    dxdt[3] = a.x;
+    dxdt[4] = a.y;
+    dxdt[5] = a.z;
+  }
+  int num_switches(const Mode&) const { return 0; }
+  template <class S>
+  void switching(const S&, const S*, const Mode&, S*) const {}
+  double next_time_event(double t, const Mode&) const { return t < cfg_.end_time_s ? cfg_.end_time_s : never; }
+  EventAction on_time_event(double, double*, Mode&) const { return {true, true, "end", "end time"}; }
+  EventAction on_switch(int, int, double, double*, Mode&) const { return {false, false, "", ""}; }
+
+ private:
+  TwoBodyConfig cfg_;
+};
+
+static_assert(HybridSystem<TwoBodySystem>);
+
+}  // namespace trajopt::ode
