@@ -78,7 +78,9 @@ struct PropagateOptions {
   std::int64_t max_steps = 10'000'000; // accepted steps in this propagation
   double event_time_tolerance = 1e-12; // final bracket width of a located state event [s]
   double initial_step_s = 0.0;         // passed to Stepper::reset; ≤ 0 = stepper default
-  bool exact_samples = false;          // grid samples by state_at() (full accuracy) instead of dense()
+  // Grid samples by state_at() (full method accuracy, stages − 1 RHS calls per sample) when true;
+  // by the cubic Hermite dense() (O(h⁴), free) when false. Default: accuracy.
+  bool exact_samples = true;
 };
 
 enum class SampleKind { start, grid, event_before, event_after, end };

@@ -1,0 +1,120 @@
+// No heap allocation per integration step (SPEC §9). This file replaces the global operator
+// new/delete of the whole test_integrators executable with counting versions (forwarding to
+// malloc/free); counting is enabled only inside the measured regions.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <new>
+
+#include "integrators/propagate.hpp"
+#include "integrators/rk/steppers.hpp"
+#include "integrators/test_systems.hpp"
+
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace trajopt::integrators::rk {
+namespace {
+
+using testsys::Kepler;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+struct CountScope {
+  CountScope() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~CountScope() { g_counting = false; }
+};
+
+TEST(NoAllocation, CounterWorks) {
+  long n = 0;
+  {
+    CountScope c;
+    auto* p = new double[4];
+    delete[] p;
+    n = g_allocations;
+  }
+  EXPECT_EQ(n, 1);
+}
+
+template <class St>
+void check_steps(St& st) {
+  Kepler sys;
+  const Vec6 x0 = (Vec6() << 3.896e6, 0, 0, 0, 3500.0, 0).finished();
+  Vec6 x = x0, xn, xd;
+  double t = 0.0, h = 0.0;
+  st.reset(t, x, 10.0);
+  for (int i = 0; i < 5; ++i) {  // warm-up
+    ASSERT_EQ(st.step(sys, {}, t, x, 1e9, h, xn), StepStatus::ok);
+    t += h;
+    x = xn;
+  }
+  long n = 0;
+  {
+    CountScope c;
+    for (int i = 0; i < 1000; ++i) {
+      if (st.step(sys, {}, t, x, 1e9, h, xn) != StepStatus::ok) break;
+      st.dense(t + 0.5 * h, xd);
+      st.state_at(sys, {}, t + 0.25 * h, xd);
+      t += h;
+      x = xn;
+    }
+    n = g_allocations;
+  }
+  EXPECT_EQ(n, 0);
+  EXPECT_GT(t, 1000.0);
+}
+
+TEST(NoAllocation, StepDenseStateAt) {
+  ToleranceSettings tol;
+  tol.rtol = 1e-12;
+  EmbeddedStepper<Kepler, RKF45> a(tol);
+  check_steps(a);
+  EmbeddedStepper<Kepler, RKF78> b(tol);
+  check_steps(b);
+  EmbeddedStepper<Kepler, DOPRI87> c(tol);
+  check_steps(c);
+  FixedStepper<Kepler> d(5.0);
+  check_steps(d);
+}
+
+TEST(NoAllocation, WholePropagationWithEvents) {
+  // a whole propagate() — steps, event location, on_switch (short SSO names), resets, result
+  testsys::BouncingBall sys;
+  EmbeddedStepper<testsys::BouncingBall, RKF78> st;
+  PropagateOptions opt;
+  opt.t_end = 20.0;
+  NullObserver obs;
+  propagate(sys, st, 0.0, Eigen::Vector2d(10.0, 0.0), opt, obs);  // warm-up
+  long n = 0;
+  std::int64_t events = 0;
+  {
+    CountScope c;
+    const auto r = propagate(sys, st, 0.0, Eigen::Vector2d(10.0, 0.0), opt, obs);
+    events = r.events;
+    n = g_allocations;
+  }
+  EXPECT_GT(events, 5);
+  EXPECT_EQ(n, 0);
+}
+
+}  // namespace
+}  // namespace trajopt::integrators::rk
