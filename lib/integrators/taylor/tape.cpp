@@ -1,0 +1,299 @@
+#include "integrators/taylor/tape.hpp"
+
+#include <bit>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace trajopt::taylor {
+
+const char* op_name(Op op) {
+  switch (op) {
+    case Op::constant: return "constant";
+    case Op::input: return "input";
+    case Op::add: return "add";
+    case Op::sub: return "sub";
+    case Op::mul: return "mul";
+    case Op::div: return "div";
+    case Op::neg: return "neg";
+    case Op::scale: return "scale";
+    case Op::shift: return "shift";
+    case Op::rsub: return "rsub";
+    case Op::divc: return "divc";
+    case Op::rdiv: return "rdiv";
+    case Op::square: return "square";
+    case Op::sqrt: return "sqrt";
+    case Op::pow: return "pow";
+    case Op::exp: return "exp";
+    case Op::log: return "log";
+    case Op::sin: return "sin";
+    case Op::cos: return "cos";
+    case Op::tan: return "tan";
+    case Op::atan: return "atan";
+    case Op::atan2: return "atan2";
+    case Op::asin: return "asin";
+    case Op::acos: return "acos";
+  }
+  return "?";
+}
+
+namespace detail {
+Tape& active() {
+  if (active_tape == nullptr)
+    throw std::logic_error("taylor::Var: operation on a non-constant Var outside a taylor::Recording");
+  return *active_tape;
+}
+}  // namespace detail
+
+std::size_t Tape::KeyHash::operator()(const Key& k) const noexcept {
+  std::uint64_t h = static_cast<std::uint64_t>(k.op);
+  auto mix = [&h](std::uint64_t v) { h ^= v + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2); };
+  mix(static_cast<std::uint32_t>(k.a));
+  mix(static_cast<std::uint32_t>(k.b));
+  mix(k.c_bits);
+  return static_cast<std::size_t>(h);
+}
+
+std::int32_t Tape::append(const Node& n) {
+  nodes_.push_back(n);
+  return static_cast<std::int32_t>(nodes_.size() - 1);
+}
+
+Var Tape::input() {
+  Node n;
+  n.op = Op::input;
+  const std::int32_t id = append(n);
+  inputs_.push_back(id);
+  return Var::from_node(id);
+}
+
+void Tape::add_output(const Var& v) {
+  outputs_.push_back(v.is_constant() ? constant(v.constant_value()) : v.id());
+}
+
+std::size_t Tape::num_operations() const {
+  std::size_t n = 0;
+  for (const Node& node : nodes_)
+    if (node.op != Op::input && node.op != Op::constant) ++n;
+  return n;
+}
+
+void Tape::clear() {
+  nodes_.clear();
+  inputs_.clear();
+  outputs_.clear();
+  index_.clear();
+}
+
+std::int32_t Tape::push(Op op, std::int32_t a, std::int32_t b, double c) {
+  // Commutative operations are keyed with ordered arguments so that a·b and b·a are shared.
+  if ((op == Op::add || op == Op::mul) && b < a) std::swap(a, b);
+  const Key key{op, a, b, std::bit_cast<std::uint64_t>(c)};
+  if (auto it = index_.find(key); it != index_.end()) return it->second;
+  Node n;
+  n.op = op;
+  n.a = a;
+  n.b = b;
+  n.c = c;
+  const std::int32_t id = append(n);
+  index_.emplace(key, id);
+  return id;
+}
+
+std::int32_t Tape::constant(double c) { return push(Op::constant, -1, -1, c); }
+
+std::int32_t Tape::sin_cos(std::int32_t a, bool want_cos) {
+  const Key ks{Op::sin, a, -1, 0};
+  auto it = index_.find(ks);
+  std::int32_t s = 0, c = 0;
+  if (it != index_.end()) {
+    s = it->second;
+    c = nodes_[static_cast<std::size_t>(s)].aux;
+  } else {
+    s = push(Op::sin, a);
+    c = push(Op::cos, a);
+    nodes_[static_cast<std::size_t>(s)].aux = c;
+    nodes_[static_cast<std::size_t>(c)].aux = s;
+  }
+  return want_cos ? c : s;
+}
+
+std::int32_t Tape::tan(std::int32_t a) {
+  const Key k{Op::tan, a, -1, 0};
+  if (auto it = index_.find(k); it != index_.end()) return it->second;
+  const std::int32_t t = push(Op::tan, a);
+  const std::int32_t q = push(Op::square, t);  // recorded after t: tan[k] needs q[0..k−1] only
+  nodes_[static_cast<std::size_t>(t)].aux = q;
+  return t;
+}
+
+std::int32_t Tape::atan(std::int32_t a) {
+  const Key k{Op::atan, a, -1, 0};
+  if (auto it = index_.find(k); it != index_.end()) return it->second;
+  const std::int32_t d = push(Op::shift, push(Op::square, a), -1, 1.0);  // 1 + a²
+  const std::int32_t y = push(Op::atan, a);
+  nodes_[static_cast<std::size_t>(y)].aux = d;
+  return y;
+}
+
+std::int32_t Tape::atan2(std::int32_t y, std::int32_t x, std::int32_t d) {
+  const Key k{Op::atan2, y, x, 0};
+  if (auto it = index_.find(k); it != index_.end()) return it->second;
+  const std::int32_t th = push(Op::atan2, y, x);
+  nodes_[static_cast<std::size_t>(th)].aux = d;
+  return th;
+}
+
+std::int32_t Tape::asin_acos(std::int32_t a, bool want_acos) {
+  const Op op = want_acos ? Op::acos : Op::asin;
+  const Key k{op, a, -1, 0};
+  if (auto it = index_.find(k); it != index_.end()) return it->second;
+  const std::int32_t d = push(Op::sqrt, push(Op::rsub, push(Op::square, a), -1, 1.0));  // √(1 − a²)
+  const std::int32_t y = push(op, a);
+  nodes_[static_cast<std::size_t>(y)].aux = d;
+  return y;
+}
+
+// ---- Var operators ----------------------------------------------------------------------------
+
+namespace {
+Var node(std::int32_t id) { return Var::from_node(id); }
+Tape& tape() { return detail::active(); }
+}  // namespace
+
+Var operator+(const Var& a, const Var& b) {
+  if (a.is_constant() && b.is_constant()) return a.constant_value() + b.constant_value();
+  if (a.is_constant()) return b + a;
+  if (b.is_constant()) {
+    if (b.constant_value() == 0.0) return a;
+    return node(tape().push(Op::shift, a.id(), -1, b.constant_value()));
+  }
+  if (a.id() == b.id()) return node(tape().push(Op::scale, a.id(), -1, 2.0));  // x + x = 2x exactly
+  return node(tape().push(Op::add, a.id(), b.id()));
+}
+
+Var operator-(const Var& a, const Var& b) {
+  if (a.is_constant() && b.is_constant()) return a.constant_value() - b.constant_value();
+  if (b.is_constant()) {
+    if (b.constant_value() == 0.0) return a;
+    // x − c and x + (−c) round identically in IEEE arithmetic.
+    return node(tape().push(Op::shift, a.id(), -1, -b.constant_value()));
+  }
+  if (a.is_constant()) {
+    if (a.constant_value() == 0.0) return -b;
+    return node(tape().push(Op::rsub, b.id(), -1, a.constant_value()));
+  }
+  return node(tape().push(Op::sub, a.id(), b.id()));
+}
+
+Var operator*(const Var& a, const Var& b) {
+  if (a.is_constant() && b.is_constant()) return a.constant_value() * b.constant_value();
+  if (a.is_constant()) return b * a;
+  if (b.is_constant()) {
+    const double c = b.constant_value();
+    if (c == 1.0) return a;
+    if (c == 0.0) return Var(0.0);
+    if (c == -1.0) return -a;
+    return node(tape().push(Op::scale, a.id(), -1, c));
+  }
+  if (a.id() == b.id()) return node(tape().push(Op::square, a.id()));
+  return node(tape().push(Op::mul, a.id(), b.id()));
+}
+
+Var operator/(const Var& a, const Var& b) {
+  if (a.is_constant() && b.is_constant()) return a.constant_value() / b.constant_value();
+  if (b.is_constant()) {
+    const double c = b.constant_value();
+    if (c == 1.0) return a;
+    if (c == -1.0) return -a;
+    return node(tape().push(Op::divc, a.id(), -1, c));
+  }
+  if (a.is_constant()) {
+    if (a.constant_value() == 0.0) return Var(0.0);
+    return node(tape().push(Op::rdiv, b.id(), -1, a.constant_value()));
+  }
+  return node(tape().push(Op::div, a.id(), b.id()));
+}
+
+Var operator-(const Var& a) {
+  if (a.is_constant()) return -a.constant_value();
+  const Node& n = tape().nodes()[static_cast<std::size_t>(a.id())];
+  if (n.op == Op::neg) return node(n.a);  // −(−x) = x
+  return node(tape().push(Op::neg, a.id()));
+}
+
+Var square(const Var& a) {
+  if (a.is_constant()) return a.constant_value() * a.constant_value();
+  return node(tape().push(Op::square, a.id()));
+}
+
+Var sqrt(const Var& a) {
+  if (a.is_constant()) return std::sqrt(a.constant_value());
+  return node(tape().push(Op::sqrt, a.id()));
+}
+
+Var exp(const Var& a) {
+  if (a.is_constant()) return std::exp(a.constant_value());
+  return node(tape().push(Op::exp, a.id()));
+}
+
+Var log(const Var& a) {
+  if (a.is_constant()) return std::log(a.constant_value());
+  return node(tape().push(Op::log, a.id()));
+}
+
+Var sin(const Var& a) {
+  if (a.is_constant()) return std::sin(a.constant_value());
+  return node(tape().sin_cos(a.id(), false));
+}
+
+Var cos(const Var& a) {
+  if (a.is_constant()) return std::cos(a.constant_value());
+  return node(tape().sin_cos(a.id(), true));
+}
+
+Var tan(const Var& a) {
+  if (a.is_constant()) return std::tan(a.constant_value());
+  return node(tape().tan(a.id()));
+}
+
+Var atan(const Var& a) {
+  if (a.is_constant()) return std::atan(a.constant_value());
+  return node(tape().atan(a.id()));
+}
+
+Var atan2(const Var& y, const Var& x) {
+  if (y.is_constant() && x.is_constant()) return std::atan2(y.constant_value(), x.constant_value());
+  // x² + y² built with the folding operators, so a constant x or y costs nothing.
+  const Var d = square(x) + square(y);
+  return node(tape().atan2(y.node(), x.node(), d.node()));
+}
+
+Var asin(const Var& a) {
+  if (a.is_constant()) return std::asin(a.constant_value());
+  return node(tape().asin_acos(a.id(), false));
+}
+
+Var acos(const Var& a) {
+  if (a.is_constant()) return std::acos(a.constant_value());
+  return node(tape().asin_acos(a.id(), true));
+}
+
+Var pow(const Var& a, double e) {
+  if (a.is_constant()) return std::pow(a.constant_value(), e);
+  // Small integer exponents as products: exact at a zero base, where the general power
+  // recurrence (which divides by a[0]) fails — seed-000 digest erratum W2.
+  if (e == 0.0) return Var(1.0);
+  if (e == 1.0) return a;
+  if (e == 2.0) return square(a);
+  if (e == 3.0) return square(a) * a;
+  if (e == 4.0) return square(square(a));
+  if (e == -1.0) return 1.0 / a;
+  if (e == -2.0) return 1.0 / square(a);
+  if (e == -3.0) return 1.0 / (square(a) * a);
+  if (e == -4.0) return 1.0 / square(square(a));
+  if (e == 0.5) return sqrt(a);
+  return node(tape().push(Op::pow, a.id(), -1, e));
+}
+
+}  // namespace trajopt::taylor

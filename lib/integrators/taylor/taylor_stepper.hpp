@@ -1,0 +1,295 @@
+#pragma once
+// Taylor series integration (TSI) stepper, conforming to the Stepper contract of
+// integrators/stepper.hpp (same shape as rk::EmbeddedStepper).
+//
+// One step from (t, x) in mode m:
+//   1. the tape of m (recorded once per mode, taylor_system.hpp) is expanded at (t, x): the
+//      normalised coefficients X_i(k) = x_i^(k)/k!, k = 0..K, of every state — one "Taylor
+//      evaluation" (counted in IntegratorCounters::rhs_evaluations);
+//   2. the step size comes from the last two coefficients (below), capped by h_max and
+//      StepControl::max_step_s;
+//   3. x_new = Σ_k X(k) h^k by Horner. dense() and state_at() evaluate the same polynomial, so
+//      they are exact to the method's accuracy anywhere in the step, without new evaluations.
+// Step size (tol_i = atol_i + rtol·|x_i|, atol_i per state block from Sys::state_kinds):
+//   * jorba_zou (default; Jorba & Zou 2005 §3.3):
+//       h = safety · min_i min( (tol_i/|X_i(K−1)|)^{1/(K−1)}, (tol_i/|X_i(K)|)^{1/K} )
+//   * scott_martini (the seeds' rule; seed-000 digest §10.4 method B, seed-002 digest §3.5
+//     eq. 6.1): per component, the fixed point h = (tol_i / (|X_i(K−1)| + h|X_i(K)|))^{1/(K−1)}
+//     (relative change < 1e-6), then h = safety · min_i h_i.
+//   There is no accept/reject test (as in the seeds): the estimate is a-priori.
+// Order: fixed by the user (1…60) or auto, K = ceil(−½ ln ε) + 1 with ε = rtol (Jorba & Zou
+// 2005 eq. 3.8; ε = the smallest absolute tolerance if rtol = 0).
+// Re-expansion is skipped when step() is called again from exactly the same (t, x, mode) as the
+// last expansion (a driver shortening a step to land on an event costs no new evaluation).
+// Compensated summation (on by default): the rounding error of x + Δ is carried into the next
+// step when it continues exactly from this step's end, so round-off does not random-walk over
+// many steps (it matters for 100-period Kepler at tol 1e-15). reset() drops it.
+//
+// Failure: if the expansion hits an exact zero divisor / √0 / zero power base (see
+// taylor_tape.hpp), or produces NaN/Inf, step() returns StepStatus::non_finite and
+// last_taylor_status()/last_failed_node() say why — never a silent NaN state.
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "integrators/stepper.hpp"
+#include "integrators/taylor/taylor_system.hpp"
+#include "ode/hybrid_system.hpp"
+
+namespace trajopt::taylor {
+
+using integrators::IntegratorCounters;
+using integrators::StepControl;
+using integrators::StepStatus;
+using integrators::ToleranceSettings;
+
+
+enum class StepSizeRule { jorba_zou, scott_martini };
+
+struct TaylorOptions {
+  int order = 20;        // 1…max_order; 0 = auto from the tolerance
+  StepSizeRule rule = StepSizeRule::jorba_zou;
+  bool compensated_summation = true;
+  // true: position and velocity components are each one tolerance block, measured with the max
+  // norm (tol = atol + rtol·‖x_block‖∞ against ‖X_block(k)‖∞); false: every component alone.
+  bool block_norms = true;
+  static constexpr int max_order = 60;
+};
+
+// K = ceil(−½ ln ε) + 1 (Jorba & Zou 2005), at least 2.
+inline int auto_order(double eps) {
+  if (!(eps > 0.0)) eps = std::numeric_limits<double>::epsilon();
+  const int k = static_cast<int>(std::ceil(-0.5 * std::log(eps))) + 1;
+  return std::clamp(k, 2, TaylorOptions::max_order);
+}
+
+template <ode::HybridSystem Sys>
+class TaylorStepper {
+ public:
+  static constexpr int N = Sys::N;
+  using State = Eigen::Matrix<double, N, 1>;
+  using Mode = typename Sys::Mode;
+
+  explicit TaylorStepper(const ToleranceSettings& tol = {}, const StepControl& ctl = {},
+                         const TaylorOptions& opt = {})
+      : tol_(tol), ctl_(ctl), opt_(opt), system_(1) {
+    double min_atol = std::numeric_limits<double>::infinity();
+    int pos_block = -1, vel_block = -1;
+    for (int i = 0; i < N; ++i) {
+      const ode::StateKind kind = Sys::state_kinds[static_cast<std::size_t>(i)];
+      double atol = tol.atol_other;
+      int* shared = nullptr;
+      switch (kind) {
+        case ode::StateKind::position: atol = tol.atol_position_m; shared = opt.block_norms ? &pos_block : nullptr; break;
+        case ode::StateKind::velocity: atol = tol.atol_velocity_mps; shared = opt.block_norms ? &vel_block : nullptr; break;
+        case ode::StateKind::mass: atol = tol.atol_mass_kg; break;
+        default: break;
+      }
+      int b = num_blocks_;
+      if (shared != nullptr && *shared >= 0) b = *shared;
+      else {
+        ++num_blocks_;
+        if (shared != nullptr) *shared = b;
+      }
+      block_[static_cast<std::size_t>(i)] = b;
+      block_atol_[static_cast<std::size_t>(b)] = atol;
+      min_atol = std::min(min_atol, atol);
+    }
+    order_ = opt.order > 0 ? std::min(opt.order, TaylorOptions::max_order)
+                           : auto_order(tol.rtol > 0.0 ? tol.rtol : min_atol);
+    system_.set_order(order_);
+  }
+
+  // h0 is not needed (the step size comes from the coefficients); drops the expansion cache and
+  // the summation compensation.
+  void reset(double /*t0*/, const State& /*x0*/, double /*h0*/) {
+    have_expansion_ = false;
+    comp_valid_ = false;
+    restart_ok_ = false;
+    comp_start_.setZero();
+  }
+
+  StepStatus step(const Sys& sys, const Mode& m, double t, const State& x, double h_max,
+                  double& h_taken, State& x_new) {
+    h_taken = 0.0;
+    if (!(h_max > 0.0)) return StepStatus::step_underflow;
+    if (counters_.steps >= ctl_.max_steps) return StepStatus::max_steps;
+    // The rounding error carried with the start state: that of the previous step's end when this
+    // step continues it exactly, the same as before when the last step is re-taken from its start.
+    State e_in = State::Zero();
+    if (opt_.compensated_summation && comp_valid_) {
+      if (t == t_end_ && x == x_end_) e_in = comp_;
+      else if (t == t0_ && x == x0_ && restart_ok_) e_in = comp_start_;
+    }
+    if (const StepStatus s = expand(sys, m, t, x); s != StepStatus::ok) return s;
+
+    double h = std::min({step_size(x), h_max, ctl_.max_step_s});
+    if (h < ctl_.min_step_s && h < h_max) return StepStatus::step_underflow;
+    // Take the step the driver's clock will record: with h' = fl(t + h) − t (exact), t + h' is
+    // exact, so the states are not advanced by a time that differs from the clock by the
+    // accumulated rounding of t (≈ √steps · ulp(t): 1e-12 relative over 100 Kepler periods).
+    if (const double hr = (t + h) - t; hr > 0.0 && hr <= h_max) h = hr;
+
+    const int K = order_;
+    State e_out;
+    for (int i = 0; i < N; ++i) {
+      const double* c = tape_->state_series(i);
+      if (!opt_.compensated_summation) {
+        x_new[i] = TaylorTape::horner(c, K, h);
+        e_out[i] = 0.0;
+        continue;
+      }
+      // Plain Horner for the small high-order terms, then compensated Horner steps (exact
+      // TwoProduct by fma, TwoSum) for the terms k ≤ 2 and the start value, whose rounding
+      // errors are of the size of an ulp of x; the carried error of x is added last.
+      const int kc = std::min(K, 2);
+      double sh = c[K];
+      for (int k = K - 1; k >= kc; --k) sh = sh * h + c[k];
+      double r = 0.0;
+      for (int k = kc - 1; k >= 0; --k) {
+        const double p = sh * h;
+        const double ep = std::fma(sh, h, -p);
+        const double sn = p + c[k];
+        const double bb = sn - p;
+        const double es = (p - (sn - bb)) + (c[k] - bb);
+        r = r * h + (ep + es);
+        sh = sn;
+      }
+      r += e_in[i];
+      const double xs = sh + r;
+      const double bb = xs - sh;
+      e_out[i] = (sh - (xs - bb)) + (r - bb);
+      x_new[i] = xs;
+    }
+    if (!x_new.allFinite()) return StepStatus::non_finite;
+    comp_valid_ = opt_.compensated_summation;
+    restart_ok_ = true;
+    comp_start_ = e_in;
+    comp_ = e_out;
+    t_end_ = t + h;
+    x_end_ = x_new;
+    h_ = h;
+    h_taken = h;
+    ++counters_.steps;
+    return StepStatus::ok;
+  }
+
+  // The Taylor polynomial of the last step at t (t is not clamped: the polynomial is valid
+  // within its radius of convergence; the driver asks only inside [t0, t0 + h]).
+  void dense(double t, State& x) const {
+    const double dt = t - t0_;
+    for (int i = 0; i < N; ++i) x[i] = TaylorTape::horner(tape_->state_series(i), order_, dt) + comp_start_[i];
+  }
+
+  StepStatus state_at(const Sys& /*sys*/, const Mode& /*m*/, double t, State& x) {
+    if (tape_ == nullptr) return StepStatus::non_finite;
+    if (t == t_end_) {
+      x = x_end_;
+      return StepStatus::ok;
+    }
+    dense(t, x);
+    return x.allFinite() ? StepStatus::ok : StepStatus::non_finite;
+  }
+
+  // Switching function g_i of the last step's mode at t, from its own Taylor polynomial
+  // (no RHS evaluation). Computes the top order of all nodes on first use after a step.
+  double switching_at(int i, double t) {
+    if (!tape_->complete_to_order_K()) tape_->complete();
+    return TaylorTape::horner(tape_->observed_series(i), order_, t - t0_);
+  }
+
+  const IntegratorCounters& counters() const { return counters_; }
+  void clear_counters() { counters_.clear(); }
+
+  int order() const { return order_; }
+  double suggested_step() const { return h_; }
+  double last_step_start() const { return t0_; }
+  double last_step_size() const { return h_; }
+  TaylorStatus last_taylor_status() const { return status_; }
+  std::int32_t last_failed_node() const { return tape_ != nullptr ? tape_->failed_node() : -1; }
+  // The last expansion (coefficients of every node), or null before the first step.
+  const TaylorTape* last_expansion() const { return tape_; }
+  TaylorSystem<Sys>& taylor_system() { return system_; }
+  const ToleranceSettings& tolerances() const { return tol_; }
+  const StepControl& control() const { return ctl_; }
+  const TaylorOptions& options() const { return opt_; }
+
+ private:
+  StepStatus expand(const Sys& sys, const Mode& m, double t, const State& x) {
+    TaylorTape& tape = system_.tape_for(sys, m);
+    if (have_expansion_ && &tape == tape_ && t == t0_ && x == x0_) return StepStatus::ok;
+    tape_ = &tape;
+    have_expansion_ = false;
+    t0_ = t;
+    x0_ = x;
+    status_ = tape.expand(t, x.data());
+    ++counters_.rhs_evaluations;
+    if (status_ != TaylorStatus::ok) return StepStatus::non_finite;
+    have_expansion_ = true;
+    return StepStatus::ok;
+  }
+
+  // Step-size rule on the last two coefficients, per tolerance block (see the header comment).
+  double step_size(const State& x) const {
+    const int K = order_;
+    std::array<double, N> scale{}, cK{}, cK1{};
+    for (int i = 0; i < N; ++i) {
+      const auto b = static_cast<std::size_t>(block_[static_cast<std::size_t>(i)]);
+      const double* c = tape_->state_series(i);
+      scale[b] = std::max(scale[b], std::abs(x[i]));
+      cK[b] = std::max(cK[b], std::abs(c[K]));
+      if (K >= 2) cK1[b] = std::max(cK1[b], std::abs(c[K - 1]));
+    }
+    double h = std::numeric_limits<double>::infinity();
+    for (int b = 0; b < num_blocks_; ++b) {
+      const auto bi = static_cast<std::size_t>(b);
+      const double tol = block_atol_[bi] + tol_.rtol * scale[bi];
+      const double aK = cK[bi], aK1 = cK1[bi];
+      double hb = std::numeric_limits<double>::infinity();
+      if (opt_.rule == StepSizeRule::jorba_zou || K < 2) {
+        if (aK1 > 0.0) hb = std::min(hb, std::pow(tol / aK1, 1.0 / (K - 1)));
+        if (aK > 0.0) hb = std::min(hb, std::pow(tol / aK, 1.0 / K));
+      } else if (aK1 > 0.0 || aK > 0.0) {
+        // Scott & Martini: |X(K−1)| h^{K−1} + |X(K)| h^K = tol, by fixed-point iteration from
+        // the upper bound given by the first term alone (the map is decreasing in h).
+        hb = aK1 > 0.0 ? std::pow(tol / aK1, 1.0 / (K - 1)) : std::pow(tol / aK, 1.0 / K);
+        for (int it = 0; it < 100; ++it) {
+          const double hn = std::exp(std::log(tol / (aK1 + hb * aK)) / (K - 1));
+          const bool done = std::abs(hn - hb) <= 1e-6 * hn;
+          hb = hn;
+          if (done) break;
+        }
+      }
+      h = std::min(h, hb);
+    }
+    return ctl_.safety * h;
+  }
+
+  ToleranceSettings tol_;
+  StepControl ctl_;
+  TaylorOptions opt_;
+  TaylorSystem<Sys> system_;
+  int order_ = 20;
+  // tolerance blocks: all position components form one block, all velocity components another
+  // (norm-wise, so a component crossing zero does not force tiny steps); mass and other
+  // components are blocks of their own.
+  std::array<int, N> block_{};
+  std::array<double, N> block_atol_{};
+  int num_blocks_ = 0;
+  IntegratorCounters counters_;
+
+  TaylorTape* tape_ = nullptr;
+  TaylorStatus status_ = TaylorStatus::ok;
+  bool have_expansion_ = false;
+  double t0_ = 0.0, h_ = 0.0;
+  State x0_ = State::Zero();
+  // compensated summation: comp_ = rounding error of x_end_ (the last x_new); comp_start_ = the
+  // compensation that belonged to the last step's start x0_ (dense output adds it).
+  bool comp_valid_ = false, restart_ok_ = false;
+  double t_end_ = std::numeric_limits<double>::quiet_NaN();
+  State x_end_ = State::Zero(), comp_ = State::Zero(), comp_start_ = State::Zero();
+};
+
+}  // namespace trajopt::taylor

@@ -1,0 +1,118 @@
+#pragma once
+// Records a HybridSystem's right-hand side and switching functions into a Taylor tape, once per
+// distinct Mode, and keeps the recorded tapes (with their coefficient storage) for reuse.
+//
+// Tape of mode m: inputs t, x_0..x_{N−1}; outputs dx_0/dt..dx_{N−1}/dt, then g_0..g_{n−1} with
+// n = sys.num_switches(m). Everything that is not a function of (t, x) — parameters, the mode's
+// own data, table pieces selected by the mode — is folded into constants at record time.
+//
+// Cache key: the Sys object's address plus the Mode, compared by its bytes (Mode is trivially
+// copyable), or by `sys.tape_key(m)` (any equality-comparable trivially copyable value) when the
+// system provides one — e.g. when Mode has padding or fields that do not change the equations.
+// Consequence: a Sys object whose parameters change while a TaylorSystem holds its tapes must be
+// followed by clear(). Recording allocates; it happens on the first step in each mode only.
+#include <array>
+#include <cstring>
+#include <memory>
+#include <type_traits>
+#include <vector>
+
+#include "integrators/taylor/taylor_tape.hpp"
+#include "ode/hybrid_system.hpp"
+
+namespace trajopt::taylor {
+
+template <class Sys>
+concept HasTapeKey = requires(const Sys& s, const typename Sys::Mode& m) { s.tape_key(m); };
+
+namespace detail {
+template <class Sys>
+auto tape_key(const Sys& sys, const typename Sys::Mode& m) {
+  if constexpr (HasTapeKey<Sys>) return sys.tape_key(m);
+  else return m;
+}
+}  // namespace detail
+
+// Records the tape of one mode (no caching).
+template <ode::HybridSystem Sys>
+Tape record_tape(const Sys& sys, const typename Sys::Mode& m) {
+  constexpr int N = Sys::N;
+  Tape tape;
+  Recording rec(tape);
+  const Var t = tape.input();
+  std::array<Var, N> x{}, dx{};
+  for (int i = 0; i < N; ++i) x[static_cast<std::size_t>(i)] = tape.input();
+  sys.rhs(t, x.data(), dx.data(), m);
+  for (const Var& d : dx) tape.add_output(d);
+  const int ns = sys.num_switches(m);
+  if (ns > 0) {
+    std::array<Var, static_cast<std::size_t>(Sys::max_switches > 0 ? Sys::max_switches : 1)> g{};
+    sys.switching(t, x.data(), m, g.data());
+    for (int i = 0; i < ns; ++i) tape.add_output(g[static_cast<std::size_t>(i)]);
+  }
+  return tape;
+}
+
+template <ode::HybridSystem Sys>
+class TaylorSystem {
+ public:
+  using Mode = typename Sys::Mode;
+  using Key = decltype(detail::tape_key(std::declval<const Sys&>(), std::declval<const Mode&>()));
+  static_assert(std::is_trivially_copyable_v<Mode>, "HybridSystem::Mode must be trivially copyable");
+  static_assert(std::is_trivially_copyable_v<Key>, "tape_key() must return a trivially copyable value");
+
+  // At most this many tapes are kept; when full, all are dropped and recording starts over
+  // (only a system with very many distinct modes, or Modes with varying padding, gets there).
+  static constexpr std::size_t max_cached = 256;
+
+  explicit TaylorSystem(int order = 20) : order_(order) {}
+
+  int order() const { return order_; }
+  void set_order(int order) {
+    order_ = order;
+    for (auto& e : cache_) e->tape.set_order(order);
+  }
+
+  // The tape of mode m, recorded on first use. The reference stays valid until clear(),
+  // set_order() keeps it (storage is re-allocated), or the cache overflows.
+  TaylorTape& tape_for(const Sys& sys, const Mode& m) {
+    const Key key = detail::tape_key(sys, m);
+    if (last_ < cache_.size() && matches(*cache_[last_], sys, key)) return cache_[last_]->tape;
+    for (std::size_t i = 0; i < cache_.size(); ++i) {
+      if (matches(*cache_[i], sys, key)) {
+        last_ = i;
+        return cache_[i]->tape;
+      }
+    }
+    if (cache_.size() >= max_cached) cache_.clear();
+    auto e = std::make_unique<Entry>(Entry{&sys, key, TaylorTape(record_tape(sys, m), Sys::N, order_)});
+    ++recordings_;
+    cache_.push_back(std::move(e));
+    last_ = cache_.size() - 1;
+    return cache_.back()->tape;
+  }
+
+  void clear() {
+    cache_.clear();
+    last_ = 0;
+  }
+  std::size_t num_cached() const { return cache_.size(); }
+  std::size_t num_recordings() const { return recordings_; }
+
+ private:
+  struct Entry {
+    const Sys* sys;
+    Key key;
+    TaylorTape tape;
+  };
+  static bool matches(const Entry& e, const Sys& sys, const Key& key) {
+    return e.sys == &sys && std::memcmp(&e.key, &key, sizeof(Key)) == 0;
+  }
+
+  int order_;
+  std::vector<std::unique_ptr<Entry>> cache_;
+  std::size_t last_ = 0;
+  std::size_t recordings_ = 0;
+};
+
+}  // namespace trajopt::taylor

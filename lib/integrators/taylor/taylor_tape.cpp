@@ -1,0 +1,262 @@
+#include "integrators/taylor/taylor_tape.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace trajopt::taylor {
+
+std::string_view to_string(TaylorStatus s) {
+  switch (s) {
+    case TaylorStatus::ok: return "ok";
+    case TaylorStatus::zero_divisor: return "zero_divisor";
+    case TaylorStatus::zero_sqrt: return "zero_sqrt";
+    case TaylorStatus::zero_pow_base: return "zero_pow_base";
+    case TaylorStatus::domain: return "domain";
+    case TaylorStatus::non_finite: return "non_finite";
+  }
+  return "?";
+}
+
+TaylorTape::TaylorTape(Tape tape, int num_states, int order) : tape_(std::move(tape)), num_states_(num_states) {
+  if (num_states < 0 || static_cast<int>(tape_.inputs().size()) != 1 + num_states)
+    throw std::invalid_argument("TaylorTape: the tape needs inputs t, x_0..x_{N-1}");
+  if (static_cast<int>(tape_.outputs().size()) < num_states)
+    throw std::invalid_argument("TaylorTape: the tape needs N derivative outputs");
+  // Dead-code elimination: only nodes that reach an output are evaluated. One backward sweep
+  // suffices: the only forward references (sin → its cos partner, tan → its square) point at
+  // nodes whose own arguments are the referring node's argument or the node itself.
+  const auto& nodes = tape_.nodes();
+  std::vector<char> live(nodes.size(), 0);
+  for (const std::int32_t o : tape_.outputs()) live[static_cast<std::size_t>(o)] = 1;
+  for (std::size_t i = nodes.size(); i-- > 0;) {
+    if (!live[i]) continue;
+    for (const std::int32_t d : {nodes[i].a, nodes[i].b, nodes[i].aux})
+      if (d >= 0) live[static_cast<std::size_t>(d)] = 1;
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (live[i] && nodes[i].op != Op::input && nodes[i].op != Op::constant) program_.push_back(static_cast<std::int32_t>(i));
+  set_order(order);
+}
+
+void TaylorTape::set_order(int order) {
+  if (order < 1) throw std::invalid_argument("TaylorTape: order must be >= 1");
+  order_ = order;
+  stride_ = static_cast<std::size_t>(order) + 1;
+  coef_.assign(tape_.size() * stride_, 0.0);
+  // Constants: value at order 0, zero above, written once.
+  for (std::size_t i = 0; i < tape_.size(); ++i)
+    if (tape_.nodes()[i].op == Op::constant) coef_[i * stride_] = tape_.nodes()[i].c;
+  complete_ = false;
+}
+
+TaylorStatus TaylorTape::expand(double t0, const double* x0, bool all_nodes_to_order_K) {
+  failed_node_ = -1;
+  complete_ = false;
+  t0_ = t0;
+  const int K = order_;
+  const auto& in = tape_.inputs();
+  double* tc = coef_.data() + static_cast<std::size_t>(in[0]) * stride_;
+  tc[0] = t0;
+  tc[1] = 1.0;
+  for (int k = 2; k <= K; ++k) tc[k] = 0.0;
+  for (int i = 0; i < num_states_; ++i) coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride_] = x0[i];
+
+  const auto& out = tape_.outputs();
+  for (int k = 0; k < K; ++k) {
+    if (const TaylorStatus s = pass(k); s != TaylorStatus::ok) return s;
+    const double inv = 1.0 / static_cast<double>(k + 1);
+    for (int i = 0; i < num_states_; ++i) {
+      const double f = coef_[static_cast<std::size_t>(out[static_cast<std::size_t>(i)]) * stride_ + static_cast<std::size_t>(k)];
+      coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride_ + static_cast<std::size_t>(k) + 1] = f * inv;
+    }
+  }
+  for (int i = 0; i < num_states_; ++i) {
+    const double* x = state_series(i);
+    if (!std::isfinite(x[K]) || !std::isfinite(x[K - 1])) return fail(TaylorStatus::non_finite, in[static_cast<std::size_t>(1 + i)]);
+  }
+  if (all_nodes_to_order_K) return complete();
+  return TaylorStatus::ok;
+}
+
+TaylorStatus TaylorTape::complete() {
+  if (complete_) return TaylorStatus::ok;
+  const TaylorStatus s = pass(order_);
+  if (s == TaylorStatus::ok) complete_ = true;
+  return s;
+}
+
+// One order of every recurrence. Every node refers to earlier nodes only, except the partner of
+// sin/cos and the square of tan, of which only orders < k are read.
+TaylorStatus TaylorTape::pass(int k) {
+  const std::size_t S = stride_;
+  double* const C = coef_.data();
+  const auto& nodes = tape_.nodes();
+  const double dk = static_cast<double>(k);
+  for (const std::int32_t id : program_) {
+    const Node& n = nodes[static_cast<std::size_t>(id)];
+    double* const y = C + static_cast<std::size_t>(id) * S;
+    const double* const a = n.a >= 0 ? C + static_cast<std::size_t>(n.a) * S : nullptr;
+    const double* const b = n.b >= 0 ? C + static_cast<std::size_t>(n.b) * S : nullptr;
+    const double* const w = n.aux >= 0 ? C + static_cast<std::size_t>(n.aux) * S : nullptr;
+    switch (n.op) {
+      case Op::constant:
+      case Op::input: break;
+      case Op::add: y[k] = a[k] + b[k]; break;
+      case Op::sub: y[k] = a[k] - b[k]; break;
+      case Op::neg: y[k] = -a[k]; break;
+      case Op::scale: y[k] = a[k] * n.c; break;
+      case Op::divc: y[k] = a[k] / n.c; break;
+      case Op::shift: y[k] = k == 0 ? a[0] + n.c : a[k]; break;
+      case Op::rsub: y[k] = k == 0 ? n.c - a[0] : -a[k]; break;
+      case Op::mul: {
+        // Cauchy product (seed-000 digest eq. 6.83).
+        double s = 0.0;
+        for (int j = 0; j <= k; ++j) s += a[j] * b[k - j];
+        y[k] = s;
+        break;
+      }
+      case Op::square: {
+        // Symmetric Cauchy product: half the multiplications.
+        double s = 0.0;
+        for (int j = 0; 2 * j < k; ++j) s += a[j] * a[k - j];
+        s *= 2.0;
+        if (k % 2 == 0) s += a[k / 2] * a[k / 2];
+        y[k] = s;
+        break;
+      }
+      case Op::div: {
+        // q = a/b: q[k] = (a[k] − Σ_{j=1..k} b[j] q[k−j]) / b[0]  (eq. 6.84)
+        if (k == 0) {
+          if (b[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
+          y[0] = a[0] / b[0];
+        } else {
+          double s = a[k];
+          for (int j = 1; j <= k; ++j) s -= b[j] * y[k - j];
+          y[k] = s / b[0];
+        }
+        break;
+      }
+      case Op::rdiv: {
+        // q = c/b: as the quotient with a constant numerator series.
+        if (k == 0) {
+          if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
+          y[0] = n.c / a[0];
+        } else {
+          double s = 0.0;
+          for (int j = 1; j <= k; ++j) s += a[j] * y[k - j];
+          y[k] = -s / a[0];
+        }
+        break;
+      }
+      case Op::sqrt: {
+        // s = √a: s[k] = (a[k] − Σ_{j=1..k−1} s[j] s[k−j]) / (2 s[0])
+        if (k == 0) {
+          if (a[0] < 0.0) return fail(TaylorStatus::domain, id);
+          if (a[0] == 0.0) return fail(TaylorStatus::zero_sqrt, id);
+          y[0] = std::sqrt(a[0]);
+        } else {
+          double s = 0.0;
+          for (int j = 1; 2 * j < k; ++j) s += y[j] * y[k - j];
+          s *= 2.0;
+          if (k % 2 == 0) s += y[k / 2] * y[k / 2];
+          y[k] = (a[k] - s) / (2.0 * y[0]);
+        }
+        break;
+      }
+      case Op::pow: {
+        // p = a^α: p[k] = Σ_{j=0..k−1} (α(k−j) − j) a[k−j] p[j] / (k a[0])  (eq. 6.85)
+        if (k == 0) {
+          if (a[0] == 0.0) return fail(TaylorStatus::zero_pow_base, id);
+          y[0] = std::pow(a[0], n.c);
+        } else {
+          double s = 0.0;
+          for (int j = 0; j < k; ++j) s += (n.c * static_cast<double>(k - j) - static_cast<double>(j)) * a[k - j] * y[j];
+          y[k] = s / (dk * a[0]);
+        }
+        break;
+      }
+      case Op::exp: {
+        // e[k] = (1/k) Σ_{j=1..k} j a[j] e[k−j]  (eq. 6.86)
+        if (k == 0) {
+          y[0] = std::exp(a[0]);
+        } else {
+          double s = 0.0;
+          for (int j = 1; j <= k; ++j) s += static_cast<double>(j) * a[j] * y[k - j];
+          y[k] = s / dk;
+        }
+        break;
+      }
+      case Op::log: {
+        // l[k] = (a[k] − (1/k) Σ_{j=1..k−1} j l[j] a[k−j]) / a[0]
+        if (k == 0) {
+          if (a[0] < 0.0) return fail(TaylorStatus::domain, id);
+          if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
+          y[0] = std::log(a[0]);
+        } else {
+          double s = 0.0;
+          for (int j = 1; j < k; ++j) s += static_cast<double>(j) * y[j] * a[k - j];
+          y[k] = (a[k] - s / dk) / a[0];
+        }
+        break;
+      }
+      case Op::sin:
+      case Op::cos: {
+        // s[k] = (1/k) Σ j a[j] c[k−j];  c[k] = −(1/k) Σ j a[j] s[k−j]  (eqs. 6.87–6.88); each
+        // reads its partner at orders < k only, so the pair can be evaluated in either order.
+        if (k == 0) {
+          y[0] = n.op == Op::sin ? std::sin(a[0]) : std::cos(a[0]);
+        } else {
+          double s = 0.0;
+          for (int j = 1; j <= k; ++j) s += static_cast<double>(j) * a[j] * w[k - j];
+          y[k] = n.op == Op::sin ? s / dk : -s / dk;
+        }
+        break;
+      }
+      case Op::tan: {
+        // t' = a'(1 + t²), q = t²: t[k] = a[k] + (1/k) Σ_{j=1..k} j a[j] q[k−j]
+        if (k == 0) {
+          y[0] = std::tan(a[0]);
+        } else {
+          double s = 0.0;
+          for (int j = 1; j <= k; ++j) s += static_cast<double>(j) * a[j] * w[k - j];
+          y[k] = a[k] + s / dk;
+        }
+        break;
+      }
+      case Op::atan:
+      case Op::asin:
+      case Op::acos:
+      case Op::atan2: {
+        // y' · d = N, with d = aux and N = a' (atan, asin), −a' (acos), x y' − y x' (atan2).
+        // Coefficient k−1 of y'·d: Σ_{j=0..k−1} d[j] (k−j) y[k−j] = N[k−1], hence
+        // y[k] = (N[k−1] − Σ_{j=1..k−1} d[j] (k−j) y[k−j]) / (k d[0]).
+        if (k == 0) {
+          if (n.op == Op::atan2) {
+            if (a[0] == 0.0 && b[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
+            y[0] = std::atan2(a[0], b[0]);
+          } else if (n.op == Op::atan) {
+            y[0] = std::atan(a[0]);
+          } else {
+            if (std::fabs(a[0]) > 1.0) return fail(TaylorStatus::domain, id);
+            y[0] = n.op == Op::asin ? std::asin(a[0]) : std::acos(a[0]);
+          }
+        } else {
+          double num = 0.0;
+          if (n.op == Op::atan2) {
+            for (int j = 0; j < k; ++j) num += static_cast<double>(k - j) * (b[j] * a[k - j] - a[j] * b[k - j]);
+          } else {
+            num = n.op == Op::acos ? -dk * a[k] : dk * a[k];
+          }
+          for (int j = 1; j < k; ++j) num -= w[j] * static_cast<double>(k - j) * y[k - j];
+          y[k] = num / (dk * w[0]);
+        }
+        break;
+      }
+    }
+    if (k == 0 && !std::isfinite(y[0])) return fail(TaylorStatus::non_finite, id);
+  }
+  return TaylorStatus::ok;
+}
+
+}  // namespace trajopt::taylor

@@ -1,0 +1,292 @@
+// The TSI stepper against exact solutions: decay, harmonic oscillator, two-body Kepler over 100
+// periods (issue 4 §4), order sweep, monotone convergence with tolerance, dense output, tape
+// caching per mode, and the explicit failure on √0 at the expansion point.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "integrators/taylor/taylor_stepper.hpp"
+#include "taylor/test_systems.hpp"
+
+namespace trajopt::taylor {
+namespace {
+
+using namespace trajopt::taylor::testing;
+using integrators::StepControl;
+using integrators::StepStatus;
+using integrators::ToleranceSettings;
+
+ToleranceSettings tolerances(double rtol, double atol) {
+  ToleranceSettings t;
+  t.rtol = rtol;
+  t.atol_position_m = t.atol_velocity_mps = t.atol_mass_kg = t.atol_other = atol;
+  return t;
+}
+
+// Integrates from t0 to t1 exactly (the last step clipped by h_max), as the driver will.
+template <class Sys>
+StepStatus integrate(TaylorStepper<Sys>& st, const Sys& sys, double t0, double t1,
+                     typename TaylorStepper<Sys>::State& x) {
+  const auto m = sys.initial_mode(t0, x.data());
+  st.reset(t0, x, 0.0);
+  double t = t0;
+  typename TaylorStepper<Sys>::State xn = x;
+  while (t < t1) {
+    double h = 0;
+    const StepStatus s = st.step(sys, m, t, x, t1 - t, h, xn);
+    if (s != StepStatus::ok) return s;
+    t = (t1 - t <= h) ? t1 : t + h;
+    x = xn;
+  }
+  return StepStatus::ok;
+}
+
+TEST(TaylorStepper, ExponentialDecayMatchesExactSolution) {
+  const Decay sys;
+  for (const int order : {5, 10, 20, 30}) {
+    TaylorStepper<Decay> st(tolerances(1e-14, 1e-300), {}, {.order = order});
+    TaylorStepper<Decay>::State x;
+    x << 2.0;
+    ASSERT_EQ(integrate(st, sys, 0.0, 10.0, x), StepStatus::ok);
+    const double exact = 2.0 * std::exp(-0.7 * 10.0);
+    // Local errors ≤ tol add up over the steps (order 5 needs ~10⁴ of them); from order 10 on
+    // the whole run stays at round-off level.
+    const double bound = order < 10 ? 1e-14 * static_cast<double>(st.counters().steps) : 2e-14;
+    EXPECT_NEAR(x[0], exact, bound * exact) << "order " << order;
+    EXPECT_EQ(st.counters().steps, st.counters().rhs_evaluations);
+  }
+}
+
+TEST(TaylorStepper, HarmonicOscillatorOverTenPeriods) {
+  const Oscillator sys;
+  TaylorStepper<Oscillator> st(tolerances(1e-14, 1e-16), {}, {.order = 20});
+  TaylorStepper<Oscillator>::State x;
+  x << 1.0, 0.0;
+  const double T = 10 * std::numbers::pi;  // 10 periods of ω = 2
+  ASSERT_EQ(integrate(st, sys, 0.0, T, x), StepStatus::ok);
+  EXPECT_NEAR(x[0], 1.0, 1e-13);
+  EXPECT_NEAR(x[1], 0.0, 1e-13);
+  // Dense output inside the last step is the Taylor polynomial: exact to the same accuracy.
+  const double t0 = st.last_step_start(), h = st.last_step_size();
+  TaylorStepper<Oscillator>::State xd;
+  for (const double f : {0.0, 0.25, 0.5, 0.9}) {
+    const double t = t0 + f * h;
+    st.dense(t, xd);
+    EXPECT_NEAR(xd[0], std::cos(2 * t), 1e-13) << f;
+    EXPECT_NEAR(xd[1], -2 * std::sin(2 * t), 1e-13) << f;
+    TaylorStepper<Oscillator>::State xs;
+    ASSERT_EQ(st.state_at(sys, {}, t, xs), StepStatus::ok);
+    EXPECT_EQ(xs, xd);
+  }
+}
+
+struct KeplerResult {
+  double pos_err, vel_err, energy_err;
+  std::int64_t steps;
+};
+
+// 3-D inclined ellipse, e = 0.2, μ = a = 1: relative errors vs the analytic solution.
+template <class Sys = Kepler>
+KeplerResult kepler_run(int order, double tol, double periods, StepSizeRule rule = StepSizeRule::jorba_zou,
+                        bool compensated = true) {
+  const KeplerOrbit orbit;
+  const Sys sys;
+  TaylorStepper<Sys> st(tolerances(tol, 0.0), {}, {.order = order, .rule = rule, .compensated_summation = compensated});
+  typename TaylorStepper<Sys>::State x;
+  const auto s0 = orbit.state(0);
+  for (int i = 0; i < 6; ++i) x[i] = static_cast<double>(s0[static_cast<std::size_t>(i)]);
+  const double T = static_cast<double>(periods * orbit.period());
+  EXPECT_EQ(integrate(st, sys, 0.0, T, x), StepStatus::ok);
+  const auto s1 = orbit.state(T);
+  long double dp = 0, dv = 0, r = 0, v = 0;
+  for (int i = 0; i < 3; ++i) {
+    dp += std::pow(x[i] - s1[static_cast<std::size_t>(i)], 2);
+    dv += std::pow(x[i + 3] - s1[static_cast<std::size_t>(i + 3)], 2);
+    r += std::pow(s1[static_cast<std::size_t>(i)], 2);
+    v += std::pow(s1[static_cast<std::size_t>(i + 3)], 2);
+  }
+  const long double rr = std::sqrt(static_cast<long double>(x[0]) * x[0] + static_cast<long double>(x[1]) * x[1] +
+                                   static_cast<long double>(x[2]) * x[2]);
+  const long double vv = static_cast<long double>(x[3]) * x[3] + static_cast<long double>(x[4]) * x[4] +
+                         static_cast<long double>(x[5]) * x[5];
+  const long double E = vv / 2 - orbit.mu / rr;
+  return {static_cast<double>(std::sqrt(dp / r)), static_cast<double>(std::sqrt(dv / v)),
+          static_cast<double>(std::fabs((E - orbit.energy()) / orbit.energy())), st.counters().steps};
+}
+
+TEST(TaylorStepper, KeplerHundredPeriodsToOneInTenToTheTwelve) {
+  // issue 4 §4: energy and the analytic Kepler solution < 1e-12 relative after 100 periods,
+  // order 20–25, tolerance 1e-15.
+  for (const int order : {20, 25}) {
+    const KeplerResult r = kepler_run(order, 1e-15, 100);
+    EXPECT_LT(r.pos_err, 1e-12) << "order " << order;
+    EXPECT_LT(r.vel_err, 1e-12) << "order " << order;
+    EXPECT_LT(r.energy_err, 1e-12) << "order " << order;
+    RecordProperty("steps_order_" + std::to_string(order), static_cast<int>(r.steps));
+  }
+}
+
+TEST(TaylorStepper, KeplerWrittenWithSqrtGivesTheSameOrbit) {
+  const KeplerResult r = kepler_run<KeplerSqrt>(20, 1e-15, 100);
+  EXPECT_LT(r.pos_err, 1e-12);
+  EXPECT_LT(r.energy_err, 1e-12);
+}
+
+TEST(TaylorStepper, KeplerOrderSweepIsAccurateAtEveryOrder) {
+  for (const int order : {10, 15, 20, 25, 30, 40}) {
+    const KeplerResult r = kepler_run(order, 1e-14, 10);
+    EXPECT_LT(r.pos_err, 1e-11) << "order " << order;
+    EXPECT_LT(r.energy_err, 1e-12) << "order " << order;
+  }
+}
+
+TEST(TaylorStepper, ScottMartiniRuleIsAlsoAccurate) {
+  for (const int order : {15, 20, 25}) {
+    const KeplerResult r = kepler_run(order, 1e-14, 10, StepSizeRule::scott_martini);
+    EXPECT_LT(r.pos_err, 1e-11) << "order " << order;
+  }
+}
+
+TEST(TaylorStepper, ErrorDecreasesMonotonicallyWithTolerance) {
+  // Above the round-off floor (~1e-13 after 10 periods): tighter tolerance, smaller error; at a
+  // fixed order also more steps (with auto order the order grows instead).
+  for (const int order : {0 /* auto */, 12, 20}) {
+    double prev = 1.0;
+    std::int64_t prev_steps = 0;
+    for (const double tol : {1e-6, 1e-8, 1e-10, 1e-12}) {
+      const KeplerResult r = kepler_run(order, tol, 10);
+      EXPECT_LT(r.pos_err, prev) << "order " << order << " tol " << tol;
+      if (order > 0) {
+        EXPECT_GT(r.steps, prev_steps) << "order " << order << " tol " << tol;
+      }
+      EXPECT_LT(r.pos_err, 1e3 * tol) << "order " << order << " tol " << tol;  // error tracks the tolerance
+      prev = r.pos_err;
+      prev_steps = r.steps;
+    }
+  }
+}
+
+TEST(TaylorStepper, AutoOrderFollowsJorbaZou) {
+  EXPECT_EQ(auto_order(1e-16), 20);  // ceil(18.42) + 1
+  EXPECT_EQ(auto_order(1e-10), 13);  // ceil(11.51) + 1
+  TaylorStepper<Kepler> st(tolerances(1e-15, 0.0), {}, {.order = 0});
+  EXPECT_EQ(st.order(), auto_order(1e-15));
+}
+
+TEST(TaylorStepper, LowOrdersConverge) {
+  // Order 1 is the explicit Euler method with a Taylor step-size rule: still convergent.
+  const Decay sys;
+  double prev = 1.0;
+  for (const double tol : {1e-3, 1e-4, 1e-5}) {
+    TaylorStepper<Decay> st(tolerances(tol, 1e-300), {}, {.order = 1});
+    TaylorStepper<Decay>::State x;
+    x << 1.0;
+    ASSERT_EQ(integrate(st, sys, 0.0, 2.0, x), StepStatus::ok);
+    const double err = std::abs(x[0] - std::exp(-1.4));
+    EXPECT_LT(err, prev);
+    prev = err;
+  }
+  EXPECT_LT(prev, 1e-3);
+}
+
+TEST(TaylorStepper, NeverExceedsHmaxAndReusesTheExpansionWhenRestepped) {
+  const Kepler sys;
+  TaylorStepper<Kepler> st(tolerances(1e-12, 0.0), {}, {.order = 20});
+  TaylorStepper<Kepler>::State x = TaylorStepper<Kepler>::State::Zero(), xn = x;
+  const auto s0 = KeplerOrbit{}.state(0);
+  for (int i = 0; i < 6; ++i) x[i] = static_cast<double>(s0[static_cast<std::size_t>(i)]);
+  st.reset(0, x, 0);
+  double h = 0;
+  ASSERT_EQ(st.step(sys, {}, 0.0, x, 100.0, h, xn), StepStatus::ok);
+  const double h_free = h;
+  EXPECT_GT(h_free, 0.01);
+  EXPECT_LT(h_free, 100.0);
+  TaylorStepper<Kepler>::State x_half;
+  ASSERT_EQ(st.step(sys, {}, 0.0, x, 0.5 * h_free, h, x_half), StepStatus::ok);
+  EXPECT_EQ(h, 0.5 * h_free);
+  EXPECT_EQ(st.counters().rhs_evaluations, 1);  // same (t, x, mode): no new expansion
+  EXPECT_EQ(st.counters().steps, 2);
+  // The shortened step is the same polynomial evaluated earlier.
+  TaylorStepper<Kepler>::State xd;
+  st.dense(0.5 * h_free, xd);
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(x_half[i], xd[i], 1e-15);
+}
+
+TEST(TaylorStepper, SwitchingFunctionPolynomialMatchesTheState) {
+  const Decay sys;
+  TaylorStepper<Decay> st(tolerances(1e-14, 1e-300), {}, {.order = 20});
+  TaylorStepper<Decay>::State x = TaylorStepper<Decay>::State::Zero(), xn = x;
+  x << 1.0;
+  st.reset(0, x, 0);
+  double h = 0;
+  ASSERT_EQ(st.step(sys, {}, 0.0, x, 10.0, h, xn), StepStatus::ok);
+  for (const double f : {0.0, 0.3, 1.0}) {
+    const double t = f * h;
+    EXPECT_NEAR(st.switching_at(0, t), std::exp(-0.7 * t) - 0.5, 1e-14) << f;
+  }
+}
+
+// A two-mode system: x' = a_m x with a_0 = −1, a_1 = +0.5.
+struct TwoModes : SmoothSystem<TwoModes> {
+  struct Mode {
+    int which = 0;
+  };
+  static constexpr int N = 1;
+  static constexpr std::array<ode::StateKind, 1> state_kinds{ode::StateKind::other};
+  Mode initial_mode(double, const double*) const { return {}; }
+  int num_switches(const Mode&) const { return 0; }
+  template <class S> void switching(const S&, const S*, const Mode&, S*) const {}
+  double next_time_event(double, const Mode&) const { return ode::never; }
+  ode::EventAction on_time_event(double, double*, Mode&) const { return {}; }
+  ode::EventAction on_switch(int, int, double, double*, Mode&) const { return {}; }
+  template <class S> void rhs(const S&, const S* x, S* dx, const Mode& m) const { dx[0] = (m.which == 0 ? -1.0 : 0.5) * x[0]; }
+};
+
+TEST(TaylorStepper, TapesAreRecordedOncePerMode) {
+  const TwoModes sys;
+  TaylorStepper<TwoModes> st(tolerances(1e-13, 1e-300), {}, {.order = 15});
+  TaylorStepper<TwoModes>::State x = TaylorStepper<TwoModes>::State::Zero(), xn = x;
+  x << 1.0;
+  double t = 0, h = 0;
+  for (int i = 0; i < 50; ++i) {
+    const TwoModes::Mode m{(i / 10) % 2};
+    ASSERT_EQ(st.step(sys, m, t, x, 0.05, h, xn), StepStatus::ok);
+    t += h;
+    x = xn;
+  }
+  EXPECT_EQ(st.taylor_system().num_recordings(), 2u);
+  // 30 steps in mode 0, 20 in mode 1 of 0.05 each: x = exp(−1.5 + 0.5).
+  EXPECT_NEAR(x[0], std::exp(-1.5 + 0.5), 1e-13);
+}
+
+// √(v²) as |v| at v = 0: the series does not exist; the stepper reports it, no NaN state.
+struct RestStart : SmoothSystem<RestStart> {
+  static constexpr int N = 2;
+  static constexpr std::array<ode::StateKind, 2> state_kinds{ode::StateKind::position, ode::StateKind::velocity};
+  template <class S> void rhs(const S&, const S* x, S* dx, const Mode&) const {
+    dx[0] = x[1];
+    dx[1] = 1.0 - 0.1 * sm::sqrt(x[1] * x[1]) * x[1];  // thrust minus drag ∝ |v| v
+  }
+};
+
+TEST(TaylorStepper, SqrtOfExactZeroAtTheExpansionPointIsReportedNotNaN) {
+  const RestStart sys;
+  TaylorStepper<RestStart> st(tolerances(1e-12, 1e-12), {}, {.order = 20});
+  TaylorStepper<RestStart>::State x = TaylorStepper<RestStart>::State::Zero(), xn = x;
+  x << 0.0, 0.0;
+  double h = 1;
+  EXPECT_EQ(st.step(sys, {}, 0.0, x, 1.0, h, xn), StepStatus::non_finite);
+  EXPECT_EQ(h, 0.0);
+  EXPECT_EQ(st.last_taylor_status(), TaylorStatus::zero_sqrt);
+  ASSERT_GE(st.last_failed_node(), 0);
+  EXPECT_EQ(st.last_expansion()->tape().nodes()[static_cast<std::size_t>(st.last_failed_node())].op, Op::sqrt);
+  // Just after rest the expansion exists, and the solution agrees with v ≈ t (drag ∝ t²).
+  x << 0.0, 1e-6;
+  ASSERT_EQ(st.step(sys, {}, 1e-6, x, 1e-3, h, xn), StepStatus::ok);
+  EXPECT_TRUE(xn.allFinite());
+  EXPECT_NEAR(xn[1], 1e-6 + h, 1e-9);
+}
+
+}  // namespace
+}  // namespace trajopt::taylor
