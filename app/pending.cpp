@@ -12,7 +12,6 @@ int pending(const char* what) {
   return exit_usage;
 }
 }  // namespace
-int run_propagate(const PropagateOptions&) { return pending("propagate"); }
 int run_optimise(const RunOptions&) { return pending("run"); }
 int run_bench(const BenchOptions&) { return pending("bench"); }
 }  // namespace trajopt::app

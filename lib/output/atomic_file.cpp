@@ -37,3 +37,11 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 }
 
 }  // namespace trajopt::output
+
+namespace trajopt::output {
+
+void write_files_atomically(const std::filesystem::path& dir, const FileSet& files) {
+  for (const auto& [name, content] : files) write_file_atomically(dir / name, content);
+}
+
+}  // namespace trajopt::output

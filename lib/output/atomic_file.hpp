@@ -12,3 +12,15 @@ namespace trajopt::output {
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 }  // namespace trajopt::output
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace trajopt::output {
+
+// A set of named files (name → content) written into one directory, each atomically.
+using FileSet = std::vector<std::pair<std::string, std::string>>;
+void write_files_atomically(const std::filesystem::path& dir, const FileSet& files);
+
+}  // namespace trajopt::output

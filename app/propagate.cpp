@@ -1,0 +1,109 @@
+// `trajopt propagate SCENARIO [--params parameters.csv]`: one propagation of the scenario's
+// nominal guidance (or the given parameters) with the configured integrator; writes
+// trajectory.csv, events.csv, final_state.csv, summary.csv, parameters.csv.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "mission/ascent_evaluation.hpp"
+#include "mission/ascent_from_scenario.hpp"
+#include "mission/propagation_run.hpp"
+#include "mission/simple_systems.hpp"
+#include "output/atomic_file.hpp"
+#include "output/csv.hpp"
+#include "output/result_tables.hpp"
+#include "scenario/load.hpp"
+#include "summary.hpp"
+
+namespace trajopt::app {
+namespace {
+
+template <class Sys>
+Eigen::Matrix<double, Sys::N, 1> to_state(const std::array<double, Sys::N>& a) {
+  Eigen::Matrix<double, Sys::N, 1> x;
+  for (int i = 0; i < Sys::N; ++i) x[i] = a[static_cast<std::size_t>(i)];
+  return x;
+}
+
+}  // namespace
+
+int run_propagate(const PropagateOptions& o) {
+  scenario::Scenario sc;
+  std::vector<output::ParameterRow> params;
+  try {
+    sc = scenario::load_scenario(o.common.scenario, o.common.sets);
+    if (!o.params_csv.empty()) params = read_parameters_csv(o.params_csv);
+  } catch (const scenario::ScenarioError& e) {
+    fmt::print(stderr, "trajopt propagate: {}\n", e.what());
+    return exit_usage;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "trajopt propagate: {}\n", e.what());
+    return exit_usage;
+  }
+  const double wall0 = wall_seconds();
+  mission::PropagationReport rep;
+  output::KeyValueTable summary;
+  begin_summary(summary, sc, "propagate");
+  std::vector<output::ParameterRow> param_rows;
+  try {
+    switch (sc.kind) {
+      case scenario::Kind::falling_body: {
+        const auto sys = mission::falling_body_system(sc);
+        rep = mission::run_propagation(sys, sc.integrator, 0.0, to_state<ode::FallingBodySystem>(sys.initial_state()),
+                                       sc.propagation.end_time_s, sc.output.sample_step_s);
+        break;
+      }
+      case scenario::Kind::kepler: {
+        const ode::TwoBodySystem sys(mission::two_body_config(sc));
+        rep = mission::run_propagation(sys, sc.integrator, 0.0, to_state<ode::TwoBodySystem>(sys.initial_state()),
+                                       sc.propagation.end_time_s, sc.output.sample_step_s);
+        add_orbit_summary(summary, sc.body, rep.final_x);
+        break;
+      }
+      case scenario::Kind::ascent: {
+        if (sc.parameter_mode()) {
+          auto values = mission::nominal_parameters(sc);
+          double reserve = -1.0;  // < 0: the reserve that exactly covers the insertion burn
+          if (!params.empty()) apply_parameter_rows(sc, params, values, reserve);
+          const auto ev = mission::evaluate_ascent(sc, values, reserve, true);
+          rep = ev.propagation;
+          add_ascent_summary(summary, sc, ev);
+          param_rows = mission::parameter_rows(sc, values, ev.insertion_reserve_kg);
+        } else {
+          const ode::AscentSystem sys(mission::ascent_config_explicit(sc));
+          rep = mission::run_propagation(sys, sc.integrator, 0.0, to_state<ode::AscentSystem>(sys.initial_state()),
+                                         sys.config().end.end_time_s, sc.output.sample_step_s);
+          summary.set("GLOM_kg", sys.config().initial_mass_kg);
+          add_orbit_summary(summary, sc.body, rep.final_x);
+        }
+        break;
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    // Inconsistencies only the model layer can see (e.g. overlapping phases): invalid input.
+    fmt::print(stderr, "trajopt propagate: {}: {}\n", o.common.scenario, e.what());
+    return exit_usage;
+  }
+  add_propagation_summary(summary, sc, rep, wall_seconds() - wall0);
+  const std::filesystem::path out = output_dir(o.common, sc);
+  try {
+    output::write_files_atomically(
+        out, {{"trajectory.csv", output::trajectory_table(rep.trajectory).text()},
+              {"events.csv", output::events_table(rep.events).text()},
+              {"final_state.csv", output::trajectory_table({rep.final_state}).text()},
+              {"parameters.csv", output::parameters_table(param_rows).text()},
+              {"summary.csv", summary.text()}});
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "trajopt propagate: {}\n", e.what());
+    return exit_failed;
+  }
+  if (!o.common.quiet)
+    fmt::print(stderr, "propagate {}: {} ({}), {} steps, {} events, cpu {:.3f} s → {}\n", sc.name,
+               integrators::to_string(rep.status), rep.message, rep.counters.steps, rep.event_count,
+               rep.cpu_s, out.string());
+  return rep.success() ? exit_ok : exit_failed;
+}
+
+}  // namespace trajopt::app

@@ -1,0 +1,147 @@
+#include "summary.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/constants.hpp"
+#include "core/elements.hpp"
+#include "mission/stepper_factory.hpp"
+#include "scenario/load.hpp"
+
+namespace trajopt::app {
+
+double wall_seconds() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+std::filesystem::path output_dir(const CommonOptions& o, const scenario::Scenario& s) {
+  if (!o.out_dir.empty()) return o.out_dir;
+  return std::filesystem::path("results") / s.name;
+}
+
+void begin_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const char* command) {
+  kv.set("scenario", s.name).set("command", command).set("status", "ok");
+}
+
+void add_orbit_summary(output::KeyValueTable& kv, const scenario::Body& body, const std::vector<double>& x) {
+  if (x.size() < 6) return;
+  const Vec3<double> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
+  const double energy = 0.5 * squared_norm(v) - body.mu_m3ps2 / norm(r);
+  if (energy < 0) {
+    const auto ap = elements::apsides_from_state(r, v, body.mu_m3ps2);
+    kv.set("final_periapsis_altitude_m", ap.periapsis_m - body.radius_m);
+    kv.set("final_apoapsis_altitude_m", ap.apoapsis_m - body.radius_m);
+  } else {
+    kv.set("final_periapsis_altitude_m", "unbound").set("final_apoapsis_altitude_m", "unbound");
+  }
+  kv.set("final_inclination_deg",
+         elements::kepler_from_cartesian(r, v, body.mu_m3ps2).inclination_rad / constants::deg);
+  kv.set("final_specific_energy_jpkg", energy);
+}
+
+void add_ascent_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const mission::AscentEvaluation& ev) {
+  kv.set("GLOM_kg", ev.glom_kg);
+  double prop = ev.insertion_reserve_kg;
+  for (std::size_t i = 0; i < ev.stage_propellant_kg.size(); ++i) {
+    kv.set(fmt::format("stage{}_propellant_kg", i + 1), ev.stage_propellant_kg[i]);
+    prop += ev.stage_propellant_kg[i];
+  }
+  kv.set("propellant_kg", prop);
+  kv.set("insertion_reserve_kg", ev.insertion_reserve_kg);
+  kv.set("insertion", ev.reached_insertion ? "done" : "not reached");
+  if (!ev.failure.empty()) kv.set("failure", ev.failure);
+  if (ev.reached_insertion) {
+    kv.set("insertion_delta_v_mps", ev.insertion_delta_v_mps);
+    kv.set("insertion_propellant_kg", ev.insertion_propellant_kg);
+    kv.set("coast_apoapsis_altitude_m", ev.coast_apoapsis_radius_m - s.body.radius_m);
+    kv.set("final_periapsis_altitude_m", ev.final_periapsis_altitude_m);
+    kv.set("final_apoapsis_altitude_m", ev.final_apoapsis_altitude_m);
+    kv.set("final_inclination_deg", ev.final_inclination_deg);
+  }
+}
+
+void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario& s) {
+  const auto& in = s.integrator;
+  kv.set("integrator", mission::method_name(in));
+  if (in.method == scenario::Method::tsi) {
+    kv.set("order", static_cast<long long>(mission::effective_tsi_order(in)));
+    kv.set("order_setting", in.order > 0 ? std::to_string(in.order) : std::string("auto"));
+    kv.set("tsi_step_rule", scenario::to_string(in.tsi_step_rule));
+  } else {
+    kv.set("order", "");
+  }
+  if (in.method == scenario::Method::rk4) {
+    kv.set("tolerance", "").set("step_s", in.step_s);
+  } else {
+    kv.set("tolerance", in.tolerance).set("step_s", in.step_s);
+    kv.set("atol_position_m", in.atol_position_m).set("atol_velocity_mps", in.atol_velocity_mps);
+    kv.set("atol_mass_kg", in.atol_mass_kg);
+  }
+}
+
+void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario& s,
+                             const mission::PropagationReport& rep, double wall_s) {
+  if (!rep.success()) kv.set("status", "propagation_failed");
+  kv.set("propagation_status", integrators::to_string(rep.status));
+  kv.set("message", rep.message);
+  kv.set("final_time_s", rep.final_time_s);
+  kv.set("propagations", 1);
+  kv.set("steps", static_cast<long long>(rep.counters.steps));
+  kv.set("rejected_steps", static_cast<long long>(rep.counters.rejected_steps));
+  kv.set("rhs_evaluations", static_cast<long long>(rep.counters.rhs_evaluations));
+  kv.set("events", static_cast<long long>(rep.event_count));
+  kv.set("cpu_s", rep.cpu_s);
+  kv.set("wall_s", wall_s);
+  add_integrator_summary(kv, s);
+}
+
+std::vector<output::ParameterRow> read_parameters_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot read {}", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  output::CsvDocument doc;
+  try {
+    doc = output::parse_csv(ss.str());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}:{}", path, e.what()));
+  }
+  const std::vector<std::string> expected{"name", "value", "lower", "upper", "unit", "active"};
+  if (doc.header != expected)
+    throw std::runtime_error(fmt::format("{}:1: expected the columns name,value,lower,upper,unit,active", path));
+  std::vector<output::ParameterRow> rows;
+  for (std::size_t i = 0; i < doc.rows.size(); ++i) {
+    const auto& r = doc.rows[i];
+    auto num = [&](std::size_t c) {
+      char* end = nullptr;
+      const double v = std::strtod(r[c].c_str(), &end);
+      if (r[c].empty() || *end != '\0')
+        throw std::runtime_error(fmt::format("{}:{}: {}: '{}' is not a number", path, i + 2, expected[c], r[c]));
+      return v;
+    };
+    rows.push_back({r[0], num(1), num(2), num(3), r[4], r[5] == "true"});
+  }
+  return rows;
+}
+
+void apply_parameter_rows(const scenario::Scenario&, const std::vector<output::ParameterRow>& rows,
+                          std::vector<double>& values, double& reserve) {
+  const auto& names = scenario::ascent_parameter_names();
+  for (const auto& row : rows) {
+    if (row.name == mission::reserve_parameter_name) {
+      reserve = row.value;
+      continue;
+    }
+    const auto it = std::find(names.begin(), names.end(), row.name);
+    if (it == names.end()) throw std::runtime_error(fmt::format("parameters.csv: unknown parameter '{}'", row.name));
+    values[static_cast<std::size_t>(it - names.begin())] = row.value;
+  }
+}
+
+}  // namespace trajopt::app

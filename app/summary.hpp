@@ -1,0 +1,38 @@
+#pragma once
+// Pieces shared by the subcommands that write result sets: the output directory, summary.csv
+// sections, and reading parameters.csv back (`propagate --params`).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "mission/ascent_evaluation.hpp"
+#include "mission/propagation_run.hpp"
+#include "output/csv.hpp"
+#include "output/result_tables.hpp"
+#include "scenario/scenario.hpp"
+
+namespace trajopt::app {
+
+double wall_seconds();
+
+// --out, or results/<scenario name>/.
+std::filesystem::path output_dir(const CommonOptions& o, const scenario::Scenario& s);
+
+void begin_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const char* command);
+// Final orbit (periapsis/apoapsis altitude, inclination) of a Cartesian state about the body.
+void add_orbit_summary(output::KeyValueTable& kv, const scenario::Body& body, const std::vector<double>& x);
+void add_ascent_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const mission::AscentEvaluation& ev);
+// Status, counters, times, integrator settings.
+void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario& s,
+                             const mission::PropagationReport& rep, double wall_s);
+void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario& s);
+
+// Reads a parameters.csv (as written by run/propagate). Throws std::runtime_error naming the
+// file and line on malformed content.
+std::vector<output::ParameterRow> read_parameters_csv(const std::string& path);
+// Overwrites `values` (seed order) and `reserve` from rows; unknown names are an error.
+void apply_parameter_rows(const scenario::Scenario& s, const std::vector<output::ParameterRow>& rows,
+                          std::vector<double>& values, double& reserve);
+
+}  // namespace trajopt::app

@@ -1,0 +1,107 @@
+#include "mission/ascent_evaluation.hpp"
+
+#include <cmath>
+
+#include "core/constants.hpp"
+#include "core/elements.hpp"
+#include "mission/ascent_from_scenario.hpp"
+#include "models/propulsion.hpp"
+#include "ode/ascent.hpp"
+#include "scenario/load.hpp"
+
+namespace trajopt::mission {
+namespace {
+
+double dry_mass_at_insertion(const scenario::Scenario& s) {
+  return s.vehicle.payload_kg + s.vehicle.stages.back().inert_kg;
+}
+
+AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<double>& params,
+                               double reserve_kg, bool record) {
+  AscentEvaluation ev;
+  ev.insertion_reserve_kg = reserve_kg;
+  // Lift-off mass from the loaded propellant: burned per stage + the insertion reserve.
+  ode::AscentConfig cfg = ascent_config_from_parameters(s, params, 0.0);
+  ev.stage_propellant_kg = propellant_burned_kg(cfg);
+  double m0 = s.vehicle.payload_kg + reserve_kg;
+  for (std::size_t i = 0; i < s.vehicle.stages.size(); ++i)
+    m0 += s.vehicle.stages[i].inert_kg + ev.stage_propellant_kg[i];
+  cfg.initial_mass_kg = m0;
+  ev.glom_kg = m0;
+  ev.target_periapsis_radius_m = s.body.radius_m + cfg.insertion.target_periapsis_altitude_m;
+
+  const ode::AscentSystem sys(std::move(cfg));
+  const auto x0a = sys.initial_state();
+  Eigen::Matrix<double, 7, 1> x0;
+  for (int i = 0; i < 7; ++i) x0[i] = x0a[static_cast<std::size_t>(i)];
+  ev.propagation = run_propagation(sys, s.integrator, 0.0, x0, sys.config().end.end_time_s,
+                                   s.output.sample_step_s, record);
+  const auto& rep = ev.propagation;
+  ev.propagated = rep.success();
+  if (!ev.propagated) {
+    ev.failure = std::string("propagation ") + std::string(integrators::to_string(rep.status)) + ": " + rep.message;
+    return ev;
+  }
+  const bool inserted = !rep.events.empty() && rep.events.back().event == "apoapsis+insertion" &&
+                        rep.pre_event_x.size() == 7;
+  if (!inserted) {
+    ev.failure = rep.events.empty() ? "no insertion" : "ended with " + rep.events.back().event;
+    return ev;
+  }
+  const auto ins = sys.insertion_at(rep.pre_event_x.data());
+  const Vec3<double> rp{rep.pre_event_x[0], rep.pre_event_x[1], rep.pre_event_x[2]};
+  ev.coast_apoapsis_radius_m = norm(rp);
+  if (!ins.feasible) {
+    ev.failure = "target orbit unreachable from the coast apoapsis";
+    return ev;
+  }
+  ev.reached_insertion = true;
+  ev.insertion_delta_v_mps = ins.delta_v_mps;
+  ev.insertion_propellant_kg = ins.propellant_kg;
+  const Vec3<double> r{rep.final_x[0], rep.final_x[1], rep.final_x[2]};
+  const Vec3<double> v{rep.final_x[3], rep.final_x[4], rep.final_x[5]};
+  const auto ap = elements::apsides_from_state(r, v, s.body.mu_m3ps2);
+  ev.final_periapsis_altitude_m = ap.periapsis_m - s.body.radius_m;
+  ev.final_apoapsis_altitude_m = ap.apoapsis_m - s.body.radius_m;
+  ev.final_inclination_deg = elements::kepler_from_cartesian(r, v, s.body.mu_m3ps2).inclination_rad / constants::deg;
+  return ev;
+}
+
+}  // namespace
+
+AscentEvaluation evaluate_ascent(const scenario::Scenario& s, const std::vector<double>& params,
+                                 double reserve_kg, bool record) {
+  if (reserve_kg >= 0) return evaluate_once(s, params, reserve_kg, record);
+  // Self-consistent reserve: the burn needs m_apo(1 − E) with m_apo = m_dry + reserve.
+  const double m_dry = dry_mass_at_insertion(s);
+  const auto& last = s.vehicle.stages.back();
+  const double isp = last.thrust_table.empty() ? last.isp_s : last.thrust_table.back().isp_s;
+  double r = 0.0;
+  AscentEvaluation ev;
+  for (int it = 0; it < 8; ++it) {
+    ev = evaluate_once(s, params, r, false);
+    if (!ev.reached_insertion) break;
+    const double E = std::exp(-std::abs(ev.insertion_delta_v_mps) / (constants::g0 * isp));
+    const double r_new = m_dry * (1.0 - E) / E;
+    const bool done = std::abs(r_new - r) < 1e-9 * std::max(1.0, r_new);
+    r = r_new;
+    if (done) break;
+  }
+  return evaluate_once(s, params, r, record);
+}
+
+std::vector<output::ParameterRow> parameter_rows(const scenario::Scenario& s,
+                                                 const std::vector<double>& params,
+                                                 double reserve_kg) {
+  std::vector<output::ParameterRow> rows;
+  const auto& names = scenario::ascent_parameter_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto* p = s.parameter(names[i]);
+    rows.push_back({names[i], params[i], p ? p->lower : params[i], p ? p->upper : params[i],
+                    scenario::ascent_parameter_unit(names[i]), p && p->active});
+  }
+  rows.push_back({reserve_parameter_name, reserve_kg, 0.0, scenario::unbounded, "kg", true});
+  return rows;
+}
+
+}  // namespace trajopt::mission

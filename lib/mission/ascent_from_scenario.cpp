@@ -1,0 +1,277 @@
+#include "mission/ascent_from_scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "models/propulsion.hpp"
+#include "scenario/load.hpp"
+
+namespace trajopt::mission {
+namespace {
+
+models::AngleProgram angle_program(const scenario::AngleProgram& p, double fallback_deg) {
+  if (!p.used()) return models::AngleProgram::constant(fallback_deg);
+  if (p.is_constant()) return models::AngleProgram::constant(p.deg.front());
+  return {p.t_s, p.deg};
+}
+
+models::Stage stage_from(const scenario::Stage& s) {
+  models::Stage m;
+  m.name = s.name;
+  m.thrust_n = s.thrust_n;
+  m.isp_s = s.isp_s;
+  m.inert_mass_kg = s.inert_kg;
+  for (const auto& p : s.thrust_table) {
+    m.table.time_s.push_back(p.time_s);
+    m.table.thrust_n.push_back(p.thrust_n);
+    m.table.isp_s.push_back(p.isp_s);
+  }
+  return m;
+}
+
+models::SteeringLaw law_from(scenario::Steering s) {
+  switch (s) {
+    case scenario::Steering::vertical: return models::SteeringLaw::vertical;
+    case scenario::Steering::angles: return models::SteeringLaw::angles;
+    case scenario::Steering::along_ground_velocity: return models::SteeringLaw::along_ground_velocity;
+    case scenario::Steering::gimbal: return models::SteeringLaw::gimbal;
+  }
+  return models::SteeringLaw::vertical;
+}
+
+}  // namespace
+
+void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
+  c.name = s.name;
+  c.body.gravity.mu = s.body.mu_m3ps2;
+  c.body.gravity.reference_radius_m = s.body.radius_m;
+  c.body.gravity.use_j2 = s.body.j2 != 0.0;
+  c.body.gravity.j2 = s.body.j2;
+  c.body.reference_radius_m = s.body.radius_m;
+  c.body.rotation_rate_radps = s.body.rotation_rate_radps;
+
+  const auto& a = s.atmosphere;
+  c.atmosphere.adiabatic_index = a.gas.adiabatic_index;
+  c.atmosphere.specific_gas_constant = a.gas.universal_gas_constant_jpmolk / a.gas.molar_mass_kgpmol;
+  c.drag_enabled = a.model != scenario::AtmosphereModel::none && !s.aerodynamics.cd_mach.empty() &&
+                   s.aerodynamics.reference_area_m2 > 0.0;
+  switch (a.model) {
+    case scenario::AtmosphereModel::none:
+    case scenario::AtmosphereModel::mars_gram_2005_fit: {
+      c.atmosphere.kind = models::AtmosphereKind::mars_gram_2005_fit;
+      if (a.model == scenario::AtmosphereModel::none) break;  // drag off; T only for diagnostics
+      const auto& f = a.mars_gram_2005_fit;
+      auto& m = c.atmosphere.fit;
+      m.temperature_boundaries_km.clear();
+      m.temperature_coefficients.clear();
+      for (std::size_t i = 0; i < f.temperature_sections.size(); ++i) {
+        if (i > 0) m.temperature_boundaries_km.push_back(f.temperature_sections[i].lower_altitude_km);
+        m.temperature_coefficients.push_back(f.temperature_sections[i].coefficients_k);
+      }
+      m.log_density_coefficients = f.log_density_coefficients;
+      m.upper_limit_km = f.top_altitude_km();
+      m.scale_height_above_km = f.upper_density_scale_height_m / 1000.0;
+      m.temperature_above_k = f.upper_temperature_k;
+      break;
+    }
+    case scenario::AtmosphereModel::exponential:
+      c.atmosphere.kind = models::AtmosphereKind::exponential;
+      c.atmosphere.exponential.density_kgpm3 = a.exponential.surface_density_kgpm3;
+      c.atmosphere.exponential.scale_height_m = a.exponential.scale_height_m;
+      c.atmosphere.exponential.reference_altitude_m = a.exponential.reference_altitude_m;
+      c.atmosphere.exponential.temperature_k = a.exponential.temperature_k;
+      break;
+    case scenario::AtmosphereModel::table:
+      c.atmosphere.kind = models::AtmosphereKind::tabulated;
+      c.atmosphere.table = {};
+      for (const auto& r : a.table) {
+        c.atmosphere.table.altitude_m.push_back(r.altitude_m);
+        c.atmosphere.table.temperature_k.push_back(r.temperature_k);
+        c.atmosphere.table.density_kgpm3.push_back(r.density_kgpm3);
+      }
+      break;
+  }
+  if (!s.aerodynamics.cd_mach.empty()) {
+    c.aerodynamics.drag_coefficient.mach.clear();
+    c.aerodynamics.drag_coefficient.cd.clear();
+    for (const auto& p : s.aerodynamics.cd_mach) {
+      c.aerodynamics.drag_coefficient.mach.push_back(p.mach);
+      c.aerodynamics.drag_coefficient.cd.push_back(p.cd);
+    }
+  }
+  c.aerodynamics.reference_area_m2 = s.aerodynamics.reference_area_m2;
+  c.launch.latitude_deg = s.launch.latitude_deg;
+  c.launch.longitude_deg = s.launch.longitude_deg;
+  c.launch.altitude_m = s.launch.altitude_m;
+  for (const auto& st : s.vehicle.stages) c.stages.push_back(stage_from(st));
+}
+
+namespace {
+
+void apply_end(const scenario::Scenario& s, ode::AscentConfig& c) {
+  const auto& p = s.propagation;
+  switch (p.stop_at) {
+    case scenario::StopAt::time:
+      c.end.end_time_s = p.end_time_s;
+      break;
+    case scenario::StopAt::apoapsis:
+      c.end.end_time_s = p.max_time_s;
+      c.end.stop_at_apoapsis = true;
+      break;
+    case scenario::StopAt::insertion:
+      c.end.end_time_s = p.max_time_s;
+      c.end.stop_at_apoapsis = true;
+      c.insertion.enabled = true;
+      break;
+  }
+  if (s.target) {
+    c.insertion.target_periapsis_altitude_m = s.target->periapsis_altitude_m;
+    c.insertion.target_apoapsis_altitude_m = s.target->apoapsis_altitude_m;
+  }
+}
+
+}  // namespace
+
+ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s) {
+  if (s.parameter_mode()) throw std::invalid_argument("scenario is in parameter mode");
+  ode::AscentConfig c;
+  apply_environment(s, c);
+  for (const auto& b : s.burns) {
+    if (b.throttle != 1.0)
+      throw std::invalid_argument("burns: throttle other than 1 is not supported by the ascent model yet");
+    c.burns.push_back({b.stage - 1, b.start_s, b.duration_s});
+  }
+  // Separation: explicit time, else the end of the stage's last burn; never the last stage.
+  for (std::size_t i = 0; i + 1 < s.vehicle.stages.size(); ++i) {
+    const auto& st = s.vehicle.stages[i];
+    double t_sep = -1;
+    if (st.separation_s) {
+      t_sep = *st.separation_s;
+    } else {
+      for (const auto& b : s.burns)
+        if (b.stage == static_cast<int>(i) + 1) t_sep = std::max(t_sep, b.start_s + b.duration_s);
+    }
+    if (t_sep >= 0) c.separations.push_back({static_cast<int>(i), t_sep});
+  }
+  double start = 0.0;
+  for (const auto& ph : s.guidance.phases) {
+    models::GuidancePhase g;
+    g.name = ph.name;
+    g.start_s = start;
+    g.law = law_from(ph.steering);
+    if (ph.steering == scenario::Steering::gimbal) {
+      g.elevation = angle_program(ph.epsilon_deg, 0.0);
+      g.azimuth = angle_program(ph.psi_deg, 0.0);
+    } else {
+      g.elevation = angle_program(ph.elevation_deg, 90.0);
+      g.azimuth = angle_program(ph.azimuth_deg, 0.0);
+    }
+    c.phases.push_back(std::move(g));
+    start = ph.until_s;
+  }
+  if (s.vehicle.initial_mass_kg) {
+    c.initial_mass_kg = *s.vehicle.initial_mass_kg;
+  } else {
+    double m = s.vehicle.payload_kg;
+    for (const auto& st : s.vehicle.stages) m += st.inert_kg + st.propellant_kg.value_or(0.0);
+    c.initial_mass_kg = m;
+  }
+  apply_end(s, c);
+  return c;
+}
+
+std::vector<double> nominal_parameters(const scenario::Scenario& s) {
+  std::vector<double> v;
+  for (const auto& name : scenario::ascent_parameter_names()) {
+    const auto* p = s.parameter(name);
+    if (!p) throw std::invalid_argument("missing ascent parameter " + name);
+    v.push_back(p->value);
+  }
+  return v;
+}
+
+ode::AscentConfig ascent_config_from_parameters(const scenario::Scenario& s,
+                                                const std::vector<double>& v,
+                                                double initial_mass_kg) {
+  const auto& names = scenario::ascent_parameter_names();
+  if (v.size() != names.size()) throw std::invalid_argument("ascent parameters: wrong count");
+  if (s.vehicle.stages.size() != 2) throw std::invalid_argument("parameter mode needs exactly 2 stages");
+  auto P = [&](const char* n) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    return v[static_cast<std::size_t>(it - names.begin())];
+  };
+  const double t_v = P("t_v"), t_T1 = P("t_T1"), T_T1 = P("T_T1"), eps_T1 = P("eps_T1"),
+               psi_T1 = P("psi_T1"), t_1 = P("t_1"), t_c1 = P("t_c1"), t_2 = P("t_2"),
+               t_T2 = P("t_T2"), eps_T2 = P("eps_T2"), T_T2 = P("T_T2"), a = P("a"), e = P("e");
+  ode::AscentConfig c;
+  apply_environment(s, c);
+  const double t2s = t_1 + t_c1;
+  c.burns = {{0, 0.0, t_1}, {1, t2s, t_2}};
+  c.separations = {{0, t_1}};
+  auto add_phase = [&](const char* name, double start, models::SteeringLaw law, double el_deg,
+                       double az_deg, std::optional<double> thrust) {
+    if (!c.phases.empty() && !(start > c.phases.back().start_s)) c.phases.pop_back();  // zero length
+    models::GuidancePhase g;
+    g.name = name;
+    g.start_s = start;
+    g.law = law;
+    g.elevation = models::AngleProgram::constant(el_deg);
+    g.azimuth = models::AngleProgram::constant(az_deg);
+    g.thrust_n = thrust;
+    c.phases.push_back(std::move(g));
+  };
+  add_phase("vertical_rise", 0.0, models::SteeringLaw::vertical, 90.0, 0.0, std::nullopt);
+  add_phase("control_1", t_v, models::SteeringLaw::angles, 90.0 - eps_T1, psi_T1, T_T1);
+  add_phase("gravity_turn", t_v + t_T1, models::SteeringLaw::along_ground_velocity, 0.0, 0.0, std::nullopt);
+  if (t_T2 < t_2) {
+    add_phase("control_2", t2s + t_T2, models::SteeringLaw::gimbal, eps_T2, 0.0, T_T2);
+    add_phase("coast", t2s + t_2, models::SteeringLaw::along_ground_velocity, 0.0, 0.0, std::nullopt);
+  } else {
+    add_phase("coast", t2s + t_2, models::SteeringLaw::along_ground_velocity, 0.0, 0.0, std::nullopt);
+  }
+  c.initial_mass_kg = initial_mass_kg;
+  apply_end(s, c);
+  // The target orbit of the insertion burn is the parameters' (a, e).
+  c.insertion.target_periapsis_altitude_m = a * (1.0 - e) - s.body.radius_m;
+  c.insertion.target_apoapsis_altitude_m = a * (1.0 + e) - s.body.radius_m;
+  return c;
+}
+
+std::vector<double> propellant_burned_kg(const ode::AscentConfig& c) {
+  std::vector<double> out(c.stages.size(), 0.0);
+  for (const auto& b : c.burns) {
+    const auto& st = c.stages[static_cast<std::size_t>(b.stage)];
+    const double t0 = b.start_s, t1 = b.start_s + b.duration_s;
+    if (st.has_table()) {
+      // ṁ(τ) = T(τ)/(g0 Isp(τ)) at the table nodes, linear in between (trapezoid is exact for
+      // linear T with constant Isp; with a tabulated Isp the error is second order in the knot
+      // spacing). Thrust is zero outside the table.
+      const auto& tb = st.table;
+      for (std::size_t k = 0; k + 1 < tb.time_s.size(); ++k) {
+        const double a = std::max(tb.time_s[k], 0.0), z = std::min(tb.time_s[k + 1], b.duration_s);
+        if (!(z > a)) continue;
+        auto mdot = [&](double tau) {
+          const double w = (tau - tb.time_s[k]) / (tb.time_s[k + 1] - tb.time_s[k]);
+          const double T = tb.thrust_n[k] + w * (tb.thrust_n[k + 1] - tb.thrust_n[k]);
+          const double isp = tb.isp_s.empty() ? st.isp_s : tb.isp_s[k] + w * (tb.isp_s[k + 1] - tb.isp_s[k]);
+          return models::mass_flow(T, isp);
+        };
+        out[static_cast<std::size_t>(b.stage)] += 0.5 * (mdot(a) + mdot(z)) * (z - a);
+      }
+      continue;
+    }
+    // Constant thrust, except where a guidance phase overrides it.
+    for (std::size_t p = 0; p < c.phases.size(); ++p) {
+      const double ps = c.phases[p].start_s;
+      const double pe = p + 1 < c.phases.size() ? c.phases[p + 1].start_s : HUGE_VAL;
+      const double a = std::max(ps, t0), z = std::min(pe, t1);
+      if (!(z > a)) continue;
+      const double T = c.phases[p].thrust_n.value_or(st.thrust_n);
+      out[static_cast<std::size_t>(b.stage)] += models::mass_flow(T, st.isp_s) * (z - a);
+    }
+  }
+  return out;
+}
+
+}  // namespace trajopt::mission

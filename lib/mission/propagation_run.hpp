@@ -1,0 +1,129 @@
+#pragma once
+// One propagation of a system with the scenario's integrator, recorded for the result files:
+// trajectory rows on the output grid and at every event instant, event rows, the final state,
+// counters and CPU time. Numerical trouble is reported in `status`/`message`, never thrown.
+#include <Eigen/Core>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "integrators/propagate.hpp"
+#include "mission/stepper_factory.hpp"
+#include "mission/trajectory_rows.hpp"
+#include "output/result_tables.hpp"
+#include "scenario/scenario.hpp"
+
+namespace trajopt::mission {
+
+struct PropagationReport {
+  std::vector<output::TrajectoryRow> trajectory;
+  std::vector<output::EventRow> events;
+  output::TrajectoryRow final_state;
+  integrators::PropagationStatus status = integrators::PropagationStatus::ok;
+  std::string message;
+  integrators::IntegratorCounters counters;
+  std::int64_t event_count = 0;
+  double final_time_s = 0;
+  std::vector<double> final_x;  // raw final state (after any terminal jump)
+  std::vector<double> pre_event_x;  // raw state just before the last event (e.g. insertion burn)
+  double cpu_s = 0;
+  bool success() const {
+    return status == integrators::PropagationStatus::ok ||
+           status == integrators::PropagationStatus::terminated;
+  }
+};
+
+// CPU time of the calling thread [s].
+inline double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+namespace detail {
+
+template <class Sys>
+class Recorder {
+ public:
+  using State = Eigen::Matrix<double, Sys::N, 1>;
+  using Mode = typename Sys::Mode;
+  Recorder(const Sys& sys, PropagationReport& rep, bool record_rows)
+      : sys_(sys), rep_(rep), rows_(record_rows) {}
+
+  void sample(double t, const State& x, const Mode& m, integrators::SampleKind kind) {
+    last_t_ = t;
+    last_x_ = x;
+    last_mode_ = m;
+    using K = integrators::SampleKind;
+    if (kind == K::event_before) rep_.pre_event_x.assign(x.data(), x.data() + Sys::N);
+    if (!rows_) return;
+    if (kind == K::event_before) {
+      before_ = trajectory_row(sys_, t, x, m);
+      before_x_ = x;
+      has_before_ = true;
+      return;
+    }
+    if (kind == K::event_after && has_before_) {
+      // Keep the pre-event row only where the event changed something visible (a state jump
+      // such as staging, or a new phase), so every event instant appears once or twice.
+      auto after = trajectory_row(sys_, t, x, m);
+      if (before_x_ != x || before_.phase != after.phase) rep_.trajectory.push_back(before_);
+      rep_.trajectory.push_back(std::move(after));
+      has_before_ = false;
+      return;
+    }
+    rep_.trajectory.push_back(trajectory_row(sys_, t, x, m));
+  }
+
+  void event(const integrators::EventRecord& e) {
+    if (e.action.record && !e.action.name.empty())
+      rep_.events.push_back({e.t, e.action.name, e.action.detail});
+  }
+
+  double last_t_ = 0;
+  State last_x_ = State::Zero();
+  Mode last_mode_{};
+
+ private:
+  const Sys& sys_;
+  PropagationReport& rep_;
+  bool rows_;
+  output::TrajectoryRow before_;
+  State before_x_ = State::Zero();
+  bool has_before_ = false;
+};
+
+}  // namespace detail
+
+// Propagates `sys` from (t0, x0) to `t_end` (or a terminal event). record_rows = false skips the
+// trajectory table (optimiser evaluations): only the final state and the events are kept.
+template <ode::HybridSystem Sys>
+PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& integrator,
+                                  double t0, const Eigen::Matrix<double, Sys::N, 1>& x0,
+                                  double t_end, double sample_step_s, bool record_rows = true) {
+  PropagationReport rep;
+  detail::Recorder<Sys> rec(sys, rep, record_rows);
+  integrators::PropagateOptions opt;
+  opt.t_end = t_end;
+  opt.sample_step_s = record_rows ? sample_step_s : 0.0;
+  opt.max_steps = integrator.max_steps;
+  opt.initial_step_s = integrator.step_s;
+  const double c0 = thread_cpu_seconds();
+  auto result = with_stepper<Sys>(integrator, [&](auto& stepper) {
+    return integrators::propagate(sys, stepper, t0, x0, opt, rec);
+  });
+  rep.cpu_s = thread_cpu_seconds() - c0;
+  rep.status = result.status;
+  rep.message = result.message;
+  rep.counters = result.counters;
+  rep.event_count = result.events;
+  rep.final_time_s = result.t;
+  rep.final_x.assign(result.x.data(), result.x.data() + Sys::N);
+  rep.final_state = trajectory_row(sys, result.t, result.x, result.mode);
+  if (record_rows && (rep.trajectory.empty() || rep.trajectory.back().t_s != result.t ||
+                      !rep.success()))
+    rep.trajectory.push_back(rep.final_state);  // a failed run still shows where it stopped
+  return rep;
+}
+
+}  // namespace trajopt::mission
