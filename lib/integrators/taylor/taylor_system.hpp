@@ -6,12 +6,13 @@
 // n = sys.num_switches(m). Everything that is not a function of (t, x) — parameters, the mode's
 // own data, table pieces selected by the mode — is folded into constants at record time.
 //
-// Cache key: the Sys object's address plus the Mode, compared by its bytes (Mode is trivially
-// copyable), or by `sys.tape_key(m)` (any equality-comparable trivially copyable value) when the
+// Cache key: the Sys object's address plus the Mode, compared with its operator== if it has
+// one, else by its bytes (Mode is trivially copyable), or by `sys.tape_key(m)` (any equality-comparable trivially copyable value) when the
 // system provides one — e.g. when Mode has padding or fields that do not change the equations.
 // Consequence: a Sys object whose parameters change while a TaylorSystem holds its tapes must be
 // followed by clear(). Recording allocates; it happens on the first step in each mode only.
 #include <array>
+#include <concepts>
 #include <cstring>
 #include <memory>
 #include <type_traits>
@@ -106,7 +107,10 @@ class TaylorSystem {
     TaylorTape tape;
   };
   static bool matches(const Entry& e, const Sys& sys, const Key& key) {
-    return e.sys == &sys && std::memcmp(&e.key, &key, sizeof(Key)) == 0;
+    if (e.sys != &sys) return false;
+    if constexpr (std::is_empty_v<Key>) return true;  // e.g. `struct Mode {}`: one mode only
+    else if constexpr (std::equality_comparable<Key>) return e.key == key;
+    else return std::memcmp(&e.key, &key, sizeof(Key)) == 0;
   }
 
   int order_;
