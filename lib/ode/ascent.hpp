@@ -317,7 +317,18 @@ class AscentSystem {
     return d;
   }
 
+  // Key of the equations a mode selects (for per-mode tape caches, e.g. taylor::TaylorSystem):
+  // everything in the Mode except the time-event bookkeeping, without padding bytes.
+  std::array<int, 10> tape_key(const Mode& m) const {
+    return {m.phase, m.burn, m.stage, m.thrust_interval, m.elevation_segment, m.azimuth_segment, m.atmosphere_section,
+            m.cd_segment, m.drag_on ? 1 : 0, m.coast_to_apoapsis ? 1 : 0};
+  }
+
   std::string_view phase_name(const Mode& m) const { return cfg_.phases[m.phase].name; }
+  // The "above 320 km" flag of the mars_gram_2005_fit: its last section is the continuation.
+  bool above_fit_limit(const Mode& m) const {
+    return cfg_.atmosphere.kind == models::AtmosphereKind::mars_gram_2005_fit && m.atmosphere_section == atm_.num_sections() - 1;
+  }
   double altitude(const double* x) const { return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) - cfg_.body.reference_radius_m; }
   double mach_number(const double* x, int section) const {
     const Vec3<double> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};

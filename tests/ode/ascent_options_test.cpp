@@ -151,5 +151,19 @@ TEST(AscentOptions, SwitchingFunctionDerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST(AscentOptions, TapeKeyIgnoresTimeEventBookkeeping) {
+  const AscentSystem sys(verification::mav_two_stage_gravity_turn());
+  const auto x = sys.initial_state();
+  auto a = sys.initial_mode(0.0, x.data());
+  auto b = a;
+  b.next_event = 3;
+  EXPECT_EQ(sys.tape_key(a), sys.tape_key(b));
+  b.cd_segment = 2;
+  EXPECT_NE(sys.tape_key(a), sys.tape_key(b));
+  EXPECT_FALSE(sys.above_fit_limit(a));
+  a.atmosphere_section = 5;
+  EXPECT_TRUE(sys.above_fit_limit(a));
+}
+
 }  // namespace
 }  // namespace trajopt::ode
