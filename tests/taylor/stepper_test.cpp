@@ -272,20 +272,29 @@ struct RestStart : SmoothSystem<RestStart> {
 
 TEST(TaylorStepper, SqrtOfExactZeroAtTheExpansionPointIsReportedNotNaN) {
   const RestStart sys;
-  TaylorStepper<RestStart> st(tolerances(1e-12, 1e-12), {}, {.order = 20});
+  TaylorStepper<RestStart> st(tolerances(1e-12, 1e-12), {}, {.order = 20, .startup_step_s = 0.0});
   TaylorStepper<RestStart>::State x = TaylorStepper<RestStart>::State::Zero(), xn = x;
-  x << 0.0, 0.0;
   double h = 1;
   EXPECT_EQ(st.step(sys, {}, 0.0, x, 1.0, h, xn), StepStatus::non_finite);
   EXPECT_EQ(h, 0.0);
   EXPECT_EQ(st.last_taylor_status(), TaylorStatus::zero_sqrt);
   ASSERT_GE(st.last_failed_node(), 0);
   EXPECT_EQ(st.last_expansion()->tape().nodes()[static_cast<std::size_t>(st.last_failed_node())].op, Op::sqrt);
-  // Just after rest the expansion exists, and the solution agrees with v ≈ t (drag ∝ t²).
-  x << 0.0, 1e-6;
-  ASSERT_EQ(st.step(sys, {}, 1e-6, x, 1e-3, h, xn), StepStatus::ok);
-  EXPECT_TRUE(xn.allFinite());
-  EXPECT_NEAR(xn[1], 1e-6 + h, 1e-9);
+}
+
+TEST(TaylorStepper, StartFromRestTakesOneRk4StepThenTsiMatchesTheExactSolution) {
+  // v' = 1 − 0.1|v|v from rest: v = √10 tanh(t/√10), x = 10 ln cosh(t/√10).
+  const RestStart sys;
+  for (const int order : {10, 20, 30}) {
+    TaylorStepper<RestStart> st(tolerances(1e-14, 1e-14), {}, {.order = order});
+    TaylorStepper<RestStart>::State x = TaylorStepper<RestStart>::State::Zero();
+    ASSERT_EQ(integrate(st, sys, 0.0, 5.0, x), StepStatus::ok);
+    EXPECT_EQ(st.startup_steps(), 1);
+    const double s10 = std::sqrt(10.0);
+    EXPECT_NEAR(x[1], s10 * std::tanh(5.0 / s10), 1e-12) << order;
+    EXPECT_NEAR(x[0], 10.0 * std::log(std::cosh(5.0 / s10)), 1e-12) << order;
+    RecordProperty("steps_order_" + std::to_string(order), static_cast<int>(st.counters().steps));
+  }
 }
 
 }  // namespace

@@ -10,13 +10,18 @@
 //      StepControl::max_step_s;
 //   3. x_new = Σ_k X(k) h^k by Horner. dense() and state_at() evaluate the same polynomial, so
 //      they are exact to the method's accuracy anywhere in the step, without new evaluations.
-// Step size (tol_i = atol_i + rtol·|x_i|, atol_i per state block from Sys::state_kinds):
+// Step size, per tolerance block b (TaylorOptions::block_norms, default: all position components
+// form one block, all velocity components another, mass and other components are their own;
+// tol_b = atol_b + rtol·‖x_b‖∞, |X_b(k)| = ‖X_b(k)‖∞ — so a component crossing zero does not
+// force tiny steps; block_norms = false gives tol_i = atol_i + rtol·|x_i| per component):
 //   * jorba_zou (default; Jorba & Zou 2005 §3.3):
-//       h = safety · min_i min( (tol_i/|X_i(K−1)|)^{1/(K−1)}, (tol_i/|X_i(K)|)^{1/K} )
+//       h = safety · min_b min( (tol_b/|X_b(K−1)|)^{1/(K−1)}, (tol_b/|X_b(K)|)^{1/K} )
 //   * scott_martini (the seeds' rule; seed-000 digest §10.4 method B, seed-002 digest §3.5
-//     eq. 6.1): per component, the fixed point h = (tol_i / (|X_i(K−1)| + h|X_i(K)|))^{1/(K−1)}
-//     (relative change < 1e-6), then h = safety · min_i h_i.
-//   There is no accept/reject test (as in the seeds): the estimate is a-priori.
+//     eq. 6.1): per block, the fixed point h = (tol_b / (|X_b(K−1)| + h|X_b(K)|))^{1/(K−1)}
+//     (relative change < 1e-6), then h = safety · min_b h_b.
+//   There is no accept/reject test (as in the seeds): the estimate is a-priori. safety =
+//   StepControl::safety; h is capped by h_max and StepControl::max_step_s.
+// Start from rest: see TaylorOptions::startup_step_s (one RK4 step where no series exists).
 // Order: fixed by the user (1…60) or auto, K = ceil(−½ ln ε) + 1 with ε = rtol (Jorba & Zou
 // 2005 eq. 3.8; ε = the smallest absolute tolerance if rtol = 0).
 // Re-expansion is skipped when step() is called again from exactly the same (t, x, mode) as the
@@ -55,6 +60,10 @@ struct TaylorOptions {
   // true: position and velocity components are each one tolerance block, measured with the max
   // norm (tol = atol + rtol·‖x_block‖∞ against ‖X_block(k)‖∞); false: every component alone.
   bool block_norms = true;
+  // > 0: where the expansion point has no Taylor series (√0, x/0, 0^α — a start from rest),
+  // take one classical RK4 step of this size (≤ h_max) with the double RHS, then resume TSI
+  // (5 RHS calls, counted in rhs_evaluations). 0: report StepStatus::non_finite instead.
+  double startup_step_s = 1e-3;
   static constexpr int max_order = 60;
 };
 
@@ -123,7 +132,11 @@ class TaylorStepper {
       if (t == t_end_ && x == x_end_) e_in = comp_;
       else if (t == t0_ && x == x0_ && restart_ok_) e_in = comp_start_;
     }
-    if (const StepStatus s = expand(sys, m, t, x); s != StepStatus::ok) return s;
+    if (const StepStatus s = expand(sys, m, t, x); s != StepStatus::ok) {
+      if (opt_.startup_step_s > 0.0 && no_series_here(status_)) return startup_step(sys, m, t, x, h_max, h_taken, x_new);
+      return s;
+    }
+    startup_ = false;
 
     double h = std::min({step_size(x), h_max, ctl_.max_step_s});
     if (h < ctl_.min_step_s && h < h_max) return StepStatus::step_underflow;
@@ -180,14 +193,26 @@ class TaylorStepper {
   // within its radius of convergence; the driver asks only inside [t0, t0 + h]).
   void dense(double t, State& x) const {
     const double dt = t - t0_;
+    if (startup_) {
+      // cubic Hermite on (x0, f0, x1, f1) of the RK4 start-up step (Hairer I §II.6)
+      const double th = dt / h_, th1 = th - 1.0;
+      x = (1.0 - th) * x0_ + th * x_end_ +
+          (th * th1) * ((1.0 - 2.0 * th) * (x_end_ - x0_) + (th1 * h_) * rk_[0] + (th * h_) * rk_[4]);
+      return;
+    }
     for (int i = 0; i < N; ++i) x[i] = TaylorTape::horner(tape_->state_series(i), order_, dt) + comp_start_[i];
   }
 
-  StepStatus state_at(const Sys& /*sys*/, const Mode& /*m*/, double t, State& x) {
+  StepStatus state_at(const Sys& sys, const Mode& m, double t, State& x) {
     if (tape_ == nullptr) return StepStatus::non_finite;
     if (t == t_end_) {
       x = x_end_;
       return StepStatus::ok;
+    }
+    if (startup_) {
+      // one RK4 step of size t − t0 from the start-up step's start (k1 reused)
+      rk4(sys, m, t0_, x0_, t - t0_, x, true);
+      return x.allFinite() ? StepStatus::ok : StepStatus::non_finite;
     }
     dense(t, x);
     return x.allFinite() ? StepStatus::ok : StepStatus::non_finite;
@@ -195,7 +220,9 @@ class TaylorStepper {
 
   // Switching function g_i of the last step's mode at t, from its own Taylor polynomial
   // (no RHS evaluation). Computes the top order of all nodes on first use after a step.
+  // Not available after an RK4 start-up step (returns NaN): use sys.switching on state_at().
   double switching_at(int i, double t) {
+    if (startup_) return std::numeric_limits<double>::quiet_NaN();
     if (!tape_->complete_to_order_K()) tape_->complete();
     return TaylorTape::horner(tape_->observed_series(i), order_, t - t0_);
   }
@@ -204,6 +231,7 @@ class TaylorStepper {
   void clear_counters() { counters_.clear(); }
 
   int order() const { return order_; }
+  std::int64_t startup_steps() const { return startup_steps_; }
   double suggested_step() const { return h_; }
   double last_step_start() const { return t0_; }
   double last_step_size() const { return h_; }
@@ -217,6 +245,52 @@ class TaylorStepper {
   const TaylorOptions& options() const { return opt_; }
 
  private:
+  static bool no_series_here(TaylorStatus s) {
+    return s == TaylorStatus::zero_sqrt || s == TaylorStatus::zero_divisor || s == TaylorStatus::zero_pow_base;
+  }
+
+  // Classical RK4 with the double RHS; rk_[0] must hold f(t, x) when reuse_k1.
+  void rk4(const Sys& sys, const Mode& m, double t, const State& x, double h, State& out, bool reuse_k1) {
+    if (!reuse_k1) sys.rhs(t, x.data(), rk_[0].data(), m);
+    State y = x + (0.5 * h) * rk_[0];
+    sys.rhs(t + 0.5 * h, y.data(), rk_[1].data(), m);
+    y = x + (0.5 * h) * rk_[1];
+    sys.rhs(t + 0.5 * h, y.data(), rk_[2].data(), m);
+    y = x + h * rk_[2];
+    sys.rhs(t + h, y.data(), rk_[3].data(), m);
+    out = x + (h / 6.0) * (rk_[0] + 2.0 * rk_[1] + 2.0 * rk_[2] + rk_[3]);
+    counters_.rhs_evaluations += reuse_k1 ? 3 : 4;
+  }
+
+  // Start-up where the expansion point has no Taylor series (e.g. |V_G| = √(V_G·V_G) on the pad,
+  // V_G = 0 exactly): one RK4 step of min(startup_step_s, h_max) with the double RHS — the
+  // solution is smooth for t > t0, only its series about t0 is not computable — after which
+  // TSI resumes. Its step-size rule then sees the near-singularity through the coefficients and
+  // keeps the next steps of the order of the distance to it.
+  StepStatus startup_step(const Sys& sys, const Mode& m, double t, const State& x, double h_max, double& h_taken,
+                          State& x_new) {
+    double h = std::min(opt_.startup_step_s, h_max);
+    if (const double hr = (t + h) - t; hr > 0.0 && hr <= h_max) h = hr;
+    rk4(sys, m, t, x, h, x_new, false);
+    if (!x_new.allFinite()) return StepStatus::non_finite;
+    sys.rhs(t + h, x_new.data(), rk_[4].data(), m);
+    ++counters_.rhs_evaluations;
+    startup_ = true;
+    ++startup_steps_;
+    have_expansion_ = false;
+    comp_valid_ = false;
+    restart_ok_ = false;
+    comp_start_.setZero();
+    t0_ = t;
+    x0_ = x;
+    h_ = h;
+    t_end_ = t + h;
+    x_end_ = x_new;
+    h_taken = h;
+    ++counters_.steps;
+    return StepStatus::ok;
+  }
+
   StepStatus expand(const Sys& sys, const Mode& m, double t, const State& x) {
     TaylorTape& tape = system_.tape_for(sys, m);
     if (have_expansion_ && &tape == tape_ && t == t0_ && x == x0_) return StepStatus::ok;
@@ -288,6 +362,10 @@ class TaylorStepper {
   // compensated summation: comp_ = rounding error of x_end_ (the last x_new); comp_start_ = the
   // compensation that belonged to the last step's start x0_ (dense output adds it).
   bool comp_valid_ = false, restart_ok_ = false;
+  // RK4 start-up step (k1..k4, f at the end) and whether the last step was one
+  std::array<State, 5> rk_{};
+  bool startup_ = false;
+  std::int64_t startup_steps_ = 0;
   double t_end_ = std::numeric_limits<double>::quiet_NaN();
   State x_end_ = State::Zero(), comp_ = State::Zero(), comp_start_ = State::Zero();
 };
