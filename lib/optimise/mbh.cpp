@@ -34,6 +34,21 @@ std::string MbhResult::brief_report() const {
   return s.str();
 }
 
+std::string format_progress(const MbhProgress& p) {
+  std::ostringstream s;
+  s.precision(8);
+  s << "MBH hop " << p.hops << '/' << p.max_hops;
+  if (p.row) s << " chain " << p.row->chain;
+  s << " | best " << p.best_objective << (p.best_feasible ? " feasible" : " infeasible");
+  if (!p.best_feasible) s << " (violation " << p.best_violation << ')';
+  s << " | evals " << p.evaluations;
+  if (p.max_evaluations != std::numeric_limits<std::size_t>::max()) s << '/' << p.max_evaluations;
+  s.precision(3);
+  s << " | " << p.elapsed_s << " s elapsed, ETA ";
+  if (std::isfinite(p.eta_s)) s << p.eta_s << " s"; else s << '?';
+  return s.str();
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;

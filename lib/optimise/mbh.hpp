@@ -80,6 +80,10 @@ struct MbhProgress {
   double eta_s = 0;  // from the most consumed budget (hops, evaluations, time); inf if unknown
 };
 
+// One progress line for stderr, e.g.
+//   "MBH hop 37/200 chain 1 | best 227.41 feasible | evals 15234/inf | 12.3 s elapsed, ETA 54 s"
+std::string format_progress(const MbhProgress& p);
+
 enum class MbhStatus { hop_limit, evaluation_limit, time_limit, interrupted, target_reached };
 const char* to_string(MbhStatus s);
 

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstring>
+#include <thread>
 
 #include "optimise/ipopt_solver.hpp"
 #include "optimise/mbh.hpp"
@@ -309,4 +311,80 @@ TEST(Mbh, DISABLED_SuccessRates) {
                 b.name, b.s.max_hops, ok, seeds, ok ? double(hops) / ok : 0.0, max_hops,
                 ok ? double(evals) / ok : 0.0);
   }
+}
+
+TEST(Mbh, WallTimeLimitCutsInsideALocalSolve) {
+  // Every evaluation takes ≥ 2 ms and SLSQP needs dozens of iterations on Rosenbrock from a
+  // random start (4 evaluations each with forward differences), so a 0.03 s budget (≤ 15
+  // evaluations) must end the first local solve from inside.
+  class Slow final : public opt::Problem {
+   public:
+    std::size_t dimension() const override { return 3; }
+    std::vector<double> lower() const override { return std::vector<double>(3, -2.0); }
+    std::vector<double> upper() const override { return std::vector<double>(3, 2.0); }
+    opt::Evaluation evaluate(const double* x) const override {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      opt::Evaluation e;
+      e.objective = 100 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1 - x[0], 2) +
+                    100 * std::pow(x[2] - x[1] * x[1], 2) + std::pow(1 - x[1], 2);
+      return e;
+    }
+  } p;
+  const auto local = slsqp();
+  opt::MbhOptions o;
+  o.max_hops = 100000;
+  o.max_wall_s = 0.03;
+  const auto r = run(p, local, o);
+  EXPECT_EQ(r.status, opt::MbhStatus::time_limit);
+  EXPECT_LT(r.wall_s, 0.03 + 0.05);  // at most one finite-difference sweep past the deadline
+  EXPECT_EQ(r.hops, 1u);
+  EXPECT_EQ(r.log.back().local_status, opt::LocalStatus::time_limit);
+}
+
+TEST(Mbh, FirstFunnelOfChainZeroStartsAtX0AndFixedVariablesStayFixed) {
+  // x² + y² + z² s.t. x + y + z = 1 with z fixed at 0.4 (lower = upper): optimum x = y = 0.3
+  class Fixed final : public opt::Problem {
+   public:
+    std::size_t dimension() const override { return 3; }
+    std::size_t n_eq() const override { return 1; }
+    std::vector<double> lower() const override { return {-2.0, -2.0, 0.4}; }
+    std::vector<double> upper() const override { return {2.0, 2.0, 0.4}; }
+    opt::Evaluation evaluate(const double* x) const override {
+      opt::Evaluation e;
+      e.objective = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+      e.eq = {x[0] + x[1] + x[2] - 1.0};
+      return e;
+    }
+  } p;
+  for (int which = 0; which < 2; ++which) {
+    std::unique_ptr<opt::LocalSolver> local;
+    if (which == 0) local = std::make_unique<opt::NloptSlsqp>();
+    else local = std::make_unique<opt::IpoptSolver>();
+    opt::MbhOptions o;
+    o.max_hops = 6;
+    o.x0 = {1.5, -1.0, 0.4};
+    const auto r = run(p, *local, o);
+    ASSERT_FALSE(r.log.empty());
+    EXPECT_NEAR(r.log[0].start_objective, 1.5 * 1.5 + 1.0 + 0.16, 1e-12) << local->name();
+    EXPECT_TRUE(r.feasible) << local->name();
+    EXPECT_NEAR(r.x[0], 0.3, 1e-5) << local->name();
+    EXPECT_NEAR(r.x[1], 0.3, 1e-5) << local->name();
+    EXPECT_EQ(r.x[2], 0.4) << local->name();
+  }
+}
+
+TEST(Mbh, ProgressLineHasTheEssentials) {
+  opt::MbhProgress pr;
+  pr.hops = 3;
+  pr.max_hops = 10;
+  pr.evaluations = 120;
+  pr.best_objective = 227.5;
+  pr.best_feasible = true;
+  pr.elapsed_s = 2.0;
+  pr.eta_s = 4.5;
+  const std::string line = opt::format_progress(pr);
+  EXPECT_NE(line.find("3/10"), std::string::npos) << line;
+  EXPECT_NE(line.find("227.5 feasible"), std::string::npos) << line;
+  EXPECT_NE(line.find("evals 120"), std::string::npos) << line;
+  EXPECT_NE(line.find("ETA 4.5 s"), std::string::npos) << line;
 }
