@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -206,7 +207,9 @@ inline GradientCheck check_gradient(const Problem& p, const double* x, FdScheme 
   for (std::size_t i = 0; i < n; ++i) visit(ga.objective[i], gf.objective[i], 0, i);
   for (std::size_t r = 0; r < p.n_constraints(); ++r)
     for (std::size_t i = 0; i < n; ++i) visit(ga.jacobian[r * n + i], gf.jacobian[r * n + i], r + 1, i);
-  c.message = "max relative disagreement " + std::to_string(c.max_rel_error) + " at row " +
+  char rel[32];
+  std::snprintf(rel, sizeof rel, "%.3g", c.max_rel_error);
+  c.message = std::string("max relative disagreement ") + rel + " at row " +
               std::to_string(c.worst_row) + ", variable " + std::to_string(c.worst_variable) +
               (st.ok ? "" : " (some finite-difference evaluations failed: " + st.reason + ")");
   return c;

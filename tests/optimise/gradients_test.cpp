@@ -57,6 +57,8 @@ TEST(Gradients, ForwardAndCentralAgreeWithAnalyticInTheInterior) {
   const auto fwd = opt::check_gradient(p, x, opt::FdScheme::forward);
   const auto cen = opt::check_gradient(p, x, opt::FdScheme::central);
   ASSERT_TRUE(fwd.available);
+  RecordProperty("forward", fwd.message);
+  RecordProperty("central", cen.message);
   EXPECT_LT(fwd.max_rel_error, 1e-7) << fwd.message;
   EXPECT_LT(cen.max_rel_error, 1e-9) << cen.message;
   EXPECT_EQ(fwd.evaluations, 1u + 3u);
@@ -69,6 +71,8 @@ TEST(Gradients, StepsInwardAtBoundsAndKeepAccuracy) {
   const double at_upper[3] = {2.0, -2.0, 3.0};  // x0, x2 at their upper bounds, x1 at its lower
   const auto fwd = opt::check_gradient(p, at_upper, opt::FdScheme::forward);
   const auto cen = opt::check_gradient(p, at_upper, opt::FdScheme::central);
+  RecordProperty("forward", fwd.message);
+  RecordProperty("central", cen.message);
   EXPECT_LT(fwd.max_rel_error, 1e-6) << fwd.message;
   // the one-sided second-order formula keeps O(h²): far better than first order
   EXPECT_LT(cen.max_rel_error, 1e-8) << cen.message;
