@@ -75,7 +75,7 @@ TEST(Gradients, StepsInwardAtBoundsAndKeepAccuracy) {
   RecordProperty("central", cen.message);
   EXPECT_LT(fwd.max_rel_error, 1e-6) << fwd.message;
   // the one-sided second-order formula keeps O(h²): far better than first order
-  EXPECT_LT(cen.max_rel_error, 1e-8) << cen.message;
+  EXPECT_LT(cen.max_rel_error, 1e-9) << cen.message;
   EXPECT_FALSE(p.out_of_bounds);
 }
 
