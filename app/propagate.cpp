@@ -5,12 +5,13 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <type_traits>
 
 #include "commands.hpp"
 #include "mission/ascent_evaluation.hpp"
 #include "mission/ascent_from_scenario.hpp"
 #include "mission/propagation_run.hpp"
-#include "mission/simple_systems.hpp"
+#include "mission/systems.hpp"
 #include "output/atomic_file.hpp"
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
@@ -18,16 +19,6 @@
 #include "summary.hpp"
 
 namespace trajopt::app {
-namespace {
-
-template <class Sys>
-Eigen::Matrix<double, Sys::N, 1> to_state(const std::array<double, Sys::N>& a) {
-  Eigen::Matrix<double, Sys::N, 1> x;
-  for (int i = 0; i < Sys::N; ++i) x[i] = a[static_cast<std::size_t>(i)];
-  return x;
-}
-
-}  // namespace
 
 int run_propagate(const PropagateOptions& o) {
   scenario::Scenario sc;
@@ -48,38 +39,21 @@ int run_propagate(const PropagateOptions& o) {
   begin_summary(summary, sc, "propagate");
   std::vector<output::ParameterRow> param_rows;
   try {
-    switch (sc.kind) {
-      case scenario::Kind::falling_body: {
-        const auto sys = mission::falling_body_system(sc);
-        rep = mission::run_propagation(sys, sc.integrator, 0.0, to_state<ode::FallingBodySystem>(sys.initial_state()),
-                                       sc.propagation.end_time_s, sc.output.sample_step_s);
-        break;
-      }
-      case scenario::Kind::kepler: {
-        const ode::TwoBodySystem sys(mission::two_body_config(sc));
-        rep = mission::run_propagation(sys, sc.integrator, 0.0, to_state<ode::TwoBodySystem>(sys.initial_state()),
-                                       sc.propagation.end_time_s, sc.output.sample_step_s);
-        add_orbit_summary(summary, sc.body, rep.final_x);
-        break;
-      }
-      case scenario::Kind::ascent: {
-        if (sc.parameter_mode()) {
-          auto values = mission::nominal_parameters(sc);
-          double reserve = -1.0;  // < 0: the reserve that exactly covers the insertion burn
-          if (!params.empty()) apply_parameter_rows(sc, params, values, reserve);
-          const auto ev = mission::evaluate_ascent(sc, values, reserve, true);
-          rep = ev.propagation;
-          add_ascent_summary(summary, sc, ev);
-          param_rows = mission::parameter_rows(sc, values, ev.insertion_reserve_kg);
-        } else {
-          const ode::AscentSystem sys(mission::ascent_config_explicit(sc));
-          rep = mission::run_propagation(sys, sc.integrator, 0.0, to_state<ode::AscentSystem>(sys.initial_state()),
-                                         sys.config().end.end_time_s, sc.output.sample_step_s);
+    if (sc.kind == scenario::Kind::ascent && sc.parameter_mode()) {
+      auto values = mission::nominal_parameters(sc);
+      double reserve = -1.0;  // < 0: the reserve that exactly covers the insertion burn
+      if (!params.empty()) apply_parameter_rows(sc, params, values, reserve);
+      const auto ev = mission::evaluate_ascent(sc, values, reserve, true);
+      rep = ev.propagation;
+      add_ascent_summary(summary, sc, ev);
+      param_rows = mission::parameter_rows(sc, values, ev.insertion_reserve_kg);
+    } else {
+      mission::visit_system(sc, [&](const auto& sys, const auto& x0, double t_end) {
+        rep = mission::run_propagation(sys, sc.integrator, 0.0, x0, t_end, sc.output.sample_step_s);
+        if constexpr (std::is_same_v<std::decay_t<decltype(sys)>, ode::AscentSystem>)
           summary.set("GLOM_kg", sys.config().initial_mass_kg);
-          add_orbit_summary(summary, sc.body, rep.final_x);
-        }
-        break;
-      }
+      });
+      if (sc.kind != scenario::Kind::falling_body) add_orbit_summary(summary, sc.body, rep.final_x);
     }
   } catch (const std::invalid_argument& e) {
     // Inconsistencies only the model layer can see (e.g. overlapping phases): invalid input.
