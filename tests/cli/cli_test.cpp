@@ -1,0 +1,204 @@
+// The real binary, as users and scripts drive it: exit codes (SPEC §2), messages on stderr that
+// name file, line and key, nothing written on invalid input, stdout/stderr discipline, the
+// result files and their columns (SPEC §3), and the falling-body check of seed-000 Table 8.1
+// read back from trajectory.csv.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "output/csv.hpp"
+#include "output/result_tables.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string src = TRAJOPT_SOURCE_DIR;
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+class Sandbox {
+ public:
+  Sandbox() {
+    static std::atomic<int> n{0};
+    dir_ = fs::temp_directory_path() / ("trajopt_cli_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    fs::create_directories(dir_);
+  }
+  ~Sandbox() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  fs::path path(const std::string& n) const { return dir_ / n; }
+  std::string write(const std::string& n, const std::string& text) const {
+    std::ofstream(dir_ / n, std::ios::binary) << text;
+    return (dir_ / n).string();
+  }
+  Run run(const std::string& args) const {
+    const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
+    const std::string cmd = std::string(TRAJOPT_EXE) + " " + args + " > " + out + " 2> " + err;
+    const int rc = std::system(cmd.c_str());
+    Run r;
+    r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+
+ private:
+  fs::path dir_;
+};
+
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+TEST(Cli, HelpAndVersionExitZeroOnStdout) {
+  Sandbox sb;
+  auto r = sb.run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.out, "propagate"));
+  EXPECT_TRUE(r.err.empty());
+  r = sb.run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(contains(r.out, "trajopt "));
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  Sandbox sb;
+  EXPECT_EQ(sb.run("").code, 2);
+  EXPECT_EQ(sb.run("frobnicate").code, 2);
+  EXPECT_EQ(sb.run("propagate").code, 2);  // missing scenario
+  const auto r = sb.run("propagate " + src + "/scenarios/verification/kepler.yaml --no-such-flag");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_FALSE(r.err.empty());
+}
+
+// A bad scenario: exit 2, "file:line: key: message" on stderr, nothing on stdout, no files.
+void expect_rejected(const Sandbox& sb, const std::string& command, const std::string& scenario,
+                     const std::string& extra, const std::string& expected_message) {
+  const fs::path out = sb.path("out_" + command);
+  const auto r = sb.run(command + " " + scenario + " --out " + out.string() + " " + extra);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, expected_message)) << "stderr: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_FALSE(fs::exists(out)) << "wrote into " << out;
+}
+
+TEST(Cli, BadScenarioNamesFileLineKeyAndWritesNothing) {
+  Sandbox sb;
+  const std::string bad = sb.write("bad.yaml",
+                                   "name: bad\nkind: kepler\ninclude: " + src +
+                                       "/configs/mars.yaml\npropagation:\n  kepler:\n    periapsis_altitude_m: 460e3\n"
+                                       "    apoapsis_altitude_m: 580e3\n    inclination_deg: 45\nintegrator:\n  method: rk5\n");
+  const std::string msg = "bad.yaml:10: integrator.method: unknown integrator method 'rk5'; did you mean 'rk4'?";
+  for (const char* cmd : {"propagate"}) expect_rejected(sb, cmd, bad, "", msg);
+  const auto r = sb.run("check " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.err, msg)) << r.err;
+}
+
+TEST(Cli, BadSetOverrideIsRejected) {
+  Sandbox sb;
+  expect_rejected(sb, "propagate", src + "/scenarios/verification/kepler.yaml", "--set integrator.tolerance=-1",
+                  "--set integrator.tolerance=-1: integrator.tolerance:");
+  expect_rejected(sb, "propagate", src + "/scenarios/verification/kepler.yaml", "--set integrator.metod=rk4",
+                  "did you mean 'method'?");
+}
+
+TEST(Cli, MissingScenarioFileIsRejected) {
+  Sandbox sb;
+  expect_rejected(sb, "propagate", sb.path("nope.yaml").string(), "", "nope.yaml");
+}
+
+TEST(Cli, CheckPrintsIdenticalResolvedScenarioForYamlAndIni) {
+  Sandbox sb;
+  const auto y = sb.run("check " + src + "/scenarios/mav_baseline.yaml");
+  const auto i = sb.run("check " + src + "/scenarios/mav_baseline.ini");
+  ASSERT_EQ(y.code, 0) << y.err;
+  ASSERT_EQ(i.code, 0) << i.err;
+  EXPECT_EQ(y.out, i.out);
+  EXPECT_TRUE(contains(y.out, "name: \"mav_baseline\""));
+  // check's output is itself a valid scenario that resolves to the same text.
+  const std::string again = sb.write("resolved.yaml", y.out);
+  EXPECT_EQ(sb.run("check " + again).out, y.out);
+}
+
+TEST(Cli, PropagateWritesTheSpecFilesWithTheirColumns) {
+  Sandbox sb;
+  const fs::path out = sb.path("v1");
+  const auto r = sb.run("propagate " + src + "/scenarios/verification/mav_open_loop.yaml --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "--quiet must silence stderr: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << "results never go to stdout";
+  const auto traj = trajopt::output::parse_csv(Sandbox::slurp(out / "trajectory.csv"));
+  EXPECT_EQ(traj.header, trajopt::output::trajectory_columns());
+  EXPECT_GT(traj.rows.size(), 60u);  // 1 s grid over 60 s plus event instants
+  const auto fin = trajopt::output::parse_csv(Sandbox::slurp(out / "final_state.csv"));
+  EXPECT_EQ(fin.header, trajopt::output::trajectory_columns());
+  ASSERT_EQ(fin.rows.size(), 1u);
+  EXPECT_EQ(fin.rows[0][0], "60");
+  EXPECT_EQ(trajopt::output::parse_csv(Sandbox::slurp(out / "events.csv")).header,
+            (std::vector<std::string>{"t_s", "event", "detail"}));
+  EXPECT_EQ(trajopt::output::parse_csv(Sandbox::slurp(out / "parameters.csv")).header,
+            (std::vector<std::string>{"name", "value", "lower", "upper", "unit", "active"}));
+  const auto sum = trajopt::output::parse_csv(Sandbox::slurp(out / "summary.csv"));
+  EXPECT_EQ(sum.header, (std::vector<std::string>{"key", "value"}));
+  bool has_status = false;
+  for (const auto& row : sum.rows) has_status |= row[0] == "status" && row[1] == "ok";
+  EXPECT_TRUE(has_status);
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << "temporary left: " << e.path();
+}
+
+TEST(Cli, FallingBodyReproducesSeedTable81) {
+  Sandbox sb;
+  const fs::path out = sb.path("fb");
+  for (const char* method : {"rk4", "rkf45", "rkf78", "dopri87", "tsi"}) {
+    const auto r = sb.run("propagate " + src + "/scenarios/verification/falling_body.yaml --quiet --out " +
+                          out.string() + " --set integrator.method=" + method);
+    ASSERT_EQ(r.code, 0) << method << ": " << r.err;
+    const auto traj = trajopt::output::parse_csv(Sandbox::slurp(out / "trajectory.csv"));
+    // seed-000 Table 8.1: v = −9.81, −49.05, −147.15, −245.25 m/s at 1, 5, 15, 25 s.
+    const std::vector<std::pair<double, double>> table{{1, -9.81}, {5, -49.05}, {15, -147.15}, {25, -245.25}};
+    for (const auto& [t, v] : table) {
+      bool found = false;
+      for (const auto& row : traj.rows)
+        if (std::stod(row[0]) == t) {
+          EXPECT_NEAR(std::stod(row[6]), v, 1e-9) << method << " at t = " << t;
+          found = true;
+          break;
+        }
+      EXPECT_TRUE(found) << method << ": no row at t = " << t;
+    }
+  }
+}
+
+TEST(Cli, DiffExitCodes) {
+  Sandbox sb;
+  const std::string a = sb.write("a.csv", "t_s,x_m\n0,1\n1,2\n");
+  const std::string b = sb.write("b.csv", "t_s,x_m\n0,1\n1,2.0000001\n");
+  EXPECT_EQ(sb.run("diff " + a + " " + a).code, 0);
+  auto r = sb.run("diff " + a + " " + b + " --rtol 1e-9");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_TRUE(contains(r.out, "row 2 (t_s=1), column x_m: expected 2, actual 2.0000001")) << r.out;
+  EXPECT_EQ(sb.run("diff " + a + " " + b + " --rtol 1e-6").code, 0);
+  EXPECT_EQ(sb.run("diff " + a + " " + sb.path("missing.csv").string()).code, 2);
+}
+
+}  // namespace
