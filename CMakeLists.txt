@@ -23,6 +23,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Threads REQUIRED)
+# SuiteSparse (SPQR + CHOLMOD) for the sparse least-squares fits of lib/fit. Debian's
+# libsuitesparse-dev 5.x ships no CMake config for them, so find the headers and libraries.
+find_path(SUITESPARSE_INCLUDE_DIR SuiteSparseQR.hpp PATH_SUFFIXES suitesparse REQUIRED)
+find_library(SPQR_LIBRARY spqr REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 
 # Warnings for the project's own code only (dependencies are SYSTEM includes).
 add_library(trajopt_warnings INTERFACE)
@@ -35,10 +41,12 @@ endif()
 file(GLOB_RECURSE TRAJOPT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.cpp)
 add_library(trajopt_lib STATIC ${TRAJOPT_LIB_SOURCES})
 target_include_directories(trajopt_lib PUBLIC ${CMAKE_SOURCE_DIR}/lib)
+target_include_directories(trajopt_lib SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_compile_definitions(trajopt_lib PUBLIC TRAJOPT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(trajopt_lib
   PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
-  PRIVATE trajopt_warnings yaml-cpp PkgConfig::INIH NLopt::nlopt PkgConfig::IPOPT)
+  PRIVATE trajopt_warnings yaml-cpp PkgConfig::INIH NLopt::nlopt PkgConfig::IPOPT
+          ${SPQR_LIBRARY} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 add_subdirectory(app)
 
