@@ -1,15 +1,17 @@
 #pragma once
 // Scenario kind → the system that is propagated. visit_system(s, f) builds the system of a
-// scenario whose propagation is fixed by the file alone (falling_body, kepler, explicit-mode
-// ascent) and calls f(system, initial_state, end_time_s). Parameter-mode ascents depend on the
+// scenario whose propagation is fixed by the file alone (falling_body, kepler, lowthrust,
+// explicit-mode ascent) and calls f(system, initial_state, end_time_s). Parameter-mode ascents depend on the
 // parameter vector and go through ascent_evaluation.hpp instead.
 #include <Eigen/Core>
 #include <array>
 #include <stdexcept>
 
 #include "mission/ascent_from_scenario.hpp"
+#include "mission/lowthrust_from_scenario.hpp"
 #include "mission/simple_systems.hpp"
 #include "ode/ascent.hpp"
+#include "ode/lowthrust.hpp"
 #include "scenario/scenario.hpp"
 
 namespace trajopt::mission {
@@ -31,6 +33,16 @@ decltype(auto) visit_system(const scenario::Scenario& s, F&& f) {
     case scenario::Kind::kepler: {
       const ode::TwoBodySystem sys(two_body_config(s));
       return f(sys, to_state<ode::TwoBodySystem::N>(sys.initial_state()), s.propagation.end_time_s);
+    }
+    case scenario::Kind::lowthrust: {
+      // USM7: the initial conversion throws usm::UsmSingularity (an std::invalid_argument) for a
+      // pure retrograde orbit.
+      if (s.propagation.lowthrust.state == scenario::StateRepresentation::usm7) {
+        const ode::LowThrustUsmSystem sys(lowthrust_config(s));
+        return f(sys, to_state<ode::LowThrustUsmSystem::N>(sys.initial_state()), s.propagation.end_time_s);
+      }
+      const ode::LowThrustCartesianSystem sys(lowthrust_config(s));
+      return f(sys, to_state<ode::LowThrustCartesianSystem::N>(sys.initial_state()), s.propagation.end_time_s);
     }
     case scenario::Kind::ascent:
     default: {

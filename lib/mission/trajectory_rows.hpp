@@ -9,6 +9,7 @@
 #include "core/frames.hpp"
 #include "ode/ascent.hpp"
 #include "ode/falling_body.hpp"
+#include "ode/lowthrust.hpp"
 #include "ode/two_body.hpp"
 #include "output/result_tables.hpp"
 
@@ -80,6 +81,46 @@ inline output::TrajectoryRow trajectory_row(const ode::TwoBodySystem& sys, doubl
   r.heading_deg = elements::heading(p, v) / constants::deg;
   r.phase = "orbit";
   return r;
+}
+
+// Low-thrust (seed 002): Cartesian state (converted from USM7 where that is the
+// representation), altitude above the body's reference sphere, inertial flight-path angle and
+// heading, thrust_n = |F(t)| of the interpolated velocity-frame thrust. The USM7 elements are
+// not columns of SPEC §3 trajectory.csv (output::TrajectoryRow has no place for them).
+namespace detail {
+template <class Sys, class X>
+output::TrajectoryRow lowthrust_row(const Sys& sys, double t, const X& x,
+                                    const ode::LowThrustMode& m) {
+  const auto c = sys.cartesian(x.data());
+  output::TrajectoryRow r;
+  r.t_s = t;
+  r.x_m = c.r.x;
+  r.y_m = c.r.y;
+  r.z_m = c.r.z;
+  r.vx_mps = c.v.x;
+  r.vy_mps = c.v.y;
+  r.vz_mps = c.v.z;
+  r.mass_kg = x[Sys::N - 1];
+  const auto sp = frames::spherical_from_cartesian(c.r, sys.config().body_radius_m);
+  r.altitude_m = sp.altitude_m;
+  r.latitude_deg = sp.latitude_rad / constants::deg;
+  r.longitude_deg = sp.longitude_rad / constants::deg;
+  r.ground_speed_mps = norm(c.v);
+  r.flight_path_angle_deg = norm(c.r) > 0 ? elements::flight_path_angle(c.r, c.v) / constants::deg : 0.0;
+  r.heading_deg = norm(c.r) > 0 ? elements::heading(c.r, c.v) / constants::deg : 0.0;
+  r.thrust_n = sys.thrust_n(t, m);
+  r.phase = r.thrust_n > 0 ? "thrust" : "coast";
+  return r;
+}
+}  // namespace detail
+
+inline output::TrajectoryRow trajectory_row(const ode::LowThrustCartesianSystem& sys, double t,
+                                            const Eigen::Matrix<double, 7, 1>& x, const ode::LowThrustMode& m) {
+  return detail::lowthrust_row(sys, t, x, m);
+}
+inline output::TrajectoryRow trajectory_row(const ode::LowThrustUsmSystem& sys, double t,
+                                            const Eigen::Matrix<double, 8, 1>& x, const ode::LowThrustMode& m) {
+  return detail::lowthrust_row(sys, t, x, m);
 }
 
 }  // namespace trajopt::mission

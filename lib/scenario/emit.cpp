@@ -191,6 +191,42 @@ std::string to_yaml(const Scenario& s) {
     o.kv(2, "periods", num(k.periods));
   }
 
+  if (s.kind == Kind::lowthrust) {
+    const LowThrust& l = p.lowthrust;
+    o.line(1, "lowthrust:");
+    o.kv(2, "state", std::string(to_string(l.state)));
+    o.kv(2, "gravity", l.gravity ? "true" : "false");
+    if (l.from_orbit) {
+      o.line(2, "initial_orbit:");
+      o.kv(3, "semi_major_axis_m", num(l.semi_major_axis_m));
+      o.kv(3, "eccentricity", num(l.eccentricity));
+      o.kv(3, "inclination_deg", num(l.inclination_deg));
+      o.kv(3, "raan_deg", num(l.raan_deg));
+      o.kv(3, "arg_periapsis_deg", num(l.arg_periapsis_deg));
+      o.kv(3, "true_anomaly_deg", num(l.true_anomaly_deg));
+    } else {
+      o.line(2, "initial_state:");
+      o.kv(3, "position_m", list({l.position_m[0], l.position_m[1], l.position_m[2]}));
+      o.kv(3, "velocity_mps", list({l.velocity_mps[0], l.velocity_mps[1], l.velocity_mps[2]}));
+    }
+    o.line(2, "spacecraft:");
+    o.kv(3, "initial_mass_kg", num(l.initial_mass_kg));
+    o.kv(3, "isp_s", num(l.isp_s));
+    o.kv(3, "constant_mass", l.constant_mass ? "true" : "false");
+    o.line(2, "thrust:");
+    o.kv(3, "law", std::string(to_string(l.thrust_law)));
+    if (l.thrust_law == ThrustLaw::constant) {
+      o.kv(3, "tangential_n", num(l.tangential_n));
+      o.kv(3, "normal_n", num(l.normal_n));
+      o.kv(3, "binormal_n", num(l.binormal_n));
+    }
+    if (l.thrust_law == ThrustLaw::table) {
+      o.line(3, "table:  # [time_s, tangential_n, normal_n, binormal_n]");
+      for (const auto& r : l.thrust_table)
+        o.line(4, "- " + list({r.time_s, r.tangential_n, r.normal_n, r.binormal_n}));
+    }
+  }
+
   const Integrator& i = s.integrator;
   o.line(0, "integrator:");
   o.kv(1, "method", std::string(to_string(i.method)));

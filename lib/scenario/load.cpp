@@ -25,7 +25,12 @@ struct EnumName {
 };
 
 constexpr EnumName<Kind> kind_names[] = {
-    {"ascent", Kind::ascent}, {"falling_body", Kind::falling_body}, {"kepler", Kind::kepler}};
+    {"ascent", Kind::ascent}, {"falling_body", Kind::falling_body}, {"kepler", Kind::kepler},
+    {"lowthrust", Kind::lowthrust}};
+constexpr EnumName<StateRepresentation> state_names[] = {
+    {"usm7", StateRepresentation::usm7}, {"cartesian", StateRepresentation::cartesian}};
+constexpr EnumName<ThrustLaw> thrust_law_names[] = {
+    {"none", ThrustLaw::none}, {"constant", ThrustLaw::constant}, {"table", ThrustLaw::table}};
 constexpr EnumName<AtmosphereModel> atmosphere_names[] = {
     {"mars_gram_2005_fit", AtmosphereModel::mars_gram_2005_fit},
     {"exponential", AtmosphereModel::exponential},
@@ -71,6 +76,8 @@ std::string_view to_string(TsiStepRule v) { return name_of(step_rule_names, v); 
 std::string_view to_string(LocalSolver v) { return name_of(local_names, v); }
 std::string_view to_string(Perturbation v) { return name_of(perturbation_names, v); }
 std::string_view to_string(Gradient v) { return name_of(gradient_names, v); }
+std::string_view to_string(StateRepresentation v) { return name_of(state_names, v); }
+std::string_view to_string(ThrustLaw v) { return name_of(thrust_law_names, v); }
 
 const std::vector<std::string>& ascent_parameter_names() {
   static const std::vector<std::string> names{"t_v",  "t_T1", "T_T1",   "eps_T1", "psi_T1",
@@ -792,6 +799,82 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
   return out;
 }
 
+std::array<double, 3> read_vec3(const Section& s, std::string_view k) {
+  const Node& n = s.require(k);
+  const auto v = to_doubles(n, s.key(k));
+  if (v.size() != 3)
+    fail(n.pos, s.key(k), "expected 3 numbers [x, y, z], found " + std::to_string(v.size()));
+  return {v[0], v[1], v[2]};
+}
+
+// propagation.lowthrust (kind lowthrust, seed 002).
+LowThrust read_lowthrust(const Section& s) {
+  s.allow({"state", "gravity", "initial_orbit", "initial_state", "spacecraft", "thrust"});
+  LowThrust lt;
+  if (const Node* n = s.get("state")) lt.state = to_enum(*n, s.key("state"), state_names, "state representation");
+  if (const Node* n = s.get("gravity")) lt.gravity = to_bool(*n, s.key("gravity"));
+  if (!lt.gravity)
+    check(lt.state == StateRepresentation::cartesian, s, "gravity",
+          "gravity false needs state cartesian (USM7 is defined through the central body: C = mu/h)");
+  const bool orbit = s.has("initial_orbit"), state = s.has("initial_state");
+  if (orbit && state)
+    fail(s.entry("initial_state")->key_pos, s.key("initial_state"),
+         "give either initial_orbit or initial_state, not both");
+  if (!orbit && !state) fail(s.where(), s.key("initial_orbit"), "missing required section (or give initial_state)");
+  lt.from_orbit = orbit;
+  if (orbit) {
+    check(lt.gravity, s, "initial_orbit", "Kepler elements need gravity (use initial_state with gravity false)");
+    const Section o = s.sub("initial_orbit");
+    o.allow({"semi_major_axis_m", "eccentricity", "inclination_deg", "raan_deg", "arg_periapsis_deg",
+             "true_anomaly_deg"});
+    lt.semi_major_axis_m = positive(o, "semi_major_axis_m", o.num("semi_major_axis_m"));
+    lt.eccentricity = o.num("eccentricity");
+    check(lt.eccentricity >= 0 && lt.eccentricity < 1, o, "eccentricity",
+          "must be in [0, 1) (elliptic orbits), found " + fmt_num(lt.eccentricity));
+    lt.inclination_deg = in_range(o, "inclination_deg", o.num("inclination_deg"), 0, 180);
+    lt.raan_deg = o.num("raan_deg", 0.0);
+    lt.arg_periapsis_deg = o.num("arg_periapsis_deg", 0.0);
+    lt.true_anomaly_deg = o.num("true_anomaly_deg", 0.0);
+  } else {
+    const Section c = s.sub("initial_state");
+    c.allow({"position_m", "velocity_mps"});
+    lt.position_m = read_vec3(c, "position_m");
+    lt.velocity_mps = read_vec3(c, "velocity_mps");
+    const double r2 = lt.position_m[0] * lt.position_m[0] + lt.position_m[1] * lt.position_m[1] +
+                      lt.position_m[2] * lt.position_m[2];
+    if (lt.gravity) check(r2 > 0, c, "position_m", "must not be the centre of the body (gravity is on)");
+  }
+  const Section sc = s.require_sub("spacecraft");
+  sc.allow({"initial_mass_kg", "isp_s", "constant_mass"});
+  lt.initial_mass_kg = positive(sc, "initial_mass_kg", sc.num("initial_mass_kg"));
+  lt.isp_s = positive(sc, "isp_s", sc.num("isp_s"));
+  if (const Node* n = sc.get("constant_mass")) lt.constant_mass = to_bool(*n, sc.key("constant_mass"));
+  const Section th = s.sub("thrust");
+  th.allow({"law", "tangential_n", "normal_n", "binormal_n", "table"});
+  if (const Node* n = th.get("law")) lt.thrust_law = to_enum(*n, th.key("law"), thrust_law_names, "thrust law");
+  const std::string law(to_string(lt.thrust_law));
+  if (lt.thrust_law != ThrustLaw::constant)
+    for (const char* k : {"tangential_n", "normal_n", "binormal_n"})
+      th.forbid(k, "only for thrust law constant (law is '" + law + "')");
+  if (lt.thrust_law != ThrustLaw::table) th.forbid("table", "only for thrust law table (law is '" + law + "')");
+  if (lt.thrust_law == ThrustLaw::constant) {
+    if (!th.has("tangential_n") && !th.has("normal_n") && !th.has("binormal_n"))
+      fail(th.where(), th.key("tangential_n"), "thrust law constant needs tangential_n, normal_n and/or binormal_n");
+    lt.tangential_n = th.num("tangential_n", 0.0);
+    lt.normal_n = th.num("normal_n", 0.0);
+    lt.binormal_n = th.num("binormal_n", 0.0);
+  }
+  if (lt.thrust_law == ThrustLaw::table) {
+    const std::string k = th.key("table");
+    if (!th.has("table")) th.missing("table");
+    const auto rows = read_table(th.require("table"), k, 4, 4);
+    if (rows.size() < 2) fail(th.pos_of("table"), k, "needs at least 2 rows [time_s, tangential_n, normal_n, binormal_n]");
+    strictly_increasing(rows, 0, k, "time_s");
+    for (const auto& r : rows) lt.thrust_table.push_back({r.v[0], r.v[1], r.v[2], r.v[3]});
+  }
+  return lt;
+}
+
 Integrator read_integrator(const Section& s) {
   s.allow({"method", "order", "tolerance", "step_s", "atol_position_m", "atol_velocity_mps",
            "atol_mass_kg", "min_step_s", "max_step_s", "safety", "max_growth", "min_shrink",
@@ -955,7 +1038,7 @@ Scenario scenario_from_tree(const Node& root) {
   // propagation
   {
     const Section p = r.sub("propagation");
-    p.allow({"end_time_s", "stop_at", "max_time_s", "falling_body", "kepler"});
+    p.allow({"end_time_s", "stop_at", "max_time_s", "falling_body", "kepler", "lowthrust"});
     Propagation& pr = sc.propagation;
     pr.stop_at = sc.parameter_mode() ? StopAt::insertion : StopAt::time;
     if (const Node* n = p.get("stop_at")) pr.stop_at = to_enum(*n, p.key("stop_at"), stop_names, "stop condition");
@@ -964,6 +1047,7 @@ Scenario scenario_from_tree(const Node& root) {
     pr.max_time_s = positive(p, "max_time_s", p.num("max_time_s", pr.max_time_s));
     if (sc.kind != Kind::falling_body) p.forbid("falling_body", "only for kind falling_body");
     if (sc.kind != Kind::kepler) p.forbid("kepler", "only for kind kepler");
+    if (sc.kind != Kind::lowthrust) p.forbid("lowthrust", "only for kind lowthrust");
     if (sc.kind == Kind::kepler) {
       p.forbid("end_time_s", "kind kepler ends after propagation.kepler.periods orbits");
       const Section k = p.require_sub("kepler");
@@ -990,6 +1074,7 @@ Scenario scenario_from_tree(const Node& root) {
       p.forbid("end_time_s", "not used with stop_at '" + std::string(to_string(pr.stop_at)) +
                                  "' (use max_time_s for the time limit)");
     }
+    if (sc.kind == Kind::lowthrust) pr.lowthrust = read_lowthrust(p.require_sub("lowthrust"));
     if (sc.kind == Kind::falling_body) {
       const Section f = p.require_sub("falling_body");
       f.allow({"g_mps2", "initial_height_m", "initial_velocity_mps"});

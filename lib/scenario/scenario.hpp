@@ -2,6 +2,7 @@
 // The typed, validated scenario: plain structs, every default applied (see SCHEMA.md).
 // Produced only by load_scenario() (load.hpp); printed back by to_yaml() (emit.hpp).
 // Units are SI unless the field name says otherwise (_deg, _km).
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -13,7 +14,7 @@ namespace trajopt::scenario {
 
 inline constexpr double unbounded = std::numeric_limits<double>::infinity();
 
-enum class Kind { ascent, falling_body, kepler };
+enum class Kind { ascent, falling_body, kepler, lowthrust };
 
 struct Body {
   std::string name = "mars";
@@ -203,6 +204,42 @@ struct FallingBody {
   friend bool operator==(const FallingBody&, const FallingBody&) = default;
 };
 
+// kind lowthrust (seed 002): heliocentric / any-body low-thrust propagation.
+enum class StateRepresentation { usm7, cartesian };
+enum class ThrustLaw { none, constant, table };
+
+// One row of a velocity-frame thrust table [N] (seed-002 Table 5.1): tangential (along v),
+// normal (in-plane, toward the concave side), binormal (along +h).
+struct VfThrustRow {
+  double time_s = 0;
+  double tangential_n = 0;
+  double normal_n = 0;
+  double binormal_n = 0;
+  friend bool operator==(const VfThrustRow&, const VfThrustRow&) = default;
+};
+
+struct LowThrust {
+  StateRepresentation state = StateRepresentation::usm7;
+  bool gravity = true;  // false: thrust only (cartesian only)
+  // Initial state: Kepler elements (from_orbit) or a Cartesian state in the inertial frame.
+  bool from_orbit = true;
+  double semi_major_axis_m = 0;
+  double eccentricity = 0;
+  double inclination_deg = 0;
+  double raan_deg = 0;
+  double arg_periapsis_deg = 0;
+  double true_anomaly_deg = 0;
+  std::array<double, 3> position_m{};
+  std::array<double, 3> velocity_mps{};
+  double initial_mass_kg = 0;
+  double isp_s = 0;
+  bool constant_mass = false;  // ṁ = 0 (seed-002 Table 6.1 test)
+  ThrustLaw thrust_law = ThrustLaw::none;
+  double tangential_n = 0, normal_n = 0, binormal_n = 0;  // law constant
+  std::vector<VfThrustRow> thrust_table;                   // law table (natural cubic splines)
+  friend bool operator==(const LowThrust&, const LowThrust&) = default;
+};
+
 struct Propagation {
   // kind ascent/falling_body: the end time for stop_at time (required then);
   // kind kepler: computed here as periods × Keplerian period of `kepler`.
@@ -211,6 +248,7 @@ struct Propagation {
   double max_time_s = 7200;  // hard limit for event-terminated propagations
   FallingBody falling_body;  // kind falling_body
   KeplerOrbit kepler;        // kind kepler
+  LowThrust lowthrust;       // kind lowthrust
   friend bool operator==(const Propagation&, const Propagation&) = default;
 };
 
@@ -300,5 +338,7 @@ std::string_view to_string(TsiStepRule);
 std::string_view to_string(LocalSolver);
 std::string_view to_string(Perturbation);
 std::string_view to_string(Gradient);
+std::string_view to_string(StateRepresentation);
+std::string_view to_string(ThrustLaw);
 
 }  // namespace trajopt::scenario
