@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <array>
+// Boost.odeint's RKF78 copies its uninitialised scratch state when a controlled stepper is
+// built; GCC 12 at -O2 flags that inside Boost's headers once inlined here.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <cstdio>
