@@ -326,9 +326,11 @@ TaylorStatus status_of(const std::function<Var(const Var&)>& f, double t0, int* 
 
 TEST(TaylorRecurrences, ExactZerosAreReportedWithTheFailingNode) {
   int op = -1;
-  // √(t²) at t = 0: |t| is not analytic there.
-  EXPECT_EQ(status_of([](const Var& t) { return sm::sqrt(sm::square(t)); }, 0.0, &op), TaylorStatus::zero_sqrt);
+  // √(t³) at t = 0: an odd-order zero, √ has no (even one-sided) power series there.
+  EXPECT_EQ(status_of([](const Var& t) { return sm::sqrt(t * sm::square(t)); }, 0.0, &op), TaylorStatus::zero_sqrt);
   EXPECT_EQ(op, static_cast<int>(Op::sqrt));
+  EXPECT_EQ(status_of([](const Var& t) { return sm::sqrt(t); }, 0.0), TaylorStatus::zero_sqrt);
+  EXPECT_EQ(status_of([](const Var& t) { return sm::sqrt(-1.0 * sm::square(t)); }, 0.0), TaylorStatus::domain);
   EXPECT_EQ(status_of([](const Var& t) { return 1.0 / (t - 1.0); }, 1.0), TaylorStatus::zero_divisor);
   EXPECT_EQ(status_of([](const Var& t) { return sm::exp(t) / sm::sin(t); }, 0.0), TaylorStatus::zero_divisor);
   EXPECT_EQ(status_of([](const Var& t) { return sm::pow(t, 1.5); }, 0.0), TaylorStatus::zero_pow_base);
@@ -339,6 +341,64 @@ TEST(TaylorRecurrences, ExactZerosAreReportedWithTheFailingNode) {
   EXPECT_EQ(status_of([](const Var& t) { return sm::acos(t); }, 1.5), TaylorStatus::domain);
   EXPECT_EQ(status_of([](const Var& t) { return sm::atan2(t, t); }, 0.0), TaylorStatus::zero_divisor);
   EXPECT_EQ(status_of([](const Var& t) { return sm::pow(t, 3.0) + sm::pow(t, -2.0) * 0.0; }, 0.0), TaylorStatus::ok);
+}
+
+// ---- one-sided square roots of even-order zeros (start from rest) -------------------------------
+
+// Series of √f about t0 = 0 where f = t^{2m} u(t), u(0) > 0: for t ≥ 0, √f = t^m √u. The tape's
+// coefficients of orders ≤ K − m are exact (taylor_tape.hpp); compared with closed forms.
+std::vector<double> one_sided_series(const std::function<Var(const Var&)>& f, int* sweeps = nullptr, bool one_sided = true) {
+  Tape tape;
+  {
+    Recording rec(tape);
+    const Var t = tape.input();
+    tape.add_output(f(t));
+  }
+  TaylorTape tt(std::move(tape), 0, K);
+  tt.set_one_sided_sqrt(one_sided);
+  const TaylorStatus s = tt.expand(0.0, nullptr, true);
+  if (sweeps != nullptr) *sweeps = tt.last_sweeps();
+  if (s != TaylorStatus::ok) return {};
+  const double* c = tt.observed_series(0);
+  return {c, c + K + 1};
+}
+
+TEST(TaylorRecurrences, OneSidedSqrtOfEvenOrderZerosIsTheShiftedSeries) {
+  // √(t²) = t (t ≥ 0)
+  auto c = one_sided_series([](const Var& t) { return sm::sqrt(sm::square(t)); });
+  ASSERT_EQ(c.size(), static_cast<std::size_t>(K + 1));
+  for (int k = 0; k < K; ++k) EXPECT_EQ(c[static_cast<std::size_t>(k)], k == 1 ? 1.0 : 0.0) << k;
+  // √(t²(1 + t)) = t √(1 + t): coefficient k is binom(1/2, k − 1)
+  c = one_sided_series([](const Var& t) { return sm::sqrt(sm::square(t) * (1.0 + t)); });
+  ASSERT_FALSE(c.empty());
+  const auto b = binomial_series(0.5L, 0.0L);
+  EXPECT_EQ(c[0], 0.0);
+  for (int k = 1; k <= K - 1; ++k)
+    EXPECT_NEAR(c[static_cast<std::size_t>(k)], static_cast<double>(b[static_cast<std::size_t>(k - 1)]),
+                1e-15 * std::fabs(static_cast<double>(b[static_cast<std::size_t>(k - 1)])) + 1e-300)
+        << k;
+  // m = 2: √(t⁴ (4 + t)) = t² · 2 √(1 + t/4): coefficient k is 2 binom(1/2, k − 2) 4^{−(k−2)}
+  c = one_sided_series([](const Var& t) { return sm::sqrt(sm::square(sm::square(t)) * (4.0 + t)); });
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c[0], 0.0);
+  EXPECT_EQ(c[1], 0.0);
+  for (int k = 2; k <= K - 2; ++k) {
+    const LD ref = 2 * b[static_cast<std::size_t>(k - 2)] * std::pow(0.25L, static_cast<LD>(k - 2));
+    EXPECT_NEAR(c[static_cast<std::size_t>(k)], static_cast<double>(ref), 1e-15 * std::fabs(static_cast<double>(ref)) + 1e-300) << k;
+  }
+  // √((t + t²)² (1 + t/2)) = (t + t²) √(1 + t/2) for t ≥ 0 — a composite argument (product,
+  // square, shift): coefficient k is binom(1/2, k−1) 2^{1−k} + binom(1/2, k−2) 2^{2−k}
+  c = one_sided_series([](const Var& t) { return sm::sqrt(sm::square(t + sm::square(t)) * (1.0 + 0.5 * t)); });
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c[0], 0.0);
+  for (int k = 1; k <= K - 1; ++k) {
+    LD ref = b[static_cast<std::size_t>(k - 1)] * std::pow(0.5L, static_cast<LD>(k - 1));
+    if (k >= 2) ref += b[static_cast<std::size_t>(k - 2)] * std::pow(0.5L, static_cast<LD>(k - 2));
+    EXPECT_NEAR(c[static_cast<std::size_t>(k)], static_cast<double>(ref), 4e-15 * std::fabs(static_cast<double>(ref)) + 1e-300) << k;
+  }
+  // switched off: the old explicit failure
+  int sweeps = 0;
+  EXPECT_TRUE(one_sided_series([](const Var& t) { return sm::sqrt(sm::square(t)); }, &sweeps, false).empty());
 }
 
 }  // namespace

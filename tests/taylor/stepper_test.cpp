@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "integrators/taylor/taylor_stepper.hpp"
@@ -260,7 +261,8 @@ TEST(TaylorStepper, TapesAreRecordedOncePerMode) {
   EXPECT_NEAR(x[0], std::exp(-1.5 + 0.5), 1e-13);
 }
 
-// √(v²) as |v| at v = 0: the series does not exist; the stepper reports it, no NaN state.
+// v' = 1 − 0.1|v|v from rest, with |v| = √(v·v): at v = 0 exactly, v·v has a double zero and the
+// engine expands √ one-sidedly (taylor_tape.hpp) — no start-up step.
 struct RestStart : SmoothSystem<RestStart> {
   static constexpr int N = 2;
   static constexpr std::array<ode::StateKind, 2> state_kinds{ode::StateKind::position, ode::StateKind::velocity};
@@ -270,10 +272,17 @@ struct RestStart : SmoothSystem<RestStart> {
   }
 };
 
-TEST(TaylorStepper, SqrtOfExactZeroAtTheExpansionPointIsReportedNotNaN) {
-  const RestStart sys;
-  TaylorStepper<RestStart> st(tolerances(1e-12, 1e-12), {}, {.order = 20, .startup_step_s = 0.0});
-  TaylorStepper<RestStart>::State x = TaylorStepper<RestStart>::State::Zero(), xn = x;
+// x' = √t from t = 0: √ of an odd-order zero, no series at all (the last-resort RK4 path).
+struct SqrtTime : SmoothSystem<SqrtTime> {
+  static constexpr int N = 1;
+  static constexpr std::array<ode::StateKind, 1> state_kinds{ode::StateKind::position};
+  template <class S> void rhs(const S& t, const S*, S* dx, const Mode&) const { dx[0] = sm::sqrt(t); }
+};
+
+TEST(TaylorStepper, SqrtOfAnOddOrderZeroIsReportedNotNaN) {
+  const SqrtTime sys;
+  TaylorStepper<SqrtTime> st(tolerances(1e-12, 1e-12), {}, {.order = 20, .startup_step_s = 0.0});
+  TaylorStepper<SqrtTime>::State x = TaylorStepper<SqrtTime>::State::Zero(), xn = x;
   double h = 1;
   EXPECT_EQ(st.step(sys, {}, 0.0, x, 1.0, h, xn), StepStatus::non_finite);
   EXPECT_EQ(h, 0.0);
@@ -282,17 +291,51 @@ TEST(TaylorStepper, SqrtOfExactZeroAtTheExpansionPointIsReportedNotNaN) {
   EXPECT_EQ(st.last_expansion()->tape().nodes()[static_cast<std::size_t>(st.last_failed_node())].op, Op::sqrt);
 }
 
-TEST(TaylorStepper, StartFromRestTakesOneRk4StepThenTsiMatchesTheExactSolution) {
-  // v' = 1 − 0.1|v|v from rest: v = √10 tanh(t/√10), x = 10 ln cosh(t/√10).
+TEST(TaylorStepper, LastResortRk4StartUpWhereNoSeriesExists) {
+  // x = (2/3) t^{3/2}; the RK4 step over [0, 1e-3] is only O(h^{3/2}) accurate on √t:
+  // Simpson's rule error (2/3 − (4/√2 + 1)/6) h^{3/2} = 9.0e-7 for h = 1e-3; TSI is exact after.
+  const SqrtTime sys;
+  TaylorStepper<SqrtTime> st(tolerances(1e-14, 1e-14), {}, {.order = 20});
+  TaylorStepper<SqrtTime>::State x = TaylorStepper<SqrtTime>::State::Zero();
+  ASSERT_EQ(integrate(st, sys, 0.0, 1.0, x), StepStatus::ok);
+  EXPECT_EQ(st.startup_steps(), 1);
+  EXPECT_NEAR(x[0], 2.0 / 3.0, 9.1e-7);
+  EXPECT_GT(std::fabs(x[0] - 2.0 / 3.0), 8.9e-7);  // it is the start-up step's error, nothing else
+}
+
+TEST(TaylorStepper, StartFromRestIsExactWithTheOneSidedSeries) {
+  // v = √10 tanh(t/√10) = t − t³/30 + t⁵/750 − 17 t⁷/315000 + …, x = 10 ln cosh(t/√10).
   const RestStart sys;
   for (const int order : {10, 20, 30}) {
     TaylorStepper<RestStart> st(tolerances(1e-14, 1e-14), {}, {.order = order});
-    TaylorStepper<RestStart>::State x = TaylorStepper<RestStart>::State::Zero();
+    TaylorStepper<RestStart>::State x = TaylorStepper<RestStart>::State::Zero(), xn = x;
+    double h = 0;
+    ASSERT_EQ(st.step(sys, {}, 0.0, x, 1e9, h, xn), StepStatus::ok);
+    EXPECT_EQ(st.startup_steps(), 0);
+    EXPECT_GT(st.last_expansion()->last_sweeps(), 1);
+    EXPECT_EQ(st.last_expansion()->num_lagged(), 1);
+    const int sweeps0 = st.last_expansion()->last_sweeps();
+    EXPECT_LE(sweeps0, order / 2 + 2);  // two more exact orders per sweep
+    const double* v = st.last_expansion()->state_series(1);
+    EXPECT_EQ(v[0], 0.0);
+    EXPECT_NEAR(v[1], 1.0, 1e-16);
+    EXPECT_NEAR(v[2], 0.0, 1e-16);
+    EXPECT_NEAR(v[3], -1.0 / 30.0, 1e-17);
+    EXPECT_NEAR(v[5], 1.0 / 750.0, 1e-18);
+    EXPECT_NEAR(v[7], -17.0 / 315000.0, 1e-19);
+    // The first step is limited by the tolerance and the radius of tanh(t/√10) (π√10/2 ≈ 5 s),
+    // not by the kink at 0: it is as long as the next step from the regular point t = h.
+    const double h0 = h;
+    const TaylorStepper<RestStart>::State x1 = xn;
+    ASSERT_EQ(st.step(sys, {}, h0, x1, 1e9, h, xn), StepStatus::ok);
+    EXPECT_GT(h0, 0.7 * h) << order;
+    std::printf("  order %d: first step %.4g s, second %.4g s, sweeps at t = 0: %d\n", order, h0, h, sweeps0);
+    x = TaylorStepper<RestStart>::State::Zero();
     ASSERT_EQ(integrate(st, sys, 0.0, 5.0, x), StepStatus::ok);
-    EXPECT_EQ(st.startup_steps(), 1);
+    EXPECT_EQ(st.startup_steps(), 0);
     const double s10 = std::sqrt(10.0);
-    EXPECT_NEAR(x[1], s10 * std::tanh(5.0 / s10), 1e-12) << order;
-    EXPECT_NEAR(x[0], 10.0 * std::log(std::cosh(5.0 / s10)), 1e-12) << order;
+    EXPECT_NEAR(x[1], s10 * std::tanh(5.0 / s10), 1e-13) << order;
+    EXPECT_NEAR(x[0], 10.0 * std::log(std::cosh(5.0 / s10)), 1e-13) << order;
     RecordProperty("steps_order_" + std::to_string(order), static_cast<int>(st.counters().steps));
   }
 }

@@ -21,7 +21,17 @@
 //     (relative change < 1e-6), then h = safety · min_b h_b.
 //   There is no accept/reject test (as in the seeds): the estimate is a-priori. safety =
 //   StepControl::safety; h is capped by h_max and StepControl::max_step_s.
-// Start from rest: see TaylorOptions::startup_step_s (one RK4 step where no series exists).
+// Start from rest (V_G = 0 exactly on the pad, |V_G| = √(V_G·V_G) with a double zero): the
+// expansion is exact — the one-sided series τ^m √u of a square root of an even-order zero
+// (taylor_tape.hpp), computed by a few extra sweeps at that one expansion point (counted in
+// rhs_evaluations as whole-expansion equivalents). The solution's series about t0 = 0 then has
+// the radius of the dynamics, not of the kink. Later expansion points t0 > 0 carry the
+// round-off of the state, so V_G passes ≈ 1e-14 m/s from 0 near t = 0 and √ has a complex
+// branch-point pair there, at distance ≈ t0 from the expansion point; its weight is
+// O(|δV_G|²) ≈ 1e-28, and the rule on the last two coefficients sees it only as a mild limit
+// h ≲ (tol/δ²)^{1/K}·t0 — which is what makes the first steps grow roughly geometrically.
+// Last resort (TaylorOptions::startup_step_s): where no series exists at all (√ of an odd-order
+// zero, x/0, 0^α), one classical RK4 step with the double RHS, then TSI resumes.
 // Order: fixed by the user (1…60) or auto, K = ceil(−½ ln ε) + 1 with ε = rtol (Jorba & Zou
 // 2005 eq. 3.8; ε = the smallest absolute tolerance if rtol = 0).
 // Re-expansion is skipped when step() is called again from exactly the same (t, x, mode) as the
@@ -60,9 +70,11 @@ struct TaylorOptions {
   // true: position and velocity components are each one tolerance block, measured with the max
   // norm (tol = atol + rtol·‖x_block‖∞ against ‖X_block(k)‖∞); false: every component alone.
   bool block_norms = true;
-  // > 0: where the expansion point has no Taylor series (√0, x/0, 0^α — a start from rest),
-  // take one classical RK4 step of this size (≤ h_max) with the double RHS, then resume TSI
-  // (5 RHS calls, counted in rhs_evaluations). 0: report StepStatus::non_finite instead.
+  // Last resort only. > 0: where the expansion point has no Taylor series even one-sidedly
+  // (√ of an odd-order zero such as √t at 0, x/0, 0^α), take one classical RK4 step of this size
+  // (≤ h_max) with the double RHS, then resume TSI (5 RHS calls, counted in rhs_evaluations;
+  // accuracy of that step only O(h^{3/2}) for √t-type kinks). 0: report StepStatus::non_finite.
+  // A start from rest with |V_G| = √(V_G·V_G), V_G = 0, does NOT need it (one-sided series).
   double startup_step_s = 1e-3;
   static constexpr int max_order = 60;
 };
@@ -299,7 +311,7 @@ class TaylorStepper {
     t0_ = t;
     x0_ = x;
     status_ = tape.expand(t, x.data());
-    ++counters_.rhs_evaluations;
+    counters_.rhs_evaluations += 1 + tape.last_extra_expansions();
     if (status_ != TaylorStatus::ok) return StepStatus::non_finite;
     have_expansion_ = true;
     return StepStatus::ok;

@@ -1,5 +1,6 @@
 #include "integrators/taylor/taylor_tape.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -36,6 +37,10 @@ TaylorTape::TaylorTape(Tape tape, int num_states, int order) : tape_(std::move(t
   }
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (live[i] && nodes[i].op != Op::input && nodes[i].op != Op::constant) program_.push_back(static_cast<std::int32_t>(i));
+  lag_.assign(nodes.size(), 0);
+  std::size_t n_sqrt = 0;
+  for (const std::int32_t id : program_) n_sqrt += nodes[static_cast<std::size_t>(id)].op == Op::sqrt ? 1 : 0;
+  lagged_.reserve(n_sqrt);
   set_order(order);
 }
 
@@ -44,6 +49,7 @@ void TaylorTape::set_order(int order) {
   order_ = order;
   stride_ = static_cast<std::size_t>(order) + 1;
   coef_.assign(tape_.size() * stride_, 0.0);
+  prev_states_.assign(static_cast<std::size_t>(num_states_) * stride_, 0.0);
   // Constants: value at order 0, zero above, written once.
   for (std::size_t i = 0; i < tape_.size(); ++i)
     if (tape_.nodes()[i].op == Op::constant) coef_[i * stride_] = tape_.nodes()[i].c;
@@ -54,6 +60,9 @@ TaylorStatus TaylorTape::expand(double t0, const double* x0, bool all_nodes_to_o
   failed_node_ = -1;
   complete_ = false;
   t0_ = t0;
+  sweeps_ = 1;
+  extra_passes_ = 0;
+  lagged_.clear();  // keeps its capacity
   const int K = order_;
   const auto& in = tape_.inputs();
   double* tc = coef_.data() + static_cast<std::size_t>(in[0]) * stride_;
@@ -62,21 +71,85 @@ TaylorStatus TaylorTape::expand(double t0, const double* x0, bool all_nodes_to_o
   for (int k = 2; k <= K; ++k) tc[k] = 0.0;
   for (int i = 0; i < num_states_; ++i) coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride_] = x0[i];
 
-  const auto& out = tape_.outputs();
   for (int k = 0; k < K; ++k) {
     if (const TaylorStatus s = pass(k); s != TaylorStatus::ok) return s;
-    const double inv = 1.0 / static_cast<double>(k + 1);
-    for (int i = 0; i < num_states_; ++i) {
-      const double f = coef_[static_cast<std::size_t>(out[static_cast<std::size_t>(i)]) * stride_ + static_cast<std::size_t>(k)];
-      coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride_ + static_cast<std::size_t>(k) + 1] = f * inv;
-    }
+    close_states(k);
   }
+  if (!lagged_.empty())
+    if (const TaylorStatus s = resolve_lagged(); s != TaylorStatus::ok) return s;
   for (int i = 0; i < num_states_; ++i) {
     const double* x = state_series(i);
     if (!std::isfinite(x[K]) || !std::isfinite(x[K - 1])) return fail(TaylorStatus::non_finite, in[static_cast<std::size_t>(1 + i)]);
   }
   if (all_nodes_to_order_K) return complete();
   return TaylorStatus::ok;
+}
+
+void TaylorTape::close_states(int k) {
+  const auto& in = tape_.inputs();
+  const auto& out = tape_.outputs();
+  const double inv = 1.0 / static_cast<double>(k + 1);
+  for (int i = 0; i < num_states_; ++i) {
+    const double f = coef_[static_cast<std::size_t>(out[static_cast<std::size_t>(i)]) * stride_ + static_cast<std::size_t>(k)];
+    coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride_ + static_cast<std::size_t>(k) + 1] = f * inv;
+  }
+}
+
+// Coefficient k ≥ 1 of a one-sided √ of a (header comment); lag_[id] = m, or −1 while unknown.
+double TaylorTape::lagged_sqrt(std::int32_t id, const double* a, const double* y, int k) const {
+  const int m = lag_[static_cast<std::size_t>(id)];
+  if (m < 0 || k < m || k + m > order_) return 0.0;
+  if (k == m) return std::sqrt(a[2 * m]);
+  double s = a[k + m];
+  for (int j = m + 1; j < k; ++j) s -= y[j] * y[k + m - j];
+  return s / (2.0 * y[m]);
+}
+
+// Fixed-point sweeps for one-sided square roots (header comment).
+TaylorStatus TaylorTape::resolve_lagged() {
+  const int K = order_;
+  const auto& nodes = tape_.nodes();
+  int k_start = 1;
+  for (int sweep = 2; sweep <= K + 2; ++sweep) {
+    int max_m = 0;
+    for (const std::int32_t id : lagged_) {
+      const double* a = node_series(nodes[static_cast<std::size_t>(id)].a);
+      int j = 1;
+      while (j <= K && a[j] == 0.0) ++j;
+      int m = K + 1;  // no non-zero coefficient up to K: √ is 0 to every computed order
+      if (j <= K) {
+        if (j % 2 != 0) return fail(TaylorStatus::zero_sqrt, id);  // √τ^odd: no power series
+        if (a[j] < 0.0) return fail(TaylorStatus::domain, id);
+        m = j / 2;
+      }
+      if (lag_[static_cast<std::size_t>(id)] != m) k_start = 1;
+      lag_[static_cast<std::size_t>(id)] = m;
+      max_m = std::max(max_m, m);
+    }
+    for (int i = 0; i < num_states_; ++i)
+      std::copy_n(state_series(i), stride_, prev_states_.data() + static_cast<std::size_t>(i) * stride_);
+    for (int k = k_start; k < K; ++k) {
+      if (const TaylorStatus s = pass(k); s != TaylorStatus::ok) return s;
+      close_states(k);
+      ++extra_passes_;
+    }
+    ++sweeps_;
+    // lowest state order that changed in this sweep
+    int d = K + 1;
+    for (int i = 0; i < num_states_; ++i) {
+      const double* x = state_series(i);
+      const double* p = prev_states_.data() + static_cast<std::size_t>(i) * stride_;
+      for (int k = 1; k < d; ++k)
+        if (!(x[k] == p[k])) {
+          d = k;
+          break;
+        }
+    }
+    if (d > K) return TaylorStatus::ok;
+    // a lagged √ at pass k reads its argument at order k + m, which depends on states ≤ k + m
+    k_start = std::max(1, d - max_m);
+  }
+  return fail(TaylorStatus::zero_sqrt, lagged_.front());  // did not settle
 }
 
 TaylorStatus TaylorTape::complete() {
@@ -150,11 +223,21 @@ TaylorStatus TaylorTape::pass(int k) {
         break;
       }
       case Op::sqrt: {
-        // s = √a: s[k] = (a[k] − Σ_{j=1..k−1} s[j] s[k−j]) / (2 s[0])
+        // s = √a: s[k] = (a[k] − Σ_{j=1..k−1} s[j] s[k−j]) / (2 s[0]); a[0] = 0: one-sided
+        // series of an even-order zero (header comment)
         if (k == 0) {
+          lag_[static_cast<std::size_t>(id)] = 0;
           if (a[0] < 0.0) return fail(TaylorStatus::domain, id);
-          if (a[0] == 0.0) return fail(TaylorStatus::zero_sqrt, id);
-          y[0] = std::sqrt(a[0]);
+          if (a[0] == 0.0) {
+            if (!one_sided_sqrt_) return fail(TaylorStatus::zero_sqrt, id);
+            lag_[static_cast<std::size_t>(id)] = -1;
+            lagged_.push_back(id);
+            y[0] = 0.0;
+          } else {
+            y[0] = std::sqrt(a[0]);
+          }
+        } else if (lag_[static_cast<std::size_t>(id)] != 0) {
+          y[k] = lagged_sqrt(id, a, y, k);
         } else {
           double s = 0.0;
           for (int j = 1; 2 * j < k; ++j) s += y[j] * y[k - j];
@@ -239,6 +322,7 @@ TaylorStatus TaylorTape::pass(int k) {
             y[0] = std::atan(a[0]);
           } else {
             if (std::fabs(a[0]) > 1.0) return fail(TaylorStatus::domain, id);
+            if (std::fabs(a[0]) == 1.0) return fail(TaylorStatus::zero_sqrt, id);  // √(1 − a²) = 0 divides
             y[0] = n.op == Op::asin ? std::asin(a[0]) : std::acos(a[0]);
           }
         } else {

@@ -12,13 +12,33 @@
 // Storage: one contiguous array [nodes × (K+1)], node-major, allocated by set_order() and reused
 // by every expand() — no allocation per step.
 //
+// Start from rest — a square root of a series with an even-order zero (one-sided series):
+// at V_G = 0 exactly (on the pad), f = |V_G|² = V_G·V_G has f[0] = f[1] = 0 and f[2] = |V_G'|²
+// > 0. In general, if f = τ^{2m} u with u(0) = f[2m] > 0, then for τ ≥ 0 (a forward step)
+// √f = τ^m √u: s[k] = 0 for k < m, s[m] = √f[2m], and for k > m
+//   s[k] = (f[k+m] − Σ_{j=m+1..k−1} s[j] s[k+m−j]) / (2 s[m])        (√u's recurrence, shifted)
+// — the exact series of the solution for τ ≥ 0, which is what a forward step needs. s[k] needs
+// f[k+m], i.e. m orders *ahead* of the order-by-order pass. expand() therefore iterates whole
+// sweeps (a fixed point): at pass k a "lagged" sqrt reads f[k+m] as left by the previous sweep
+// (0 in the first), m is read off f after the first sweep (f[0..2m−1] are exact zeros because
+// the factors' leading coefficients are), and sweeps repeat — each restarting at the lowest
+// order that can change — until the state coefficients are bitwise unchanged. This converges
+// when the equations use √f only in products with factors that vanish to order m (drag
+// −½ρC_D S|V_G|V_G: every term carries a factor V_G = τ^m·(…)), so that state order k+1 never
+// needs s[k]: each sweep then makes ≥ 2 more orders exact (about K/2 + 1 sweeps, once per
+// propagation; last_sweeps() says how many). If f's first non-zero coefficient has an odd
+// order (√τ: no power series), f[2m] < 0, or the sweeps do not settle within K + 2, the
+// expansion fails with zero_sqrt as before. Orders k > K − m of a lagged √ (which need f beyond
+// order K) are left 0: the states never need them; observed functions that contain the √
+// itself are exact only to degree K − m (the ascent's switching functions do not contain it).
+// Quotients 0/0 of matching orders are not treated (no model needs them: validate() forbids
+// steering along V_G from V_G = 0; Mach = |V_G|/a divides by a > 0).
+//
 // Failure instead of silent NaN: a recurrence whose divisor is an exact zero at the expansion
-// point (x/0, √0 — e.g. |V_G| = √(V_G·V_G) on the pad —, a zero base under a real power, log 0,
-// asin/acos at ±1, atan2(0, 0)) has no Taylor series there, or not one the order-by-order
-// recurrence can produce. expand() stops and reports which node and why (TaylorStatus); the
-// stepper turns that into StepStatus::non_finite. The system designer avoids such expansion
-// points (e.g. start from rest with the drag term written so that it does not need |V_G| at
-// V_G = 0, or step from a point slightly after t = 0).
+// point (x/0, √ of an odd-order zero, a zero base under a real power, log 0, asin/acos at ±1,
+// atan2(0, 0)) has no Taylor series there, or not one the order-by-order recurrence can
+// produce. expand() stops and reports which node and why (TaylorStatus); the stepper turns
+// that into StepStatus::non_finite (or its documented RK4 fallback).
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -68,6 +88,14 @@ class TaylorTape {
   }
   // The node that made the last expand() fail (−1 if none).
   std::int32_t failed_node() const { return failed_node_; }
+  // Sweeps of the last expand(): 1 normally, more when a one-sided √ was found (see above), and
+  // the work of the extra (partial) sweeps in whole-expansion equivalents, rounded up.
+  int last_sweeps() const { return sweeps_; }
+  int last_extra_expansions() const { return (extra_passes_ + order_ - 1) / order_; }
+  // Number of square roots expanded one-sidedly in the last expand() (0 normally).
+  int num_lagged() const { return static_cast<int>(lagged_.size()); }
+  // false: every exact zero under a square root fails with zero_sqrt (no one-sided series).
+  void set_one_sided_sqrt(bool on) { one_sided_sqrt_ = on; }
 
   // Σ_k c[k] dt^k by Horner.
   static double horner(const double* c, int degree, double dt) {
@@ -78,6 +106,9 @@ class TaylorTape {
 
  private:
   TaylorStatus pass(int k);  // every operation node at order k
+  void close_states(int k);  // x_i[k+1] = (dx_i/dt)[k] / (k+1)
+  TaylorStatus resolve_lagged();  // the fixed-point sweeps of a one-sided √
+  double lagged_sqrt(std::int32_t id, const double* a, const double* y, int k) const;
   TaylorStatus fail(TaylorStatus s, std::int32_t node) {
     failed_node_ = node;
     return s;
@@ -92,6 +123,13 @@ class TaylorTape {
   double t0_ = 0.0;
   bool complete_ = false;
   std::int32_t failed_node_ = -1;
+  // one-sided square roots: lag_[node] = 0 normal, −1 zero of unknown order, m > 0 known
+  bool one_sided_sqrt_ = true;
+  int sweeps_ = 1;
+  int extra_passes_ = 0;
+  std::vector<int> lag_;
+  std::vector<std::int32_t> lagged_;  // capacity reserved at construction: no allocation per step
+  std::vector<double> prev_states_;   // state coefficients of the previous sweep
 };
 
 }  // namespace trajopt::taylor
