@@ -12,6 +12,5 @@ int pending(const char* what) {
   return exit_usage;
 }
 }  // namespace
-int run_optimise(const RunOptions&) { return pending("run"); }
 int run_bench(const BenchOptions&) { return pending("bench"); }
 }  // namespace trajopt::app

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -18,6 +19,22 @@ namespace trajopt::app {
 double wall_seconds() {
   using namespace std::chrono;
   return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+output::FileSet result_files(const mission::PropagationReport& rep,
+                             const std::vector<output::ParameterRow>& parameter_rows,
+                             const output::KeyValueTable& summary) {
+  return {{"trajectory.csv", output::trajectory_table(rep.trajectory).text()},
+          {"events.csv", output::events_table(rep.events).text()},
+          {"final_state.csv", output::trajectory_table({rep.final_state}).text()},
+          {"parameters.csv", output::parameters_table(parameter_rows).text()},
+          {"summary.csv", summary.text()}};
 }
 
 std::filesystem::path output_dir(const CommonOptions& o, const scenario::Scenario& s) {

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "mission/ascent_evaluation.hpp"
 #include "mission/propagation_run.hpp"
+#include "output/atomic_file.hpp"
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
 #include "scenario/scenario.hpp"
@@ -27,6 +28,15 @@ void add_ascent_summary(output::KeyValueTable& kv, const scenario::Scenario& s, 
 void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario& s,
                              const mission::PropagationReport& rep, double wall_s);
 void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario& s);
+
+// CPU time of the whole process so far [s] (all threads).
+double process_cpu_seconds();
+
+// The four files every ascent/propagation result set has (trajectory.csv, events.csv,
+// final_state.csv, parameters.csv) plus summary.csv, ready for output::write_files_atomically.
+output::FileSet result_files(const mission::PropagationReport& rep,
+                             const std::vector<output::ParameterRow>& parameter_rows,
+                             const output::KeyValueTable& summary);
 
 // Reads a parameters.csv (as written by run/propagate). Throws std::runtime_error naming the
 // file and line on malformed content.

@@ -30,17 +30,23 @@ vehicle:
       thrust_n: 2700.0
       isp_s: 328.6
 
-# The seed's 14 ascent parameters (seed-001 §2.7, SPEC §6). Nominal values are a plausible
-# start, not an optimum. a, e, i are left fixed at the target orbit (defaults).
+# The seed's 14 ascent parameters (seed-001 §2.7, SPEC §6); a, e, i are left fixed at the
+# target orbit (defaults). The nominal values are a feasible-ish start found by hand (coast
+# apoapsis near 460 km, inclination near 45 deg); the bounds are the design space MBH samples:
+# - eps_T1 at most 35 deg (the launch constraint; the problem also caps it there);
+# - psi_T1 around the 49.2 deg launch heading that 45 deg needs from 21 deg N (seed-001 §2.3);
+# - t_1 >= 40 s: with fixed inert masses a shorter first stage always saves GLOM (its 25 kg
+#   inert mass is dropped earlier), so this bound is a design choice and is active at the optimum;
+# - t_c1 long enough to coast up to near the stage-1 apoapsis, where stage 2 burns horizontally.
 ascent_parameters:
-  t_v:    {value: 10.0,  lower: 2.0,   upper: 20.0,  active: true}   # vertical rise [s]
-  t_T1:   {value: 20.0,  lower: 5.0,   upper: 60.0,  active: true}   # first control phase [s]
+  t_v:    {value: 3.0,   lower: 2.0,   upper: 10.0,  active: true}   # vertical rise [s]
+  t_T1:   {value: 20.0,  lower: 5.0,   upper: 40.0,  active: true}   # first control phase [s]
   T_T1:   {value: 5300.0}                                             # full thrust, fixed
-  eps_T1: {value: 10.0,  lower: 0.0,   upper: 35.0,  active: true}   # elevation gimbal [deg]
-  psi_T1: {value: 49.0,  lower: 0.0,   upper: 90.0,  active: true}   # azimuth gimbal [deg]
-  t_1:    {value: 70.0,  lower: 40.0,  upper: 100.0, active: true}   # stage-1 burn time [s]
-  t_c1:   {value: 300.0, lower: 0.0,   upper: 600.0, active: true}   # coast after staging [s]
-  t_2:    {value: 50.0,  lower: 10.0,  upper: 100.0, active: true}   # stage-2 burn time [s]
+  eps_T1: {value: 35.0,  lower: 0.0,   upper: 35.0,  active: true}   # tilt from the vertical [deg]
+  psi_T1: {value: 47.0,  lower: 30.0,  upper: 70.0,  active: true}   # azimuth from north [deg]
+  t_1:    {value: 40.0,  lower: 40.0,  upper: 100.0, active: true}   # stage-1 burn time [s]
+  t_c1:   {value: 500.0, lower: 100.0, upper: 800.0, active: true}   # coast after staging [s]
+  t_2:    {value: 30.0,  lower: 10.0,  upper: 100.0, active: true}   # stage-2 burn time [s]
   t_T2:   {value: 0.0}                                                # no 2nd control phase
   eps_T2: {value: 0.0}
   T_T2:   {value: 2700.0}

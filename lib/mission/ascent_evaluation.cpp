@@ -1,5 +1,6 @@
 #include "mission/ascent_evaluation.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/constants.hpp"
@@ -37,6 +38,7 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
   ev.propagation = run_propagation(sys, s.integrator, 0.0, x0, sys.config().end.end_time_s,
                                    s.output.sample_step_s, record);
   const auto& rep = ev.propagation;
+  for (const auto& row : rep.trajectory) ev.max_dynamic_pressure_pa = std::max(ev.max_dynamic_pressure_pa, row.dynamic_pressure_pa);
   ev.propagated = rep.success();
   if (!ev.propagated) {
     ev.failure = std::string("propagation ") + std::string(integrators::to_string(rep.status)) + ": " + rep.message;
@@ -51,6 +53,8 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
   const auto ins = sys.insertion_at(rep.pre_event_x.data());
   const Vec3<double> rp{rep.pre_event_x[0], rep.pre_event_x[1], rep.pre_event_x[2]};
   ev.coast_apoapsis_radius_m = norm(rp);
+  const Vec3<double> vp{rep.pre_event_x[3], rep.pre_event_x[4], rep.pre_event_x[5]};
+  ev.insertion_radial_velocity_mps = dot(rp, vp) / norm(rp);
   if (!ins.feasible) {
     ev.failure = "target orbit unreachable from the coast apoapsis";
     return ev;

@@ -23,7 +23,12 @@ struct AscentEvaluation {
   double insertion_delta_v_mps = 0;
   double insertion_propellant_kg = 0;  // needed by the burn (rocket equation)
 
-  double coast_apoapsis_radius_m = 0;   // radius at the insertion point
+  double coast_apoapsis_radius_m = 0;   // radius at the insertion point (0: never reached)
+  // r̂·v just before the insertion burn: 0 at a true apoapsis, < 0 when the vehicle was already
+  // descending at the last burnout (the ODE then burns at burnout, ode/ascent.hpp).
+  double insertion_radial_velocity_mps = 0;
+  // Largest dynamic pressure over the recorded trajectory rows (record_trajectory only, else 0).
+  double max_dynamic_pressure_pa = 0;
   double final_periapsis_altitude_m = 0, final_apoapsis_altitude_m = 0, final_inclination_deg = 0;
   double target_periapsis_radius_m = 0;  // a(1 − e) of the parameters
 };

@@ -1,0 +1,204 @@
+// `trajopt run SCENARIO [--out DIR] [--set K=V]... [--seed N] [--threads N] [--quiet]`: the
+// lowest-GLOM ascent of SPEC §6 by monotonic basin hopping (lib/optimise/mbh) around NLopt
+// SLSQP (default) or Ipopt (optimiser.local: ipopt) on mission::AscentProblem.
+//
+// Reproducibility: the result depends on the scenario, optimiser.seed (or --seed) and
+// optimiser.chains — never on --threads: each chain has its own seed and budget share, and the
+// chains are merged in index order (mbh.hpp). Only the wall-time budget (optimiser.max_wall_s)
+// and an interruption can make a run timing-dependent.
+//
+// Writes every SPEC §3 file of `run` (summary, parameters, trajectory, events, final_state,
+// mbh_log), the best solution re-propagated with its trajectory rows. Exit codes: 0 feasible
+// optimum; 1 no feasible solution (status infeasible, files still written); 2 invalid input
+// (nothing written); 130 SIGINT/SIGTERM (the best so far is written, status interrupted).
+#include <fmt/format.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+#include "mission/ascent_problem.hpp"
+#include "optimise/ipopt_solver.hpp"
+#include "optimise/mbh.hpp"
+#include "optimise/nlopt_slsqp.hpp"
+#include "output/atomic_file.hpp"
+#include "output/result_tables.hpp"
+#include "scenario/load.hpp"
+#include "summary.hpp"
+
+namespace trajopt::app {
+namespace {
+
+// Raised by SIGINT/SIGTERM; MBH and the local solvers poll it (a lock-free atomic store is
+// async-signal-safe).
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
+
+// Installs the handler for the lifetime of the object, restores the previous ones after.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+optimise::LocalOptions local_options(const scenario::Optimiser& o) {
+  optimise::LocalOptions l;
+  l.constraint_tolerance = o.constraint_tolerance;
+  l.xtol_rel = o.xtol_rel;
+  l.ftol_rel = o.ftol_rel;
+  l.max_evaluations = static_cast<std::size_t>(o.local_max_evaluations);
+  l.max_iterations = o.local_max_evaluations;  // never the binding limit: every iteration costs ≥ 1 evaluation
+  l.gradient = o.gradient == scenario::Gradient::central ? optimise::GradientMode::central
+                                                         : optimise::GradientMode::forward;
+  return l;
+}
+
+optimise::MbhOptions mbh_options(const scenario::Optimiser& o, const mission::AscentProblem& p, int threads) {
+  optimise::MbhOptions m;
+  m.stop = static_cast<unsigned>(o.stop);
+  m.perturb = o.perturb;
+  // A list has one value per active parameter; the reserve (last variable) gets the largest.
+  if (m.perturb.size() > 1 && m.perturb.size() + 1 == p.dimension())
+    m.perturb.push_back(*std::max_element(o.perturb.begin(), o.perturb.end()));
+  switch (o.perturbation) {
+    case scenario::Perturbation::uniform: m.perturbation = optimise::Perturbation::uniform; break;
+    case scenario::Perturbation::cauchy: m.perturbation = optimise::Perturbation::cauchy; break;
+    case scenario::Perturbation::pareto: m.perturbation = optimise::Perturbation::bipolar_pareto; break;
+  }
+  m.max_hops = static_cast<std::size_t>(o.hops);
+  m.max_evaluations = static_cast<std::size_t>(o.max_evaluations);
+  m.max_wall_s = o.max_wall_s;
+  m.chains = static_cast<unsigned>(o.chains);
+  m.threads = static_cast<unsigned>(threads);  // 0: all cores (capped at the chain count)
+  m.seed = o.seed;
+  m.constraint_tolerance = o.constraint_tolerance;
+  m.stop_flag = &g_stop;
+  return m;
+}
+
+std::vector<output::MbhLogRow> log_rows(const std::vector<optimise::MbhLogRow>& in) {
+  std::vector<output::MbhLogRow> out;
+  out.reserve(in.size());
+  for (const auto& r : in)
+    out.push_back({static_cast<long long>(r.hop), static_cast<int>(r.chain), r.start_objective, r.local_objective,
+                   r.constraint_violation, r.feasible, r.improved, r.best_objective,
+                   static_cast<long long>(r.local_evaluations), r.wall_s});
+  return out;
+}
+
+}  // namespace
+
+int run_optimise(const RunOptions& o) {
+  scenario::Scenario sc;
+  std::unique_ptr<mission::AscentProblem> problem;
+  try {
+    sc = scenario::load_scenario(o.common.scenario, o.common.sets);
+    if (o.seed >= 0) sc.optimiser.seed = static_cast<std::uint64_t>(o.seed);
+    problem = std::make_unique<mission::AscentProblem>(sc);
+  } catch (const std::exception& e) {  // ScenarioError (file:line: key message) or invalid_argument
+    fmt::print(stderr, "trajopt run: {}\n", e.what());
+    return exit_usage;
+  }
+  const double wall0 = wall_seconds(), cpu0 = process_cpu_seconds();
+  const auto& opt = sc.optimiser;
+
+  const optimise::LocalOptions lo = local_options(opt);
+  std::unique_ptr<optimise::LocalSolver> local;
+  if (opt.local == scenario::LocalSolver::ipopt)
+    local = std::make_unique<optimise::IpoptSolver>(lo);
+  else
+    local = std::make_unique<optimise::NloptSlsqp>(lo);
+
+  StopSignals signals;
+  optimise::MbhOptions mo = mbh_options(opt, *problem, o.common.threads);
+  mo.x0 = problem->nominal_point();  // chain 0 starts its first funnel from the scenario's values
+  optimise::Mbh mbh(*local, mo);
+  if (!o.common.quiet)
+    mbh.set_progress([](const optimise::MbhProgress& p) { fmt::print(stderr, "{}\n", optimise::format_progress(p)); });
+  optimise::MbhResult res;
+  try {
+    res = mbh.evolve(*problem);
+  } catch (const std::invalid_argument& e) {  // unusable options (e.g. perturb list size)
+    fmt::print(stderr, "trajopt run: {}: {}\n", o.common.scenario, e.what());
+    return exit_usage;
+  }
+  const bool interrupted = res.status == optimise::MbhStatus::interrupted || g_stop.load();
+  if (res.x.empty()) res.x = mo.x0;  // interrupted before the first local solve finished
+
+  // The best point, re-propagated with its trajectory rows for the result files.
+  const mission::AscentEvaluation best = problem->ascent(res.x.data(), true);
+  const optimise::Evaluation best_eval = problem->evaluation_of(res.x.data(), best);
+  const optimise::Assessment a = optimise::assess(best_eval, opt.constraint_tolerance);
+  const double wall_s = wall_seconds() - wall0, cpu_s = process_cpu_seconds() - cpu0;
+
+  output::KeyValueTable summary;
+  begin_summary(summary, sc, "run");
+  summary.set("status", interrupted ? "interrupted" : a.feasible ? "ok" : "infeasible");
+  summary.set("feasible", a.feasible ? "true" : "false");
+  summary.set("objective", a.objective);
+  summary.set("objective_unit", fmt::format("GLOM / {} kg", mission::AscentProblem::objective_scale_kg));
+  add_ascent_summary(summary, sc, best);
+  if (!best.reached_insertion) add_orbit_summary(summary, sc.body, best.propagation.final_x);  // where it ended
+  summary.set("constraint_violation", a.violation);
+  summary.set("constraint_tolerance", opt.constraint_tolerance);
+  if (!best_eval.ok) summary.set("evaluation_failure", best_eval.reason);
+  summary.set("mbh_status", optimise::to_string(res.status));
+  summary.set("local_solver", local->name());
+  summary.set("hops", static_cast<long long>(res.hops));
+  summary.set("funnels", static_cast<long long>(res.funnels));
+  summary.set("local_solves", static_cast<long long>(res.log.size()));
+  // Every problem evaluation (finite differences included) is one full propagation.
+  summary.set("propagations", static_cast<long long>(res.evaluations));
+  summary.set("propagations_per_s", res.wall_s > 0 ? static_cast<double>(res.evaluations) / res.wall_s : 0.0);
+  summary.set("cpu_s", cpu_s);
+  summary.set("wall_s", wall_s);
+  summary.set("mbh_wall_s", res.wall_s);
+  add_integrator_summary(summary, sc);
+  summary.set("seed", static_cast<long long>(opt.seed));
+  summary.set("chains", static_cast<long long>(opt.chains));
+  summary.set("threads", static_cast<long long>(o.common.threads));
+  summary.set("best_chain", static_cast<long long>(res.best_chain));
+
+  output::FileSet files = result_files(best.propagation, problem->parameter_rows(res.x.data()), summary);
+  files.insert(files.end() - 1, {"mbh_log.csv", output::mbh_log_table(log_rows(res.log)).text()});
+  const std::filesystem::path out = output_dir(o.common, sc);
+  try {
+    output::write_files_atomically(out, files);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "trajopt run: {}\n", e.what());
+    return exit_failed;
+  }
+  if (!o.common.quiet) {
+    fmt::print(stderr, "{}\n", res.brief_report());
+    fmt::print(stderr, "run {}: {} GLOM {:.4f} kg, {} propagations ({:.0f}/s), wall {:.2f} s → {}\n", sc.name,
+               interrupted ? "interrupted" : a.feasible ? "feasible" : "infeasible", best.glom_kg, res.evaluations,
+               res.wall_s > 0 ? static_cast<double>(res.evaluations) / res.wall_s : 0.0, wall_s, out.string());
+  }
+  if (interrupted) return exit_interrupted;
+  return a.feasible ? exit_ok : exit_failed;
+}
+
+}  // namespace trajopt::app

@@ -1,0 +1,175 @@
+#include "mission/ascent_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+
+#include "core/constants.hpp"
+#include "mission/ascent_from_scenario.hpp"
+#include "scenario/load.hpp"
+
+namespace trajopt::mission {
+namespace {
+
+std::size_t index_of(const std::string& name) {
+  const auto& names = scenario::ascent_parameter_names();
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+}
+
+// Accuracy ε_A of one evaluation (see AscentProblem::scale()): the relative tolerance of the
+// adaptive methods; RK4 has a fixed step sequence, so its result is smooth in the parameters
+// up to the event root finding (1e-12 s).
+double evaluation_accuracy(const scenario::Integrator& in) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  if (in.method == scenario::Method::rk4) return 1e-12;
+  return std::max(in.tolerance, 4.0 * eps);
+}
+
+}  // namespace
+
+AscentProblem::AscentProblem(scenario::Scenario s) : s_(std::move(s)) {
+  if (s_.kind != scenario::Kind::ascent || !s_.parameter_mode())
+    throw std::invalid_argument("the optimisation problem needs an ascent scenario in parameter mode (ascent_parameters)");
+  if (!s_.target) throw std::invalid_argument("the optimisation problem needs a target");
+  if (s_.vehicle.stages.size() != 2) throw std::invalid_argument("parameter mode needs exactly 2 stages");
+  const auto& names = scenario::ascent_parameter_names();
+  eps_t1_index_ = index_of("eps_T1");
+  i_index_ = index_of("i");
+  const double max_tilt = s_.target->max_launch_angle_from_vertical_deg;
+
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  const double acc = evaluation_accuracy(s_.integrator);
+  noise_factor_ = s_.optimiser.gradient == scenario::Gradient::central ? std::cbrt(acc / eps) : std::sqrt(acc / eps);
+  noise_factor_ = std::max(noise_factor_, 1.0);
+
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const scenario::Parameter* p = s_.parameter(names[k]);
+    if (!p) throw std::invalid_argument("missing ascent parameter " + names[k]);
+    if (!p->active) continue;
+    double lo = p->lower, hi = p->upper;
+    if (k == eps_t1_index_) {
+      if (lo > max_tilt)
+        throw std::invalid_argument("ascent_parameters.eps_T1.lower exceeds target.max_launch_angle_from_vertical_deg");
+      hi = std::min(hi, max_tilt);
+    }
+    if (!std::isfinite(lo) || !std::isfinite(hi))
+      throw std::invalid_argument("ascent_parameters." + names[k] + ": an active parameter needs finite bounds");
+    active_.push_back(k);
+    lower_.push_back(lo);
+    upper_.push_back(hi);
+    scale_.push_back(p->scale * noise_factor_);
+  }
+  // Reserve: [0, dry mass at insertion]; its typical magnitude a few kg.
+  const double m_dry = s_.vehicle.payload_kg + s_.vehicle.stages.back().inert_kg;
+  lower_.push_back(0.0);
+  upper_.push_back(m_dry);
+  scale_.push_back(m_dry * noise_factor_);
+}
+
+std::vector<std::string> AscentProblem::variable_names() const {
+  std::vector<std::string> v;
+  for (std::size_t k : active_) v.push_back(scenario::ascent_parameter_names()[k]);
+  v.push_back(reserve_parameter_name);
+  return v;
+}
+
+std::vector<std::string> AscentProblem::constraint_names() const {
+  std::vector<std::string> c{"coast_apoapsis_minus_target_periapsis_km", "insertion_propellant_minus_reserve_kg",
+                             "inclination_above_tolerance_deg",          "inclination_below_tolerance_deg",
+                             "launch_angle_above_max_deg",               "insertion_descent_rate_mps"};
+  if (has_q_limit()) c.push_back("max_dynamic_pressure_above_limit_kpa");
+  return c;
+}
+
+std::vector<double> AscentProblem::parameters(const double* x) const {
+  std::vector<double> v = nominal_parameters(s_);
+  for (std::size_t j = 0; j < active_.size(); ++j) v[active_[j]] = x[j];
+  return v;
+}
+
+std::vector<double> AscentProblem::point(const std::vector<double>& params, double reserve) const {
+  std::vector<double> x(dimension());
+  for (std::size_t j = 0; j < active_.size(); ++j) x[j] = params[active_[j]];
+  x.back() = reserve;
+  for (std::size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], lower_[j], upper_[j]);
+  return x;
+}
+
+std::vector<double> AscentProblem::nominal_point() const {
+  const std::vector<double> params = nominal_parameters(s_);
+  double reserve = 0.1 * upper_.back();
+  try {
+    const AscentEvaluation ev = evaluate_ascent(s_, params, -1.0, false);
+    if (ev.reached_insertion) reserve = ev.insertion_reserve_kg;
+  } catch (const std::exception&) {
+    // keep the default: the optimiser reports what is wrong with the nominal point
+  }
+  return point(params, reserve);
+}
+
+AscentEvaluation AscentProblem::ascent(const double* x, bool record_trajectory) const {
+  return evaluate_ascent(s_, parameters(x), reserve_kg(x), record_trajectory);
+}
+
+optimise::Evaluation AscentProblem::evaluation_of(const double* x, const AscentEvaluation& ev) const {
+  const std::vector<double> p = parameters(x);
+  const double reserve = reserve_kg(x);
+  const auto& t = *s_.target;
+  const double glom = ev.glom_kg;
+  const double launch_angle = p[eps_t1_index_] - t.max_launch_angle_from_vertical_deg;
+  if (!ev.reached_insertion) {
+    auto e = optimise::Evaluation::failure(ev.failure.empty() ? "no insertion" : ev.failure, glom / objective_scale_kg,
+                                           n_eq(), n_ineq(), failure_penalty);
+    // What is known stays informative: the coast apoapsis (when the final coast reached it)
+    // and the launch angle.
+    if (ev.coast_apoapsis_radius_m > 0)
+      e.eq[0] = (ev.coast_apoapsis_radius_m - ev.target_periapsis_radius_m) / apoapsis_unit_m;
+    e.ineq[3] = launch_angle;
+    return e;
+  }
+  optimise::Evaluation e;
+  e.objective = glom / objective_scale_kg;
+  e.eq = {(ev.coast_apoapsis_radius_m - ev.target_periapsis_radius_m) / apoapsis_unit_m};
+  const double di = ev.final_inclination_deg - p[i_index_];
+  e.ineq = {ev.insertion_propellant_kg - reserve, di - t.inclination_tolerance_deg, -di - t.inclination_tolerance_deg,
+            launch_angle, -ev.insertion_radial_velocity_mps};
+  if (has_q_limit()) e.ineq.push_back((ev.max_dynamic_pressure_pa - *t.max_dynamic_pressure_pa) / dynamic_pressure_unit_pa);
+  for (double v : e.eq)
+    if (!std::isfinite(v)) return optimise::Evaluation::failure("non-finite constraint", e.objective, n_eq(), n_ineq(), failure_penalty);
+  for (double v : e.ineq)
+    if (!std::isfinite(v)) return optimise::Evaluation::failure("non-finite constraint", e.objective, n_eq(), n_ineq(), failure_penalty);
+  if (!std::isfinite(e.objective))
+    return optimise::Evaluation::failure("non-finite objective", failure_penalty, n_eq(), n_ineq(), failure_penalty);
+  return e;
+}
+
+optimise::Evaluation AscentProblem::evaluate(const double* x) const {
+  try {
+    const AscentEvaluation ev = ascent(x, has_q_limit());
+    return evaluation_of(x, ev);
+  } catch (const std::exception& ex) {
+    // e.g. an inconsistent phase structure rejected by the ODE for these parameter values
+    return optimise::Evaluation::failure(std::string("evaluation threw: ") + ex.what(), failure_penalty, n_eq(), n_ineq(),
+                                         failure_penalty);
+  } catch (...) {
+    return optimise::Evaluation::failure("evaluation threw an unknown exception", failure_penalty, n_eq(), n_ineq(),
+                                         failure_penalty);
+  }
+}
+
+std::vector<output::ParameterRow> AscentProblem::parameter_rows(const double* x) const {
+  const std::vector<double> p = parameters(x);
+  std::vector<output::ParameterRow> rows = mission::parameter_rows(s_, p, reserve_kg(x));
+  for (std::size_t j = 0; j < active_.size(); ++j) {
+    rows[active_[j]].lower = lower_[j];
+    rows[active_[j]].upper = upper_[j];
+  }
+  rows.back().lower = lower_.back();
+  rows.back().upper = upper_.back();
+  rows.back().active = true;
+  return rows;
+}
+
+}  // namespace trajopt::mission

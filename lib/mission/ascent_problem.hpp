@@ -1,0 +1,106 @@
+#pragma once
+// The lowest-GLOM MAV ascent of SPEC §6 as an optimise::Problem (seed-001 digest §2, §2.7).
+//
+// Variables x: the ACTIVE ascent parameters (scenario ascent_parameters with active: true, in
+// seed order, ascent_parameter_names()) followed by the insertion reserve [kg] (stage-2
+// propellant kept for the impulsive insertion burn). Fixed parameters keep their value.
+// Bounds: the scenario's; eps_T1 (the tilt of the first control phase from the vertical, by
+// construction of ascent_from_scenario.hpp) is also bounded above by the launch constraint
+// target.max_launch_angle_from_vertical_deg; the reserve lies in [0, payload + stage-2 inert]
+// (enough for an insertion Δv of g0·Isp·ln 2 ≈ 2.2 km/s).
+//
+// Every evaluation is one full propagation with the scenario's integrator (no trajectory rows
+// unless the dynamic-pressure constraint needs them) and returns, normalised to O(1) in each
+// quantity's own unit:
+//   objective   GLOM / objective_scale_kg (100 kg)
+//   eq[0]       (coast apoapsis radius − a(1 − e)) / 1 km      (seed-001 eq. 6.12; target
+//               periapsis radius of the parameters a, e)
+//   ineq[0]     insertion propellant needed − reserve  [kg]    (eq. 6.15 with corrected 6.14)
+//   ineq[1]     (i − i_target) − tolerance  [deg]              |i − i_target| ≤ tolerance as
+//   ineq[2]     (i_target − i) − tolerance  [deg]              two smooth inequalities
+//   ineq[3]     eps_T1 − max launch angle  [deg]               (also a bound when eps_T1 is active)
+//   ineq[4]     −(r̂·v) at the insertion burn  [m/s]           the burn happens at a true apoapsis,
+//               not at a burnout that is already descending (which the ODE also "inserts" at)
+//   ineq[5]     (max q − max_dynamic_pressure_pa) / 1 kPa      only if the target sets the limit
+//               (max over the recorded rows: sampled, output.sample_step_s plus event instants)
+// i_target is the parameter `i` (defaults to target.inclination_deg). A propagation that fails,
+// impacts, never reaches the final coast's apoapsis, or cannot reach the target orbit from it
+// gives Evaluation::failure() with the reason, the GLOM objective (always computable from the
+// parameters), the true apoapsis violation when the apoapsis is known and a finite penalty for
+// the rest. evaluate() never throws.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mission/ascent_evaluation.hpp"
+#include "optimise/problem.hpp"
+#include "output/result_tables.hpp"
+#include "scenario/scenario.hpp"
+
+namespace trajopt::mission {
+
+class AscentProblem final : public optimise::Problem {
+ public:
+  static constexpr double objective_scale_kg = 100.0;
+  static constexpr double apoapsis_unit_m = 1000.0;
+  static constexpr double dynamic_pressure_unit_pa = 1000.0;
+  static constexpr double failure_penalty = 1.0e3;  // constraint value where nothing is known
+
+  // Throws std::invalid_argument unless `s` is an ascent in parameter mode whose bounds allow
+  // the launch constraint (eps_T1 lower bound ≤ max launch angle).
+  explicit AscentProblem(scenario::Scenario s);
+
+  std::size_t dimension() const override { return active_.size() + 1; }
+  std::size_t n_eq() const override { return 1; }
+  std::size_t n_ineq() const override { return has_q_limit() ? 6 : 5; }
+  std::vector<double> lower() const override { return lower_; }
+  std::vector<double> upper() const override { return upper_; }
+  // The base of the finite-difference steps (gradients.hpp: h = sqrt(ε)·max(|x|, scale) forward,
+  // cbrt(ε)·… central): the scenario's `scale` inflated by fd_noise_factor(), so that the step
+  // balances truncation error against the propagation's own noise (relative tolerance of the
+  // adaptive integrator, which changes its step sequence discontinuously with the parameters)
+  // instead of against machine ε (Gill, Murray & Wright, Practical Optimization §8.6, with the
+  // function accuracy ε_A = tolerance).
+  std::vector<double> scale() const override { return scale_; }
+  optimise::Evaluation evaluate(const double* x) const override;
+  std::unique_ptr<optimise::Problem> clone() const override { return std::make_unique<AscentProblem>(*this); }
+  std::string name() const override { return "ascent " + s_.name; }
+
+  const scenario::Scenario& scenario() const { return s_; }
+  bool has_q_limit() const { return s_.target && s_.target->max_dynamic_pressure_pa.has_value(); }
+  double fd_noise_factor() const { return noise_factor_; }
+
+  // Names of the variables (active parameters, then insertion_reserve_kg) and of the
+  // constraints (eq first, then ineq), for logs and tests.
+  std::vector<std::string> variable_names() const;
+  std::vector<std::string> constraint_names() const;
+  // Index of each active parameter in the seed-order vector.
+  const std::vector<std::size_t>& active_indices() const { return active_; }
+
+  // The 14 seed-order parameter values at x (fixed ones at their value) and the reserve.
+  std::vector<double> parameters(const double* x) const;
+  double reserve_kg(const double* x) const { return x[active_.size()]; }
+  // x from a seed-order parameter vector and a reserve (values clipped to the bounds).
+  std::vector<double> point(const std::vector<double>& params, double reserve_kg) const;
+  // The nominal start: every parameter at its `value`, the reserve that exactly covers the
+  // nominal insertion burn (a few propagations; 10 % of its upper bound if there is none).
+  std::vector<double> nominal_point() const;
+
+  // The ascent behind x (record_trajectory: with trajectory rows, for the result files).
+  AscentEvaluation ascent(const double* x, bool record_trajectory) const;
+  // The optimiser's view of an ascent evaluation at x.
+  optimise::Evaluation evaluation_of(const double* x, const AscentEvaluation& ev) const;
+
+  // parameters.csv rows at x: the 14 parameters with their effective bounds and active
+  // flags, then the reserve.
+  std::vector<output::ParameterRow> parameter_rows(const double* x) const;
+
+ private:
+  scenario::Scenario s_;
+  std::vector<std::size_t> active_;
+  std::vector<double> lower_, upper_, scale_;
+  std::size_t eps_t1_index_ = 0, i_index_ = 0;
+  double noise_factor_ = 1.0;
+};
+
+}  // namespace trajopt::mission
