@@ -23,7 +23,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <concepts>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 #include "integrators/rk/tableaus.hpp"
@@ -36,19 +38,54 @@ namespace detail {
 
 template <class Mode>
 bool same_mode(const Mode& a, const Mode& b) {
-  // Mode is trivially copyable (HybridSystem contract); a byte compare is exact and cheap.
-  // Padding may make equal modes compare unequal: that only costs one RHS evaluation.
-  return std::memcmp(static_cast<const void*>(&a), static_cast<const void*>(&b), sizeof(Mode)) ==
-         0;
+  if constexpr (std::is_empty_v<Mode>) {
+    // An empty Mode has one byte that is never written by copies (`struct Mode {}`): comparing
+    // it read garbage and missed the k1 cache on most steps (14 instead of 13 RHS calls per
+    // RKF7(8) step on Kepler).
+    (void)a;
+    (void)b;
+    return true;
+  } else if constexpr (requires { { a == b } -> std::convertible_to<bool>; }) {
+    return a == b;
+  } else {
+    // Mode is trivially copyable (HybridSystem contract); a byte compare is exact and cheap.
+    // Padding may make equal modes compare unequal: that only costs one RHS evaluation.
+    return std::memcmp(static_cast<const void*>(&a), static_cast<const void*>(&b),
+                       sizeof(Mode)) == 0;
+  }
 }
 
+#if defined(__GNUC__) && !defined(__clang__)
+#define TRAJOPT_RK_INLINE inline __attribute__((always_inline))
+#define TRAJOPT_RK_SCALAR __attribute__((optimize("no-tree-vectorize", "no-tree-slp-vectorize")))
+#define TRAJOPT_RK_FLATTEN __attribute__((flatten)) TRAJOPT_RK_SCALAR
+#else
+#define TRAJOPT_RK_INLINE inline
+#define TRAJOPT_RK_SCALAR
+#define TRAJOPT_RK_FLATTEN
+#endif
+
 // Compile-time unrolled stage engine for tableau T.
+//
+// Every linear combination is one fused expression per state component, in the form
+//   y_i = x_i + (h·a_I0)·k0_i + (h·a_I2)·k2_i + …   (zero coefficients dropped at compile time)
+// summed left to right in tableau order (Boost.odeint's scale_sum form). Why this form:
+// * each k_j value is loaded once per combination and the partial sum stays in a register;
+// * the stages are a serial dependency chain (stage I needs k_{I−1}); in this form the newest
+//   slope enters last with one multiply-add between it and the next RHS call, while the older
+//   terms are summed during the previous RHS evaluation (out-of-order execution overlaps them).
+//   The earlier form x + h·(Σ a_Ij k_j) put add, multiply, add on that critical path.
+// The previous implementation (an Eigen accumulator member, one `acc += a·k_j` per coefficient)
+// was moreover compiled into one out-of-line call per coefficient, the accumulator going through
+// memory each time: fewer instructions than odeint, but ~1.2–1.4× slower on Kepler.
+// Results differ from that form by round-off only (the same sums, associated differently).
 template <ode::HybridSystem Sys, class T>
 class StageEngine {
  public:
   using State = Eigen::Matrix<double, Sys::N, 1>;
   using Mode = typename Sys::Mode;
   static constexpr int S = T::stages;
+  static constexpr int N = Sys::N;
 
   // Weights: 0 = b (order T::order), 1 = bhat (order T::order_low), 2 = b − bhat (error).
   template <int W, std::size_t J>
@@ -59,47 +96,58 @@ class StageEngine {
   }
 
   // k[0] must already hold f(t, x). Fills k[1..S−1] for step size h.
-  void stages(const Sys& sys, const Mode& m, double t, const State& x, double h) {
+  TRAJOPT_RK_FLATTEN void stages(const Sys& sys, const Mode& m, double t, const State& x, double h) {
     [&]<std::size_t... I>(std::index_sequence<I...>) {
       (stage<I + 1>(sys, m, t, x, h), ...);
     }(std::make_index_sequence<S - 1>{});
   }
 
-  // out = base + h Σ_j w_j k_j (W = 0, 1), or out = h Σ_j (b_j − bhat_j) k_j (W = 2, base unused).
+  // out = base + Σ_j (h·w_j) k_j (W = 0, 1), or out = Σ_j (h·(b_j − bhat_j)) k_j (W = 2, base
+  // unused).
   template <int W>
-  void combine(const State& base, double h, State& out) {
-    acc_.setZero();
-    [&]<std::size_t... J>(std::index_sequence<J...>) {
-      (add_weighted<W, J>(), ...);
-    }(std::make_index_sequence<S>{});
-    if constexpr (W == 2) out = h * acc_;
-    else out = base + h * acc_;
+  TRAJOPT_RK_INLINE void combine(const State& base, double h, State& out) const {
+    for (int i = 0; i < N; ++i) out[i] = weighted_sum<W>(i, W == 2 ? 0.0 : base[i], h);
   }
+
+  // The error-estimate component i: Σ_j (h·(b_j − bhat_j)) k_j[i].
+  TRAJOPT_RK_INLINE double error_component(double h, int i) const { return weighted_sum<2>(i, 0.0, h); }
 
   std::array<State, S> k;
 
  private:
   template <std::size_t I>
-  void stage(const Sys& sys, const Mode& m, double t, const State& x, double h) {
-    acc_.setZero();
-    [&]<std::size_t... J>(std::index_sequence<J...>) {
-      (add_a<I, J>(), ...);
-    }(std::make_index_sequence<I>{});
-    y_ = x + h * acc_;
+  TRAJOPT_RK_INLINE void stage(const Sys& sys, const Mode& m, double t, const State& x, double h) {
+    for (int i = 0; i < N; ++i) y_[i] = stage_sum<I>(i, x[i], h);
     const double ti = t + T::c[I] * h;
     sys.rhs(ti, y_.data(), k[I].data(), m);
   }
-  template <std::size_t I, std::size_t J>
-  void add_a() {
-    if constexpr (T::a[I][J] != 0.0) acc_.noalias() += T::a[I][J] * k[J];
-  }
-  template <int W, std::size_t J>
-  void add_weighted() {
-    constexpr double w = weight<W, J>();
-    if constexpr (w != 0.0) acc_.noalias() += w * k[J];
+
+  // acc + Σ_{j<I, a_Ij ≠ 0} (h·a_Ij)·k_j[i], left to right.
+  template <std::size_t I, std::size_t J = 0>
+  TRAJOPT_RK_INLINE double stage_sum(int i, double acc, double h) const {
+    if constexpr (J == I) {
+      return acc;
+    } else if constexpr (T::a[I][J] != 0.0) {
+      return stage_sum<I, J + 1>(i, acc + (h * T::a[I][J]) * k[J][i], h);
+    } else {
+      return stage_sum<I, J + 1>(i, acc, h);
+    }
   }
 
-  State acc_ = State::Zero();
+  // acc + Σ_{j, w_j ≠ 0} (h·w_j)·k_j[i], left to right; W = 2 starts from the first term.
+  template <int W, std::size_t J = 0, bool Started = (W != 2)>
+  TRAJOPT_RK_INLINE double weighted_sum(int i, double acc, double h) const {
+    if constexpr (J == static_cast<std::size_t>(S)) {
+      return acc;
+    } else if constexpr (weight<W, J>() != 0.0) {
+      const double term = (h * weight<W, J>()) * k[J][i];
+      if constexpr (Started) return weighted_sum<W, J + 1, true>(i, acc + term, h);
+      else return weighted_sum<W, J + 1, true>(i, term, h);
+    } else {
+      return weighted_sum<W, J + 1, Started>(i, acc, h);
+    }
+  }
+
   State y_ = State::Zero();
 };
 
@@ -304,11 +352,7 @@ class EmbeddedStepper : public detail::RkBase<Sys, Tableau> {
       this->trial(sys, m, t, x, h, x_new);
       bool finite = x_new.allFinite();
       if (finite && !uncontrolled) {
-        this->eng_.template combine<2>(x, h, err_);
-        ratio = (err_.cwiseAbs().array() /
-                 (atol_.array() + tol_.rtol * x.cwiseAbs().cwiseMax(x_new.cwiseAbs()).array()))
-                    .maxCoeff();
-        finite = std::isfinite(ratio);
+        ratio = error_ratio(x, h, x_new, finite);
       }
       if (!finite) {
         // NaN/Inf may come from a too-large trial step leaving the model's domain: shrink.
@@ -350,12 +394,26 @@ class EmbeddedStepper : public detail::RkBase<Sys, Tableau> {
 
  private:
   static constexpr double exponent = 1.0 / (Tableau::order_low + 1);
+
+  // max_i |e_i| / (atol_i + rtol·max(|x_i|, |x_new_i|)) in one pass (no temporaries);
+  // finite = false if any quotient is NaN/Inf.
+  TRAJOPT_RK_INLINE double error_ratio(const State& x, double h, const State& x_new, bool& finite) const {
+    double ratio = 0.0;
+    bool ok = true;
+    for (int i = 0; i < Sys::N; ++i) {
+      const double e = std::abs(this->eng_.error_component(h, i));
+      const double q = e / (atol_[i] + tol_.rtol * std::max(std::abs(x[i]), std::abs(x_new[i])));
+      ok = ok && std::isfinite(q);
+      ratio = std::max(ratio, q);
+    }
+    finite = ok;
+    return ratio;
+  }
   double clamp_h(double h) const { return std::clamp(h, ctl_.min_step_s, ctl_.max_step_s); }
 
   ToleranceSettings tol_;
   StepControl ctl_;
   State atol_ = State::Zero();
-  State err_ = State::Zero();
   double h_next_ = 1.0;
 };
 
