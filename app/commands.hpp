@@ -42,7 +42,29 @@ struct DiffOptions {
   double atol = 0.0;
 };
 
+// `trajopt fit-atmosphere TABLE.csv` (issue 8): fit a tabulated atmosphere into a scenario
+// atmosphere block. Exit 0 criteria met (or unchecked), 1 files written but criteria not met,
+// 2 invalid input (nothing written).
+struct FitAtmosphereOptions {
+  std::string table;
+  std::string out;                       // YAML; default <table stem>_fit.yaml in the current directory
+  std::string report;                    // CSV; default <out stem>_report.csv
+  std::string model = "polynomial";      // polynomial | bspline
+  std::string continuity = "value";      // none | value | slope (polynomial family)
+  std::string solver = "spqr";           // spqr | cholmod (bspline family)
+  std::vector<std::string> criteria;     // KEY=VALUE
+  std::vector<double> temperature_breaks_km;
+  std::vector<int> temperature_orders;
+  int density_order = 0;
+  double smoothing = 1e-3;
+  double knot_spacing_km = 20.0;
+  double upper_scale_height_m = 25.0e3;
+  std::vector<double> latitude, longitude;  // at most one each
+  bool quiet = false;
+};
+
 int run_check(const CommonOptions& o);
+int run_fit_atmosphere(const FitAtmosphereOptions& o);
 int run_diff(const DiffOptions& o);
 int run_propagate(const PropagateOptions& o);
 int run_optimise(const RunOptions& o);

@@ -62,6 +62,32 @@ int main(int argc, char** argv) {
   diff_cmd->add_option("--rtol", diff.rtol, "relative tolerance (default 1e-9)");
   diff_cmd->add_option("--atol", diff.atol, "absolute tolerance (default 0)");
 
+  FitAtmosphereOptions fit;
+  auto* fit_cmd = app.add_subcommand("fit-atmosphere", "fit a tabulated atmosphere (CSV) into a scenario atmosphere block (YAML)");
+  fit_cmd->add_option("table", fit.table, "CSV: altitude_km|altitude_m, temperature_k, density_kgpm3[, latitude_deg, longitude_deg]")
+      ->required();
+  fit_cmd->add_option("--out", fit.out, "atmosphere YAML to write (default <table stem>_fit.yaml)");
+  fit_cmd->add_option("--report", fit.report, "fit report CSV (default <out stem>_report.csv)");
+  fit_cmd->add_option("--model", fit.model, "polynomial (seed 000 sections, exp(poly)) | bspline (cubic, C2)")
+      ->check(CLI::IsMember({"polynomial", "bspline"}));
+  fit_cmd->add_option("--continuity", fit.continuity, "polynomial sections: none | value | slope")
+      ->check(CLI::IsMember({"none", "value", "slope"}));
+  fit_cmd->add_option("--solver", fit.solver, "bspline: spqr | cholmod (normal equations)")->check(CLI::IsMember({"spqr", "cholmod"}));
+  fit_cmd->add_option("--criteria", fit.criteria,
+                      "KEY=VALUE,...: std_factor, max_factor, max_order, max_density_order, window_km, min_section_km, "
+                      "temperature_spread_k, log_density_spread, density_spread_kgpm3, density_std_spread_kgpm3")
+      ->delimiter(',');
+  fit_cmd->add_option("--temperature-breaks", fit.temperature_breaks_km, "fixed interior section breaks [km]")->delimiter(',');
+  fit_cmd->add_option("--temperature-orders", fit.temperature_orders, "fixed order per temperature section")->delimiter(',');
+  fit_cmd->add_option("--density-order", fit.density_order, "fixed order of ln rho (default automatic)")->check(CLI::Range(1, 20));
+  fit_cmd->add_option("--smoothing", fit.smoothing, "bspline penalty weight (default 1e-3)")->check(CLI::NonNegativeNumber);
+  fit_cmd->add_option("--knot-spacing", fit.knot_spacing_km, "bspline initial knot spacing [km] (default 20)")->check(CLI::PositiveNumber);
+  fit_cmd->add_option("--upper-scale-height", fit.upper_scale_height_m, "density scale height above the table [m] (default 25000)")
+      ->check(CLI::PositiveNumber);
+  fit_cmd->add_option("--latitude", fit.latitude, "launch-site curve latitude [deg]")->expected(1);
+  fit_cmd->add_option("--longitude", fit.longitude, "launch-site curve longitude [deg]")->expected(1);
+  fit_cmd->add_flag("--quiet,-q", fit.quiet, "no summary on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -81,6 +107,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) return run_bench(bench);
     if (*check_cmd) return run_check(check);
     if (*diff_cmd) return run_diff(diff);
+    if (*fit_cmd) return run_fit_atmosphere(fit);
   } catch (const std::exception& e) {
     // Last line of defence: every expected failure is handled inside the commands.
     fmt::print(stderr, "trajopt: internal error: {}\n", e.what());
