@@ -1,0 +1,204 @@
+// `trajopt run` as users drive it (SPEC §2, §3, §6): the baseline reaches the target orbit with a
+// small fixed-seed budget, results are bit-identical across runs and thread counts, SIGINT
+// writes the best so far and exits 130, an unreachable target exits 1 with status infeasible.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "output/csv.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string baseline = std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/mav_baseline.yaml";
+// A small budget that still finds the optimum's basin: a few funnels of SLSQP.
+const std::vector<std::string> small = {"--seed", "3", "--set", "optimiser.hops=12", "--set", "optimiser.chains=2",
+                                        "--set", "optimiser.max_wall_s=600"};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Dir {
+ public:
+  Dir() {
+    static std::atomic<int> n{0};
+    path_ = fs::temp_directory_path() / ("trajopt_run_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
+    fs::remove_all(path_);
+  }
+  ~Dir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// fork/exec of the binary with stdout/stderr to files; returns the pid.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string exe = TRAJOPT_EXE;
+    argv.push_back(exe.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::FILE* f = std::fopen(log.c_str(), "w");
+    if (f) {
+      ::dup2(::fileno(f), 1);
+      ::dup2(::fileno(f), 2);
+    }
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int run(std::vector<std::string> args, const fs::path& out) {
+  args.insert(args.begin(), {"run", baseline, "--quiet", "--out", out.string()});
+  return wait_exit(spawn(args, out.string() + ".log"));
+}
+
+std::map<std::string, std::string> summary(const fs::path& dir) {
+  std::map<std::string, std::string> kv;
+  for (const auto& row : trajopt::output::parse_csv(slurp(dir / "summary.csv")).rows) kv[row[0]] = row[1];
+  return kv;
+}
+
+void expect_all_files(const fs::path& dir) {
+  for (const char* f : {"summary.csv", "parameters.csv", "trajectory.csv", "events.csv", "final_state.csv", "mbh_log.csv"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f << " missing in " << dir;
+}
+
+// One run shared by the tests that only read its results.
+const fs::path& reference_run() {
+  static Dir dir;
+  static const int code = run(small, dir.path());
+  EXPECT_EQ(code, 0) << slurp(dir.path().string() + ".log");
+  return dir.path();
+}
+
+TEST(RunCli, BaselineReachesTheTargetOrbit) {
+  const fs::path& out = reference_run();
+  expect_all_files(out);
+  auto kv = summary(out);
+  EXPECT_EQ(kv["status"], "ok");
+  EXPECT_EQ(kv["feasible"], "true");
+  // SPEC §6 target: 460 × 580 km within 1 km, 45° ± 0.2°.
+  EXPECT_NEAR(std::stod(kv["final_periapsis_altitude_m"]), 460e3, 1e3);
+  EXPECT_NEAR(std::stod(kv["final_apoapsis_altitude_m"]), 580e3, 1e3);
+  EXPECT_NEAR(std::stod(kv["final_inclination_deg"]), 45.0, 0.2 + 1e-3);
+  // GLOM = payload + inert + per-stage propellant + reserve, and the reserve covers the burn.
+  const double glom = std::stod(kv["GLOM_kg"]);
+  EXPECT_NEAR(glom, 50.0 + std::stod(kv["stage1_propellant_kg"]) + std::stod(kv["stage2_propellant_kg"]) +
+                        std::stod(kv["insertion_reserve_kg"]),
+              1e-9);
+  EXPECT_LE(std::stod(kv["insertion_propellant_kg"]), std::stod(kv["insertion_reserve_kg"]) + 1e-3);
+  EXPECT_GT(std::stod(kv["propagations"]), 0);
+  EXPECT_EQ(kv["propagations"], std::to_string(std::stoll(kv["propagations"])));
+  for (const char* k : {"objective", "constraint_violation", "hops", "local_solves", "propagations_per_s", "cpu_s",
+                        "wall_s", "integrator", "order", "tolerance", "seed", "chains", "insertion_delta_v_mps"})
+    EXPECT_TRUE(kv.count(k)) << k;
+  EXPECT_EQ(kv["seed"], "3");
+  // The final state is in the achieved orbit: after the burn, last trajectory row.
+  const auto fs_doc = trajopt::output::parse_csv(slurp(out / "final_state.csv"));
+  ASSERT_EQ(fs_doc.rows.size(), 1u);
+  const auto traj = trajopt::output::parse_csv(slurp(out / "trajectory.csv"));
+  EXPECT_EQ(traj.rows.back()[0], fs_doc.rows[0][0]);
+  EXPECT_NE(slurp(out / "events.csv").find("apoapsis+insertion"), std::string::npos);
+  // parameters.csv: all 14 + the reserve; mbh_log.csv: one row per local solve.
+  const auto params = trajopt::output::parse_csv(slurp(out / "parameters.csv"));
+  EXPECT_EQ(params.rows.size(), 15u);
+  const auto log = trajopt::output::parse_csv(slurp(out / "mbh_log.csv"));
+  EXPECT_EQ(std::to_string(log.rows.size()), kv["local_solves"]);
+}
+
+TEST(RunCli, BitIdenticalAcrossRunsAndThreadCounts) {
+  const fs::path& ref = reference_run();
+  Dir one, two;
+  std::vector<std::string> a = small, b = small;
+  a.insert(a.end(), {"--threads", "1"});
+  b.insert(b.end(), {"--threads", "2"});
+  ASSERT_EQ(run(a, one.path()), 0);
+  ASSERT_EQ(run(b, two.path()), 0);
+  EXPECT_EQ(slurp(ref / "parameters.csv"), slurp(one.path() / "parameters.csv"));
+  EXPECT_EQ(slurp(one.path() / "parameters.csv"), slurp(two.path() / "parameters.csv"));
+  EXPECT_EQ(slurp(one.path() / "final_state.csv"), slurp(two.path() / "final_state.csv"));
+}
+
+TEST(RunCli, SigintWritesTheBestSoFarAndExits130) {
+  Dir out;
+  // A budget that cannot finish before the signal: 10^5 hops, 10 minutes.
+  const pid_t pid = spawn({"run", baseline, "--quiet", "--out", out.path().string(), "--set", "optimiser.hops=100000",
+                           "--set", "optimiser.max_wall_s=600"},
+                          out.path().string() + ".log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(wait_exit(pid), 130) << slurp(out.path().string() + ".log");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
+  expect_all_files(out.path());
+  EXPECT_EQ(summary(out.path())["status"], "interrupted");
+}
+
+TEST(RunCli, SigtermAlsoStops) {
+  Dir out;
+  const pid_t pid = spawn({"run", baseline, "--quiet", "--out", out.path().string(), "--set", "optimiser.hops=100000",
+                           "--set", "optimiser.max_wall_s=600"},
+                          out.path().string() + ".log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  EXPECT_EQ(wait_exit(pid), 130);
+  expect_all_files(out.path());
+}
+
+TEST(RunCli, UnreachableTargetIsInfeasibleExit1FilesWritten) {
+  Dir out;
+  const int code = run({"--set", "target.periapsis_altitude_m=5e7", "--set", "target.apoapsis_altitude_m=5e7", "--set",
+                        "optimiser.hops=4"},
+                       out.path());
+  EXPECT_EQ(code, 1) << slurp(out.path().string() + ".log");
+  expect_all_files(out.path());
+  auto kv = summary(out.path());
+  EXPECT_EQ(kv["status"], "infeasible");
+  EXPECT_EQ(kv["feasible"], "false");
+}
+
+TEST(RunCli, InvalidInputExits2AndWritesNothing) {
+  Dir out;
+  EXPECT_EQ(run({"--set", "optimiser.hops=0"}, out.path()), 2);
+  EXPECT_FALSE(fs::exists(out.path()));
+  // An explicit-mode scenario has nothing to optimise.
+  const int code = wait_exit(spawn({"run", std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/verification/mav_open_loop.yaml",
+                                    "--quiet", "--out", out.path().string()},
+                                   fs::temp_directory_path() / "trajopt_run_invalid.log"));
+  EXPECT_EQ(code, 2);
+  EXPECT_FALSE(fs::exists(out.path()));
+}
+
+}  // namespace
