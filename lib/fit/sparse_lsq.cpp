@@ -19,7 +19,10 @@ double now_s() {
 // RAII owner of a cholmod_common and the objects allocated with it.
 class Cholmod {
  public:
-  Cholmod() { cholmod_l_start(&cc_); }
+  Cholmod() {
+    cholmod_l_start(&cc_);
+    cc_.print = 0;  // failures are reported by exceptions, not on stdout
+  }
   ~Cholmod() {
     for (auto* s : sparse_) cholmod_l_free_sparse(&s, &cc_);
     for (auto* d : dense_) cholmod_l_free_dense(&d, &cc_);
