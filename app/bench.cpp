@@ -1,0 +1,101 @@
+// `trajopt bench SCENARIO [--integrators L] [--orders L] [--tolerances L] [--steps L] [--repeat N]
+//                         [--mode propagate|run] [--out DIR] [--set K=V]... [--quiet]`
+// CPU time and final-state accuracy per integrator setting (SPEC §2, §3, §9); the work is done by
+// mission::run_bench (lib/mission/bench.hpp). Writes cpu_times.csv and summary.csv atomically.
+// Exit codes: 0 done (individual settings may have failed: NaN errors in their rows, listed in
+// summary.csv); 1 no usable reference solution (files still written); 2 invalid input/usage.
+// Settings run one after another on one thread (thread CPU time; --threads is not used).
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "mission/bench.hpp"
+#include "output/atomic_file.hpp"
+#include "output/csv.hpp"
+#include "output/result_tables.hpp"
+#include "scenario/load.hpp"
+#include "summary.hpp"
+
+namespace trajopt::app {
+
+int run_bench(const BenchOptions& o) {
+  if (o.mode == "run") {
+    // Timing complete optimisations needs a library entry point for one `trajopt run` (today the
+    // MBH orchestration lives in app/run.cpp): not available yet.
+    fmt::print(stderr, "trajopt bench: --mode run is not available yet (use --mode propagate)\n");
+    return exit_usage;
+  }
+  if (o.repeat < 1) {
+    fmt::print(stderr, "trajopt bench: --repeat must be ≥ 1\n");
+    return exit_usage;
+  }
+  scenario::Scenario sc;
+  std::vector<mission::BenchSetting> settings;
+  try {
+    settings = mission::bench_settings({o.integrators, o.orders, o.tolerances, o.steps});
+    sc = scenario::load_scenario(o.common.scenario, o.common.sets);
+  } catch (const std::exception& e) {  // ScenarioError, BenchInputError
+    fmt::print(stderr, "trajopt bench: {}\n", e.what());
+    return exit_usage;
+  }
+  const double wall0 = wall_seconds();
+  mission::BenchConfig cfg;
+  cfg.repeat = o.repeat;
+  if (!o.common.quiet)
+    cfg.progress = [&](std::string_view line) { fmt::print(stderr, "bench {}: {}\n", sc.name, line); };
+  mission::BenchReport rep;
+  try {
+    rep = mission::run_bench(sc, settings, cfg);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "trajopt bench: {}: {}\n", o.common.scenario, e.what());
+    return exit_usage;
+  }
+
+  std::vector<output::CpuTimeRow> rows;
+  std::string failed;
+  for (const auto& r : rep.rows) {
+    rows.push_back(r.row);
+    if (!r.ok) failed += (failed.empty() ? "" : "; ") + r.setting.label() + ": " + r.status + " (" + r.message + ")";
+  }
+  const auto& ref = rep.reference;
+  const mission::MachineInfo mi = mission::machine_info();
+  output::KeyValueTable kv;
+  begin_summary(kv, sc, "bench");
+  if (!ref.ok) kv.set("status", "reference_failed");
+  kv.set("mode", o.mode).set("system", rep.system);
+  if (rep.insertion_reserve_kg >= 0) kv.set("insertion_reserve_kg", rep.insertion_reserve_kg);
+  kv.set("reference", ref.used == "cross_check" ? ref.cross_check : ref.used == "primary" ? ref.method : "none");
+  kv.set("reference_primary", ref.method).set("reference_primary_status", ref.primary.status);
+  kv.set("reference_primary_steps", ref.primary.steps);
+  kv.set("reference_cross_check", ref.cross_check).set("reference_cross_check_status", ref.secondary.status);
+  kv.set("reference_cross_check_steps", ref.secondary.steps);
+  kv.set("reference_disagreement_position_m", ref.candidates_difference.position_m);
+  kv.set("reference_disagreement_velocity_mps", ref.candidates_difference.velocity_mps);
+  kv.set("reference_disagreement_mass_kg", ref.candidates_difference.mass_kg);
+  kv.set("reference_final_time_s", ref.state().t_s);
+  kv.set("settings", static_cast<long long>(rep.rows.size())).set("failed_settings", static_cast<long long>(rep.failed));
+  kv.set("failures", failed);
+  kv.set("repeats", o.repeat).set("warmup_runs", 1).set("cpu_clock", "thread CPU time (CLOCK_THREAD_CPUTIME_ID)");
+  // Kept fixed across the settings (only method/order/tolerance/step vary):
+  kv.set("atol_position_m", sc.integrator.atol_position_m).set("atol_velocity_mps", sc.integrator.atol_velocity_mps);
+  kv.set("atol_mass_kg", sc.integrator.atol_mass_kg).set("adaptive_initial_step_s", sc.integrator.step_s);
+  kv.set("machine_nproc", static_cast<long long>(mi.nproc)).set("machine_cpu_model", mi.cpu_model);
+  kv.set("wall_s", wall_seconds() - wall0);
+
+  const std::filesystem::path out = output_dir(o.common, sc);
+  try {
+    output::write_files_atomically(out, {{"cpu_times.csv", output::cpu_times_table(rows).text()},
+                                         {"summary.csv", kv.text()}});
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "trajopt bench: {}\n", e.what());
+    return exit_failed;
+  }
+  if (!o.common.quiet)
+    fmt::print(stderr, "bench {}: {} settings ({} failed), reference {} → {}\n", sc.name, rep.rows.size(), rep.failed,
+               ref.used, out.string());
+  return ref.ok ? exit_ok : exit_failed;
+}
+
+}  // namespace trajopt::app
