@@ -151,6 +151,18 @@ TEST(RunCli, BitIdenticalAcrossRunsAndThreadCounts) {
   EXPECT_EQ(slurp(one.path() / "final_state.csv"), slurp(two.path() / "final_state.csv"));
 }
 
+TEST(RunCli, PropagateWithTheRunsParametersReproducesItsFinalState) {
+  // parameters.csv round-trips %.17g, so `propagate --params` flies exactly the same ascent.
+  const fs::path& ref = reference_run();
+  Dir out;
+  const int code = wait_exit(spawn({"propagate", baseline, "--quiet", "--params", (ref / "parameters.csv").string(),
+                                    "--out", out.path().string()},
+                                   out.path().string() + ".log"));
+  ASSERT_EQ(code, 0) << slurp(out.path().string() + ".log");
+  EXPECT_EQ(slurp(ref / "final_state.csv"), slurp(out.path() / "final_state.csv"));
+  EXPECT_EQ(summary(ref)["GLOM_kg"], summary(out.path())["GLOM_kg"]);
+}
+
 TEST(RunCli, SigintWritesTheBestSoFarAndExits130) {
   Dir out;
   // A budget that cannot finish before the signal: 10^5 hops, 10 minutes.
