@@ -22,7 +22,8 @@
 //
 // Output: the usual Google Benchmark table (time per propagation, steps, rhs counters), then a
 // ratio table from interleaved runs (ours, odeint, ours, odeint, …; thread CPU time; median of
-// --ratio_repeats=N pairs, default 15) so both sides see the same machine state.
+// --ratio_repeats=N pairs, default 15) so both sides see the same machine state, with the final
+// position error of each (Kepler: analytic; V2: our DOPRI8(7) at 1e-14 with located events).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -30,6 +31,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
 #include <ctime>
 #include <string>
@@ -67,7 +69,13 @@ scenario::Scenario load(const char* name) {
 struct RunStats {
   long long steps = 0, rejected = 0, rhs = 0;
   double x0 = 0;  // first final-state component (keeps the work observable)
+  std::array<double, 3> r{};  // final position
 };
+
+template <class X>
+std::array<double, 3> head3(const X& x) {
+  return {x[0], x[1], x[2]};
+}
 
 // ---- ours ----------------------------------------------------------------------------------
 template <class Sys>
@@ -86,7 +94,7 @@ RunStats run_ours(const Sys& sys, const Eigen::Matrix<double, Sys::N, 1>& x0, do
     std::fprintf(stderr, "ours failed: %s\n", r.message.c_str());
     std::abort();
   }
-  return {r.counters.steps, r.counters.rejected_steps, r.counters.rhs_evaluations, r.x[0]};
+  return {r.counters.steps, r.counters.rejected_steps, r.counters.rhs_evaluations, r.x[0], head3(r.x)};
 }
 
 // ---- odeint --------------------------------------------------------------------------------
@@ -101,7 +109,7 @@ RunStats run_odeint_kepler(const ode::TwoBodySystem& sys, double t_end, double r
   };
   const auto steps = oi::integrate_adaptive(oi::make_controlled<oi::runge_kutta_fehlberg78<Arr>>(atol_all, rtol), rhs, x,
                                             0.0, t_end, 1.0);
-  return {static_cast<long long>(steps), 0, calls, x[0]};
+  return {static_cast<long long>(steps), 0, calls, x[0], head3(x)};
 }
 
 RunStats run_odeint_ascent(const ode::AscentSystem& sys, double rtol) {
@@ -129,7 +137,7 @@ RunStats run_odeint_ascent(const ode::AscentSystem& sys, double rtol) {
     for (const auto& sep : sys.config().separations)
       if (sep.time_s == tc) x[6] -= sys.config().stages[static_cast<std::size_t>(sep.stage)].inert_mass_kg;
   }
-  return {steps, 0, calls, x[0]};
+  return {steps, 0, calls, x[0], head3(x)};
 }
 
 // ---- V2 in odeint's formulation, for our stepper -----------------------------------------
@@ -250,10 +258,32 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// Final-position references: Kepler — the analytic solution; V2 — our DOPRI8(7) with every
+// section crossing located, rtol 1e-14 (the hybrid ODE both formulations approximate).
+std::array<double, 3> reference_position(Case c) {
+  const Cases& k = cases();
+  if (c == Case::kepler) {
+    const auto e = k.kepler.analytic_state(k.kepler_t_end);
+    return {e.r.x, e.r.y, e.r.z};
+  }
+  integrators::ToleranceSettings tol;
+  tol.rtol = 1e-14;
+  tol.atol_position_m = 1e-9;
+  tol.atol_velocity_mps = tol.atol_mass_kg = 1e-12;
+  integrators::rk::DOPRI87Stepper<ode::AscentSystem> st(tol);
+  integrators::PropagateOptions opt;
+  opt.t_end = k.v2_t_end;
+  return head3(integrators::propagate(k.v2, st, 0.0, k.v2_x0, opt).x);
+}
+
+double distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
 void ratio_table(int repeats) {
   std::printf("\nInterleaved thread-CPU timing (median of %d pairs, warm-up pair excluded)\n", repeats);
-  std::printf("%-12s %-6s %12s %12s %8s %8s %8s %8s %8s\n", "case", "rtol", "ours_ms", "odeint_ms", "ratio",
-              "steps_o", "steps_b", "rhs_o", "rhs_b");
+  std::printf("%-12s %-6s %12s %12s %8s %8s %8s %8s %8s %10s %10s\n", "case", "rtol", "ours_ms", "odeint_ms", "ratio",
+              "steps_o", "steps_b", "rhs_o", "rhs_b", "err_o_m", "err_b_m");
   for (Case c : {Case::kepler, Case::v2_same_ode, Case::v2_events})
     for (double rtol : {1e-10, 1e-12}) {
       std::vector<double> to, tb;
@@ -271,8 +301,9 @@ void ratio_table(int repeats) {
         }
       }
       const double mo = median(to), mb = median(tb);
-      std::printf("%-12s %-6.0e %12.4f %12.4f %8.3f %8lld %8lld %8lld %8lld\n", case_name(c), rtol,
-                  1e3 * mo, 1e3 * mb, mo / mb, so.steps, sb.steps, so.rhs, sb.rhs);
+      const auto ref = reference_position(c);
+      std::printf("%-12s %-6.0e %12.4f %12.4f %8.3f %8lld %8lld %8lld %8lld %10.2e %10.2e\n", case_name(c), rtol,
+                  1e3 * mo, 1e3 * mb, mo / mb, so.steps, sb.steps, so.rhs, sb.rhs, distance(so.r, ref), distance(sb.r, ref));
     }
 }
 
