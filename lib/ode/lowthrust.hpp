@@ -117,17 +117,17 @@ class LowThrustCartesianSystem : public detail::LowThrustBase {
       a = k * r;
     }
     if (cfg_.thrust.thrusting()) {
-      // VF → inertial (seed eqs. 2.19–2.23 with errata 2): x̂ = v/|v|, ẑ = (r×v)/|r×v|, ŷ = ẑ×x̂.
+      // VF → inertial (seed eqs. 2.19–2.23 with errata 2): x̂ = v/|v|, ẑ = (r×v)/|r×v|, ŷ = ẑ×x̂,
+      // written with as few divisions as possible (each one is a full recurrence in the tape):
+      // a_T = F_x/(m|v|) v,  a_N = F_y/(m|v||h|) (h × v),  a_B = F_z/(m|h|) h.
       const Vec3<S> F = cfg_.thrust.force(t, m.segment);
-      const S inv_m = S(1.0) / x[6];
-      const Vec3<S> xh = v / norm(v);
-      Vec3<S> FI = F.x * xh;
+      const S mv = x[6] * sm::sqrt(squared_norm(v));
+      a = a + (F.x / mv) * v;
       if (!tangential_only_) {
         const Vec3<S> h = cross(r, v);
-        const Vec3<S> zh = h / norm(h);
-        FI = FI + F.y * cross(zh, xh) + F.z * zh;
+        const S mh = x[6] * sm::sqrt(squared_norm(h));
+        a = a + (F.y / (mv * sm::sqrt(squared_norm(h)))) * cross(h, v) + (F.z / mh) * h;
       }
-      a = a + inv_m * FI;
     }
     dxdt[0] = x[3];
     dxdt[1] = x[4];
@@ -173,11 +173,11 @@ class LowThrustUsmSystem : public detail::LowThrustBase {
       dxdt[7] = mass_rate(t, m);
       return;
     }
-    const Vec3<S> F = cfg_.thrust.force(t, m.segment);
     const S inv_m = S(1.0) / x[7];
+    const Vec3<S> f = cfg_.thrust.force(t, m.segment) * inv_m;  // VF acceleration
     const S inv_v = S(1.0) / sm::sqrt(a.ve1 * a.ve1 + a.ve2 * a.ve2);
     const S sg = a.ve1 * inv_v, cg = a.ve2 * inv_v;  // flight-path angle γ (5.30) without trig
-    const S fx = F.x * inv_m;
+    const S fx = f.x;
     const S inv_ve2 = S(1.0) / a.ve2;
     const S p = C * inv_ve2;  // (3.9)
     S fe1 = fx * sg, fe2 = fx * cg;
@@ -190,7 +190,7 @@ class LowThrustUsmSystem : public detail::LowThrustBase {
       dxdt[5] = 0.5 * (w3 * q4);
       dxdt[6] = -0.5 * (w3 * q3);
     } else {
-      const S fy = F.y * inv_m, fe3 = F.z * inv_m;
+      const S fy = f.y, fe3 = f.z;
       fe1 = fe1 - fy * cg;  // (3.16)
       fe2 = fe2 + fy * sg;
       const S w1 = fe3 * inv_ve2;  // (3.11)
