@@ -38,7 +38,7 @@ std::string header_comment(const AtmosphereFit& fit, const EmitInfo& info) {
     s += fmt::format(" (launch curve at latitude {:g}, longitude {:g}; {} neighbouring curves)", info.data->latitude_deg,
                      info.data->longitude_deg, info.data->neighbours.size());
   s += fmt::format(".\n# Model family {}, continuity at section joins: {}; criteria {}", to_string(fit.family),
-                   to_string(fit.continuity),
+                   fit.family == ModelFamily::bspline ? "C2 (cubic B-spline)" : to_string(fit.continuity),
                    !fit.criteria_checked ? "not (fully) checked" : fit.criteria_met ? "met" : "NOT met");
   if (!info.report_name.empty()) s += fmt::format(" (report: {})", info.report_name);
   s += ".\n# Generated file: refit instead of editing.\n";
@@ -178,7 +178,8 @@ std::string summary_text(const AtmosphereFit& fit, const EmitInfo& info) {
   if (d && d->has_location)
     s += fmt::format(", launch curve latitude {:g} longitude {:g}, {} neighbouring curves", d->latitude_deg, d->longitude_deg,
                      d->neighbours.size());
-  s += fmt::format("\nmodel {}, continuity {}\n", to_string(fit.family), to_string(fit.continuity));
+  s += fmt::format("\nmodel {}, continuity {}\n", to_string(fit.family),
+                   fit.family == ModelFamily::bspline ? "C2 (cubic B-spline)" : to_string(fit.continuity));
   auto g = [](double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-"); };
   auto block = [&](const char* q, const char* title, const char* unit) {
     std::vector<const SectionStats*> rows;
