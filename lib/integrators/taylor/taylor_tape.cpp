@@ -44,12 +44,41 @@ TaylorTape::TaylorTape(Tape tape, int num_states, int order) : tape_(std::move(t
   set_order(order);
 }
 
+TaylorTape::TaylorTape(const TaylorTape& o)
+    : tape_(o.tape_), num_states_(o.num_states_), order_(o.order_), stride_(o.stride_), coef_(o.coef_), program_(o.program_),
+      t0_(o.t0_), complete_(o.complete_), failed_node_(o.failed_node_), one_sided_sqrt_(o.one_sided_sqrt_), sweeps_(o.sweeps_),
+      extra_passes_(o.extra_passes_), lag_(o.lag_), lagged_(o.lagged_), prev_states_(o.prev_states_) {
+  lagged_.reserve(o.lagged_.capacity());
+  link();
+}
+
+TaylorTape& TaylorTape::operator=(const TaylorTape& o) {
+  if (this != &o) {
+    TaylorTape tmp(o);
+    *this = std::move(tmp);
+  }
+  return *this;
+}
+
+// Resolves the coefficient pointers of the program (after coef_ was (re)allocated or copied).
+void TaylorTape::link() {
+  instr_.clear();
+  instr_.reserve(program_.size());
+  double* const C = coef_.data();
+  for (const std::int32_t id : program_) {
+    const Node& n = tape_.nodes()[static_cast<std::size_t>(id)];
+    auto at = [&](std::int32_t j) -> double* { return j >= 0 ? C + static_cast<std::size_t>(j) * stride_ : nullptr; };
+    instr_.push_back({n.op, id, at(id), at(n.a), at(n.b), at(n.aux), n.c});
+  }
+}
+
 void TaylorTape::set_order(int order) {
   if (order < 1) throw std::invalid_argument("TaylorTape: order must be >= 1");
   order_ = order;
   stride_ = static_cast<std::size_t>(order) + 1;
   coef_.assign(tape_.size() * stride_, 0.0);
   prev_states_.assign(static_cast<std::size_t>(num_states_) * stride_, 0.0);
+  link();
   // Constants: value at order 0, zero above, written once.
   for (std::size_t i = 0; i < tape_.size(); ++i)
     if (tape_.nodes()[i].op == Op::constant) coef_[i * stride_] = tape_.nodes()[i].c;
@@ -162,16 +191,13 @@ TaylorStatus TaylorTape::complete() {
 // One order of every recurrence. Every node refers to earlier nodes only, except the partner of
 // sin/cos and the square of tan, of which only orders < k are read.
 TaylorStatus TaylorTape::pass(int k) {
-  const std::size_t S = stride_;
-  double* const C = coef_.data();
-  const auto& nodes = tape_.nodes();
   const double dk = static_cast<double>(k);
-  for (const std::int32_t id : program_) {
-    const Node& n = nodes[static_cast<std::size_t>(id)];
-    double* const y = C + static_cast<std::size_t>(id) * S;
-    const double* const a = n.a >= 0 ? C + static_cast<std::size_t>(n.a) * S : nullptr;
-    const double* const b = n.b >= 0 ? C + static_cast<std::size_t>(n.b) * S : nullptr;
-    const double* const w = n.aux >= 0 ? C + static_cast<std::size_t>(n.aux) * S : nullptr;
+  for (const Instr& n : instr_) {
+    const std::int32_t id = n.id;
+    double* const y = n.y;
+    const double* const a = n.a;
+    const double* const b = n.b;
+    const double* const w = n.w;
     switch (n.op) {
       case Op::constant:
       case Op::input: break;

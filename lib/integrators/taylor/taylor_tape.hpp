@@ -63,6 +63,12 @@ class TaylorTape {
   TaylorTape() = default;
   // `tape` must have 1 + num_states inputs (t, x…) and at least num_states outputs.
   TaylorTape(Tape tape, int num_states, int order);
+  // Copies re-resolve their coefficient pointers; moves keep the (moved) storage and pointers.
+  TaylorTape(const TaylorTape& o);
+  TaylorTape& operator=(const TaylorTape& o);
+  TaylorTape(TaylorTape&&) noexcept = default;
+  TaylorTape& operator=(TaylorTape&&) noexcept = default;
+  ~TaylorTape() = default;
 
   void set_order(int order);  // K ≥ 1; (re)allocates the coefficient array
   int order() const { return order_; }
@@ -107,6 +113,7 @@ class TaylorTape {
  private:
   TaylorStatus pass(int k);  // every operation node at order k
   void close_states(int k);  // x_i[k+1] = (dx_i/dt)[k] / (k+1)
+  void link();
   TaylorStatus resolve_lagged();  // the fixed-point sweeps of a one-sided √
   double lagged_sqrt(std::int32_t id, const double* a, const double* y, int k) const;
   TaylorStatus fail(TaylorStatus s, std::int32_t node) {
@@ -120,6 +127,18 @@ class TaylorTape {
   std::size_t stride_ = 1;
   std::vector<double> coef_;
   std::vector<std::int32_t> program_;  // operation nodes in tape order
+  // The program with its coefficient pointers resolved (rebuilt by set_order): the per-node
+  // overhead of a pass (index arithmetic, node lookup) dominated the cost at orders ≤ 30.
+  struct Instr {
+    Op op;
+    std::int32_t id;
+    double* y;
+    const double* a;
+    const double* b;
+    const double* w;
+    double c;
+  };
+  std::vector<Instr> instr_;
   double t0_ = 0.0;
   bool complete_ = false;
   std::int32_t failed_node_ = -1;
