@@ -179,12 +179,12 @@ class VfThrust {
   template <class S>
   S magnitude(const S& t, int k) const {
     if (law_ == VfThrustLaw::none) return S(0.0);
-    if (law_ == VfThrustLaw::constant) return S(std::sqrt(squared_norm(constant_)));
+    if (law_ == VfThrustLaw::constant) return S(std::hypot(constant_.x, std::hypot(constant_.y, constant_.z)));  // exact for one axis
     bool all_const = true;
     for (const auto& s : spline_) all_const = all_const && s.piece(k).is_constant();
     if (all_const) {
       const Vec3<double> f = force(0.0, k);
-      return S(std::sqrt(squared_norm(f)));
+      return S(std::hypot(f.x, std::hypot(f.y, f.z)));
     }
     return norm(force(t, k));
   }

@@ -1,5 +1,6 @@
 // `trajopt propagate` on the lowthrust scenarios: the SPEC §3 output files, and the pure
 // retrograde USM7 singularity reported as invalid input (exit 2, a message, nothing written).
+// The runs use DOPRI8(7): these tests are about the kind's files and errors, not the integrator.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -52,7 +53,7 @@ fs::path temp_dir(const std::string& name) {
 
 TEST(LowThrustApp, PropagateWritesTheAscentOutputFiles) {
   const fs::path d = temp_dir("files");
-  const auto r = run("propagate " + src + "/scenarios/verification/lowthrust_tangential_earth.yaml --quiet --out " +
+  const auto r = run("propagate " + src + "/scenarios/verification/lowthrust_tangential_earth.yaml --quiet --set integrator.method=dopri87 --out " +
                          (d / "out").string(),
                      d);
   ASSERT_EQ(r.rc, 0) << r.err;
@@ -95,7 +96,7 @@ TEST(LowThrustApp, PureRetrogradeUsmIsInvalidInput) {
   EXPECT_NE(c.rc, 0);  // (end_time_s is not a top-level key: exit 2) — sanity of the harness
   const auto ok = run("propagate " + src + "/scenarios/verification/lowthrust_zero_thrust_asteroid.yaml --quiet --set " +
                           "propagation.lowthrust.initial_orbit.inclination_deg=180 --set propagation.lowthrust.state=cartesian " +
-                          "--set propagation.end_time_s=3.15576e7 --out " + (d / "out3").string(),
+                          "--set propagation.end_time_s=3.15576e7 --set integrator.method=dopri87 --out " + (d / "out3").string(),
                       d);
   EXPECT_EQ(ok.rc, 0) << ok.err;
   fs::remove_all(d);
