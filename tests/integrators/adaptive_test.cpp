@@ -4,10 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
-// Boost.odeint's RKF78 copies its uninitialised scratch state when a controlled stepper is
-// built; GCC 12 at -O2 flags that inside Boost's headers once inlined here.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/numeric/odeint.hpp>
+#include "support/boost_odeint.hpp"
 #include <cmath>
 #include <cstdio>
 #include <numbers>

@@ -9,26 +9,8 @@
 #include "integrators/propagate.hpp"
 #include "integrators/rk/steppers.hpp"
 #include "integrators/test_systems.hpp"
+#include "support/counting_allocator.hpp"
 
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace trajopt::integrators::rk {
 namespace {
@@ -38,10 +20,10 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 struct CountScope {
   CountScope() {
-    g_allocations = 0;
-    g_counting = true;
+    trajopt::testing_support::allocation_count = 0;
+    trajopt::testing_support::counting_allocations = true;
   }
-  ~CountScope() { g_counting = false; }
+  ~CountScope() { trajopt::testing_support::counting_allocations = false; }
 };
 
 TEST(NoAllocation, CounterWorks) {
@@ -50,7 +32,7 @@ TEST(NoAllocation, CounterWorks) {
     CountScope c;
     auto* p = new double[4];
     delete[] p;
-    n = g_allocations;
+    n = trajopt::testing_support::allocation_count;
   }
   EXPECT_EQ(n, 1);
 }
@@ -77,7 +59,7 @@ void check_steps(St& st) {
       t += h;
       x = xn;
     }
-    n = g_allocations;
+    n = trajopt::testing_support::allocation_count;
   }
   EXPECT_EQ(n, 0);
   EXPECT_GT(t, 1000.0);
@@ -110,7 +92,7 @@ TEST(NoAllocation, WholePropagationWithEvents) {
     CountScope c;
     const auto r = propagate(sys, st, 0.0, Eigen::Vector2d(10.0, 0.0), opt, obs);
     events = r.events;
-    n = g_allocations;
+    n = trajopt::testing_support::allocation_count;
   }
   EXPECT_GT(events, 5);
   EXPECT_EQ(n, 0);

@@ -10,22 +10,10 @@
 #include "ode/ascent.hpp"
 #include "ode/rk4_driver.hpp"
 #include "ode/verification_cases.hpp"
+#include "support/counting_allocator.hpp"
 
-// Counting global allocator for this test binary: proves the RHS and switching functions do
-// not allocate (DESIGN: no heap in the inner loop). The replaced new/delete pair is malloc/free
-// on both sides; GCC's -Wmismatched-new-delete cannot see that after inlining.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (g_counting.load()) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Counting global allocator for this test binary (tests/support/counting_allocator.hpp): proves the
+// RHS and switching functions do not allocate (DESIGN: no heap in the inner loop).
 
 namespace trajopt::ode {
 namespace {
@@ -40,17 +28,17 @@ TEST(AscentOptions, RhsAndSwitchingDoNotAllocate) {
   const auto m = sys.initial_mode(20.0, x.data());
   State dx{};
   std::array<double, AscentSystem::max_switches> g{};
-  g_allocations = 0;
-  g_counting = true;
+  trajopt::testing_support::allocation_count = 0;
+  trajopt::testing_support::counting_allocations = true;
   double acc = 0;
   for (int i = 0; i < 1000; ++i) {
     sys.rhs(20.0 + 1e-3 * i, x.data(), dx.data(), m);
     sys.switching(20.0, x.data(), m, g.data());
     acc += dx[3] + g[0] + sys.next_time_event(20.0, m) + sys.num_switches(m);
   }
-  g_counting = false;
+  trajopt::testing_support::counting_allocations = false;
   EXPECT_TRUE(std::isfinite(acc));
-  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(trajopt::testing_support::allocation_count, 0);
 }
 
 TEST(AscentOptions, RestartableStageAndReducedThrustPhase) {

@@ -7,23 +7,9 @@
 #include <new>
 
 #include "integrators/taylor/taylor_stepper.hpp"
+#include "support/counting_allocator.hpp"
 #include "taylor/test_systems.hpp"
 
-namespace {
-thread_local bool counting = false;
-thread_local long allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (counting) ++allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace trajopt::taylor {
 namespace {
@@ -44,8 +30,8 @@ TEST(TaylorStepperAllocation, NoAllocationPerStepDenseOrStateAt) {
     ASSERT_EQ(st.step(sys, {}, t, x, 1e9, h, xn), integrators::StepStatus::ok);  // records the tape
     t += h;
     x = xn;
-    counting = true;
-    allocations = 0;
+    trajopt::testing_support::counting_allocations = true;
+    trajopt::testing_support::allocation_count = 0;
     for (int i = 0; i < 200; ++i) {
       ASSERT_EQ(st.step(sys, {}, t, x, 1e9, h, xn), integrators::StepStatus::ok);
       st.dense(t + 0.5 * h, xd);
@@ -53,8 +39,8 @@ TEST(TaylorStepperAllocation, NoAllocationPerStepDenseOrStateAt) {
       t += h;
       x = xn;
     }
-    counting = false;
-    EXPECT_EQ(allocations, 0);
+    trajopt::testing_support::counting_allocations = false;
+    EXPECT_EQ(trajopt::testing_support::allocation_count, 0);
   }
 }
 

@@ -10,10 +10,7 @@
 
 #include <algorithm>
 #include <array>
-// Boost.odeint's RKF78 copies its uninitialised scratch state when a controlled stepper is
-// built; GCC 12 flags that inside Boost's headers once inlined here.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/numeric/odeint.hpp>
+#include "support/boost_odeint.hpp"
 #include <cmath>
 #include <cstdio>
 #include <string>
