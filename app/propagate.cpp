@@ -53,7 +53,11 @@ int run_propagate(const PropagateOptions& o) {
         if constexpr (std::is_same_v<std::decay_t<decltype(sys)>, ode::AscentSystem>)
           summary.set("GLOM_kg", sys.config().initial_mass_kg);
       });
-      if (sc.kind != scenario::Kind::falling_body) add_orbit_summary(summary, sc.body, rep.final_x);
+      // The final orbit from the Cartesian columns of the final row: the raw state is not
+      // Cartesian for every system (USM7 holds elements).
+      const auto& f = rep.final_state;
+      if (sc.kind != scenario::Kind::falling_body)
+        add_orbit_summary(summary, sc.body, {f.x_m, f.y_m, f.z_m, f.vx_mps, f.vy_mps, f.vz_mps});
     }
   } catch (const std::invalid_argument& e) {
     // Inconsistencies only the model layer can see (e.g. overlapping phases): invalid input.
