@@ -317,11 +317,16 @@ Node* ensure_map_child(Node& parent, const std::string& key, const SourcePos& po
 int ini_handler(void* user, const char* section, const char* name, const char* value) {
   auto& st = *static_cast<IniState*>(user);
   try {
-    const std::string sec = section ? section : "";
+    const std::string raw = section ? section : "";
+    std::string sec = raw;
+    // SPEC §4 writes the stage arrays as [vehicle.stage.N]; the tree key is `stages`.
+    if (sec.rfind("vehicle.stage.", 0) == 0 && sec.size() > 14 &&
+        sec.find_first_not_of("0123456789", 14) == std::string::npos)
+      sec = "vehicle.stages." + sec.substr(14);
     if (st.first || sec != st.section) {
       st.section = sec;
       st.first = false;
-      st.section_line = sec.empty() ? 0 : find_section_line(st, sec);
+      st.section_line = sec.empty() ? 0 : find_section_line(st, raw);
     }
     if (!name) return 1;
     const std::string nm = name;

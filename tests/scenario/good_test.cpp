@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "scenario/emit.hpp"
 #include "scenario/load.hpp"
@@ -312,4 +313,23 @@ TEST(ScenarioGood, ToYamlDoublesRoundTripBitForBit) {
     const Scenario r = load_scenario(t.write("r.yaml", to_yaml(s)));
     ASSERT_TRUE(r == s) << a << " " << b;
   }
+}
+
+TEST(ScenarioGood, IniStageSectionsInTheSpecSpellingAreAccepted) {
+  // SPEC §4 writes stage arrays as [vehicle.stage.N]; the shipped twin uses [vehicle.stages.N].
+  std::ifstream in(scen("mav_baseline.ini"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  for (const char* n : {"1", "2"}) {
+    const std::string from = std::string("[vehicle.stages.") + n + "]";
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), std::string("[vehicle.stage.") + n + "]");
+  }
+  // Same layout as the source tree (scenarios/ next to configs/), so its relative includes resolve.
+  TempDir tmp;
+  fs::create_directory_symlink(src + "/configs", tmp.dir() / "configs");
+  const std::string path = tmp.write("scenarios/mav_baseline.ini", text);
+  EXPECT_TRUE(load_scenario(path) == load_scenario(scen("mav_baseline.ini")));
 }
