@@ -2,6 +2,8 @@
 // Runtime choice of the integrator (scenario `integrator.method`) for a compile-time system:
 // with_stepper(settings, f) builds the configured stepper on the stack and calls f(stepper).
 // The propagation driver is instantiated once per method; nothing is virtual in the step loop.
+// TSI: the stepper borrows this thread's Taylor tape cache (taylor::thread_tape_cache<Sys>), so
+// the modes' tapes are built once per thread and system content, not once per propagation.
 #include <string>
 
 #include "integrators/rk/steppers.hpp"
@@ -72,7 +74,10 @@ decltype(auto) with_stepper(const scenario::Integrator& c, F&& f) {
     }
     case scenario::Method::tsi:
     default: {
+      // The tapes persist across propagations in this thread's cache (taylor_system.hpp:
+      // re-used only when the re-recorded tape is identical, constants included).
       taylor::TaylorStepper<Sys> s(tol, ctl, taylor_options(c));
+      const taylor::ThreadTapeLease<Sys> lease(s);
       return f(s);
     }
   }

@@ -8,6 +8,10 @@
 // atol_position = tol·1 km, atol_velocity = tol·1 m/s, atol_mass = tol·1 kg (so rtol·|r| governs
 // position, as |r| ≈ 3.4e6 m).
 //
+// Method "tsi_fresh" is TSI with the thread's tape cache held busy, so every propagation records
+// and builds its tapes anew (what with_stepper() did before the cache): the before/after of the
+// tape reuse, in the same process.
+//
 // After the Google Benchmark runs, main() prints the work–precision table and compares methods
 // at EQUAL ACCURACY: each method's log(CPU time) vs log(error) curve is interpolated linearly at
 // the error that TSI reaches (per TSI point), and the ratio time(RK)/time(TSI) is printed.
@@ -88,7 +92,11 @@ std::map<std::string, Point>& point_map() {
 }
 
 void BM_Propagate(benchmark::State& state, std::string method, double tol, int order) {
-  const auto s = load(method, tol, order);
+  const bool fresh = method == "tsi_fresh";
+  const auto s = load(fresh ? "tsi" : method, tol, order);
+  auto& cache = taylor::thread_tape_cache<ode::AscentSystem>();
+  const bool was_in_use = cache.in_use;
+  if (fresh) cache.in_use = true;
   const ode::AscentSystem sys(mission::ascent_config_explicit(s));
   const State7& ref = reference();
   Run r;
@@ -101,6 +109,7 @@ void BM_Propagate(benchmark::State& state, std::string method, double tol, int o
     ++n;
     benchmark::DoNotOptimize(r.x.data());
   }
+  cache.in_use = was_in_use;
   const double err = (r.x.head<3>() - ref.head<3>()).norm();
   state.counters["err_m"] = err;
   state.counters["steps"] = static_cast<double>(r.rep.counters.steps);
@@ -138,14 +147,14 @@ void report() {
                 static_cast<long long>(p.steps), static_cast<long long>(p.evals));
   std::map<std::string, std::vector<Point>> rk;
   for (const auto& p : P)
-    if (p.method != "tsi") rk[p.method].push_back(p);
+    if (p.method.rfind("tsi", 0) != 0) rk[p.method].push_back(p);
   std::printf("\nequal accuracy: time(RK at the TSI point's error) / time(TSI)\n");
-  std::printf("%5s %8s %12s %12s", "order", "tol", "err_m", "tsi_us");
+  std::printf("%-9s %5s %8s %12s %12s", "method", "order", "tol", "err_m", "tsi_us");
   for (const auto& [m, v] : rk) std::printf(" %10s", m.c_str());
   std::printf("\n");
   for (const auto& p : P) {
-    if (p.method != "tsi") continue;
-    std::printf("%5d %8.0e %12.3e %12.2f", p.order, p.tol, p.err_m, p.cpu_s * 1e6);
+    if (p.method.rfind("tsi", 0) != 0) continue;
+    std::printf("%-9s %5d %8.0e %12.3e %12.2f", p.method.c_str(), p.order, p.tol, p.err_m, p.cpu_s * 1e6);
     for (const auto& [m, v] : rk) {
       const double t = time_at_error(v, p.err_m);
       if (t > 0) std::printf(" %10.2f", t / p.cpu_s);
@@ -163,12 +172,13 @@ const int registered = [] {
       std::snprintf(name, sizeof name, "%s/tol:%.0e", m, tol);
       benchmark::RegisterBenchmark(name, BM_Propagate, std::string(m), tol, 0)->Unit(benchmark::kMicrosecond);
     }
-  for (int order : {10, 15, 20, 25, 30})
-    for (double tol : tols) {
-      char name[64];
-      std::snprintf(name, sizeof name, "tsi/order:%d/tol:%.0e", order, tol);
-      benchmark::RegisterBenchmark(name, BM_Propagate, std::string("tsi"), tol, order)->Unit(benchmark::kMicrosecond);
-    }
+  for (const char* m : {"tsi", "tsi_fresh"})
+    for (int order : {10, 15, 20, 25, 30})
+      for (double tol : tols) {
+        char name[64];
+        std::snprintf(name, sizeof name, "%s/order:%d/tol:%.0e", m, order, tol);
+        benchmark::RegisterBenchmark(name, BM_Propagate, std::string(m), tol, order)->Unit(benchmark::kMicrosecond);
+      }
   return 0;
 }();
 

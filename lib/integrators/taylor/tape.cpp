@@ -51,10 +51,46 @@ std::size_t Tape::KeyHash::operator()(const Key& k) const noexcept {
   mix(static_cast<std::uint32_t>(k.a));
   mix(static_cast<std::uint32_t>(k.b));
   mix(k.c_bits);
+  h ^= h >> 29;  // linear probing uses the low bits
+  h *= 0xbf58476d1ce4e5b9ULL;
+  h ^= h >> 32;
   return static_cast<std::size_t>(h);
 }
 
+// Open addressing with linear probing over node indices (−1 = empty), load factor ≤ ½; the key
+// of a slot is read from its node (op, a, b, c), so the table holds 4 bytes per slot.
+std::int32_t Tape::find(const Key& k) const {
+  if (slots_.empty()) return -1;
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t i = KeyHash{}(k) & mask;; i = (i + 1) & mask) {
+    const std::int32_t id = slots_[i];
+    if (id < 0) return -1;
+    const Node& n = nodes_[static_cast<std::size_t>(id)];
+    if (n.op == k.op && n.a == k.a && n.b == k.b && std::bit_cast<std::uint64_t>(n.c) == k.c_bits) return id;
+  }
+}
+
+void Tape::insert(const Key& k, std::int32_t id) {
+  if (2 * (num_indexed_ + 1) > slots_.size()) {
+    // grow ×2 (first: 1024 slots, enough for a typical model without rehashing) and re-insert
+    std::vector<std::int32_t> old = std::move(slots_);
+    slots_.assign(old.empty() ? 1024 : 2 * old.size(), -1);
+    num_indexed_ = 0;
+    for (const std::int32_t o : old) {
+      if (o < 0) continue;
+      const Node& n = nodes_[static_cast<std::size_t>(o)];
+      insert(Key{n.op, n.a, n.b, std::bit_cast<std::uint64_t>(n.c)}, o);
+    }
+  }
+  const std::size_t mask = slots_.size() - 1;
+  std::size_t i = KeyHash{}(k) & mask;
+  while (slots_[i] >= 0) i = (i + 1) & mask;
+  slots_[i] = id;
+  ++num_indexed_;
+}
+
 std::int32_t Tape::append(const Node& n) {
+  if (nodes_.capacity() == 0) nodes_.reserve(512);
   nodes_.push_back(n);
   return static_cast<std::int32_t>(nodes_.size() - 1);
 }
@@ -78,25 +114,37 @@ std::size_t Tape::num_operations() const {
   return n;
 }
 
+bool Tape::same_content(const Tape& o) const {
+  if (nodes_.size() != o.nodes_.size() || inputs_ != o.inputs_ || outputs_ != o.outputs_) return false;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const Node &x = nodes_[i], &y = o.nodes_[i];
+    if (x.op != y.op || x.a != y.a || x.b != y.b || x.aux != y.aux ||
+        std::bit_cast<std::uint64_t>(x.c) != std::bit_cast<std::uint64_t>(y.c))
+      return false;
+  }
+  return true;
+}
+
 void Tape::clear() {
   nodes_.clear();
   inputs_.clear();
   outputs_.clear();
-  index_.clear();
+  slots_.clear();
+  num_indexed_ = 0;
 }
 
 std::int32_t Tape::push(Op op, std::int32_t a, std::int32_t b, double c) {
   // Commutative operations are keyed with ordered arguments so that a·b and b·a are shared.
   if ((op == Op::add || op == Op::mul) && b < a) std::swap(a, b);
   const Key key{op, a, b, std::bit_cast<std::uint64_t>(c)};
-  if (auto it = index_.find(key); it != index_.end()) return it->second;
+  if (const std::int32_t found = find(key); found >= 0) return found;
   Node n;
   n.op = op;
   n.a = a;
   n.b = b;
   n.c = c;
   const std::int32_t id = append(n);
-  index_.emplace(key, id);
+  insert(key, id);
   return id;
 }
 
@@ -104,10 +152,10 @@ std::int32_t Tape::constant(double c) { return push(Op::constant, -1, -1, c); }
 
 std::int32_t Tape::sin_cos(std::int32_t a, bool want_cos) {
   const Key ks{Op::sin, a, -1, 0};
-  auto it = index_.find(ks);
+  const std::int32_t found = find(ks);
   std::int32_t s = 0, c = 0;
-  if (it != index_.end()) {
-    s = it->second;
+  if (found >= 0) {
+    s = found;
     c = nodes_[static_cast<std::size_t>(s)].aux;
   } else {
     s = push(Op::sin, a);
@@ -120,7 +168,7 @@ std::int32_t Tape::sin_cos(std::int32_t a, bool want_cos) {
 
 std::int32_t Tape::tan(std::int32_t a) {
   const Key k{Op::tan, a, -1, 0};
-  if (auto it = index_.find(k); it != index_.end()) return it->second;
+  if (const std::int32_t found = find(k); found >= 0) return found;
   const std::int32_t t = push(Op::tan, a);
   const std::int32_t q = push(Op::square, t);  // recorded after t: tan[k] needs q[0..k−1] only
   nodes_[static_cast<std::size_t>(t)].aux = q;
@@ -129,7 +177,7 @@ std::int32_t Tape::tan(std::int32_t a) {
 
 std::int32_t Tape::atan(std::int32_t a) {
   const Key k{Op::atan, a, -1, 0};
-  if (auto it = index_.find(k); it != index_.end()) return it->second;
+  if (const std::int32_t found = find(k); found >= 0) return found;
   const std::int32_t d = push(Op::shift, push(Op::square, a), -1, 1.0);  // 1 + a²
   const std::int32_t y = push(Op::atan, a);
   nodes_[static_cast<std::size_t>(y)].aux = d;
@@ -138,7 +186,7 @@ std::int32_t Tape::atan(std::int32_t a) {
 
 std::int32_t Tape::atan2(std::int32_t y, std::int32_t x, std::int32_t d) {
   const Key k{Op::atan2, y, x, 0};
-  if (auto it = index_.find(k); it != index_.end()) return it->second;
+  if (const std::int32_t found = find(k); found >= 0) return found;
   const std::int32_t th = push(Op::atan2, y, x);
   nodes_[static_cast<std::size_t>(th)].aux = d;
   return th;
@@ -147,7 +195,7 @@ std::int32_t Tape::atan2(std::int32_t y, std::int32_t x, std::int32_t d) {
 std::int32_t Tape::asin_acos(std::int32_t a, bool want_acos) {
   const Op op = want_acos ? Op::acos : Op::asin;
   const Key k{op, a, -1, 0};
-  if (auto it = index_.find(k); it != index_.end()) return it->second;
+  if (const std::int32_t found = find(k); found >= 0) return found;
   const std::int32_t d = push(Op::sqrt, push(Op::rsub, push(Op::square, a), -1, 1.0));  // √(1 − a²)
   const std::int32_t y = push(op, a);
   nodes_[static_cast<std::size_t>(y)].aux = d;

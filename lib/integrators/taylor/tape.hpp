@@ -29,7 +29,6 @@
 // Var is a handle valid only for the tape that was active when it was created; the active tape is
 // a thread_local pointer set by the RAII `Recording` guard (nestable; restores the previous one).
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 namespace trajopt::taylor {
@@ -87,6 +86,9 @@ class Tape {
   // Number of nodes that cost work per Taylor order (everything except inputs and constants).
   std::size_t num_operations() const;
   void clear();
+  // Same nodes (op, arguments, aux, constant bit for bit), inputs and outputs: the two tapes
+  // define the same functions with the same folded constants.
+  bool same_content(const Tape& o) const;
 
   // Low-level construction (used by the Var operators). Returns an existing identical node
   // when there is one (common-subexpression reuse); `aux` nodes are created by the builders.
@@ -111,11 +113,14 @@ class Tape {
     std::size_t operator()(const Key& k) const noexcept;
   };
   std::int32_t append(const Node& n);
+  std::int32_t find(const Key& k) const;  // node index or −1
+  void insert(const Key& k, std::int32_t id);
 
   std::vector<Node> nodes_;
   std::vector<std::int32_t> inputs_;
   std::vector<std::int32_t> outputs_;
-  std::unordered_map<Key, std::int32_t, KeyHash> index_;
+  std::vector<std::int32_t> slots_;  // hash-consing index (tape.cpp)
+  std::size_t num_indexed_ = 0;
 };
 
 namespace detail {

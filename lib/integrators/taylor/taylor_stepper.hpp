@@ -251,7 +251,25 @@ class TaylorStepper {
   std::int32_t last_failed_node() const { return tape_ != nullptr ? tape_->failed_node() : -1; }
   // The last expansion (coefficients of every node), or null before the first step.
   const TaylorTape* last_expansion() const { return tape_; }
-  TaylorSystem<Sys>& taylor_system() { return system_; }
+  // The TaylorSystem in use: the stepper's own, or the one lent by attach().
+  TaylorSystem<Sys>& taylor_system() { return ext_ != nullptr ? *ext_ : system_; }
+
+  // Use `shared` (kept across propagations, e.g. thread_tape_cache()) instead of the own
+  // TaylorSystem: its order is set to this stepper's and its tapes are unbound (taylor_system.hpp:
+  // identical tapes are re-used by content, never by the Sys address). The caller keeps `shared`
+  // alive and unused by anyone else until detach() or the stepper's destruction.
+  void attach(TaylorSystem<Sys>& shared) {
+    if (shared.order() != order_) shared.set_order(order_);
+    shared.unbind();
+    ext_ = &shared;
+    tape_ = nullptr;
+    have_expansion_ = false;
+  }
+  void detach() {
+    ext_ = nullptr;
+    tape_ = nullptr;
+    have_expansion_ = false;
+  }
   const ToleranceSettings& tolerances() const { return tol_; }
   const StepControl& control() const { return ctl_; }
   const TaylorOptions& options() const { return opt_; }
@@ -304,7 +322,7 @@ class TaylorStepper {
   }
 
   StepStatus expand(const Sys& sys, const Mode& m, double t, const State& x) {
-    TaylorTape& tape = system_.tape_for(sys, m);
+    TaylorTape& tape = taylor_system().tape_for(sys, m);
     if (have_expansion_ && &tape == tape_ && t == t0_ && x == x0_) return StepStatus::ok;
     tape_ = &tape;
     have_expansion_ = false;
@@ -357,6 +375,7 @@ class TaylorStepper {
   StepControl ctl_;
   TaylorOptions opt_;
   TaylorSystem<Sys> system_;
+  TaylorSystem<Sys>* ext_ = nullptr;  // attach()
   int order_ = 20;
   // tolerance blocks: all position components form one block, all velocity components another
   // (norm-wise, so a component crossing zero does not force tiny steps); mass and other
@@ -380,6 +399,34 @@ class TaylorStepper {
   std::int64_t startup_steps_ = 0;
   double t_end_ = std::numeric_limits<double>::quiet_NaN();
   State x_end_ = State::Zero(), comp_ = State::Zero(), comp_start_ = State::Zero();
+};
+
+// RAII: lends this thread's thread_tape_cache<Sys>() to `stepper` for the guard's lifetime (if
+// no other stepper on this thread holds it; otherwise the stepper keeps its own TaylorSystem).
+// Declare it after the stepper, so it is destroyed first.
+template <ode::HybridSystem Sys>
+class ThreadTapeLease {
+ public:
+  explicit ThreadTapeLease(TaylorStepper<Sys>& s) : stepper_(s) {
+    ThreadTapeCache<Sys>& c = thread_tape_cache<Sys>();
+    if (c.in_use) return;
+    c.in_use = true;
+    held_ = &c;
+    s.attach(c.system);
+  }
+  ~ThreadTapeLease() {
+    if (held_ == nullptr) return;
+    stepper_.detach();
+    held_->system.unbind();
+    held_->in_use = false;
+  }
+  ThreadTapeLease(const ThreadTapeLease&) = delete;
+  ThreadTapeLease& operator=(const ThreadTapeLease&) = delete;
+  bool attached() const { return held_ != nullptr; }
+
+ private:
+  TaylorStepper<Sys>& stepper_;
+  ThreadTapeCache<Sys>* held_ = nullptr;
 };
 
 }  // namespace trajopt::taylor

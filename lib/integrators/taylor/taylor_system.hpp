@@ -10,7 +10,18 @@
 // one, else by its bytes (Mode is trivially copyable), or by `sys.tape_key(m)` (any equality-comparable trivially copyable value) when the
 // system provides one — e.g. when Mode has padding or fields that do not change the equations.
 // Consequence: a Sys object whose parameters change while a TaylorSystem holds its tapes must be
-// followed by clear(). Recording allocates; it happens on the first step in each mode only.
+// followed by clear() or unbind(). Recording allocates; it happens on the first step in each
+// mode only.
+//
+// Reuse across systems (a TaylorSystem that outlives one propagation, thread_tape_cache()):
+// unbind() forgets which Sys object each tape belongs to but keeps the tapes. The next lookup of
+// a mode records its tape again (the cheap part: a pass of the model code with the tracing
+// scalar) and compares it node by node — op, arguments and every folded constant, bit for bit —
+// with the kept tapes of the same key; an identical one is re-used with its program and
+// coefficient storage (no TaylorTape construction, no allocation). So the content of the system
+// (parameters, tables, anything folded into constants) is the key, never its address. A tape
+// that differs replaces a kept unbound tape of the same key (in place), so a chain of changing
+// parameters does not grow the cache.
 #include <array>
 #include <concepts>
 #include <cstring>
@@ -85,12 +96,40 @@ class TaylorSystem {
         return cache_[i]->tape;
       }
     }
-    if (cache_.size() >= max_cached) cache_.clear();
-    auto e = std::make_unique<Entry>(Entry{&sys, key, TaylorTape(record_tape(sys, m), Sys::N, order_)});
+    Tape recorded = record_tape(sys, m);
+    // an unbound tape of the same key and identical content: re-bind it (see the header)
+    std::size_t replace = cache_.size();
+    for (std::size_t i = 0; i < cache_.size(); ++i) {
+      Entry& e = *cache_[i];
+      if (e.sys != nullptr || !same_key(e.key, key)) continue;
+      if (e.tape.tape().same_content(recorded)) {
+        e.sys = &sys;
+        ++reuses_;
+        last_ = i;
+        return e.tape;
+      }
+      if (replace == cache_.size()) replace = i;
+    }
     ++recordings_;
+    if (replace < cache_.size()) {
+      Entry& e = *cache_[replace];
+      e.sys = &sys;
+      e.tape = TaylorTape(std::move(recorded), Sys::N, order_);
+      last_ = replace;
+      return e.tape;
+    }
+    if (cache_.size() >= max_cached) cache_.clear();
+    auto e = std::make_unique<Entry>(Entry{&sys, key, TaylorTape(std::move(recorded), Sys::N, order_)});
     cache_.push_back(std::move(e));
     last_ = cache_.size() - 1;
     return cache_.back()->tape;
+  }
+
+  // Forgets the Sys object of every kept tape (the tapes stay; see the header). Call it before
+  // using this TaylorSystem with a Sys object that may have been rebuilt or changed.
+  void unbind() {
+    for (auto& e : cache_) e->sys = nullptr;
+    last_ = 0;
   }
 
   void clear() {
@@ -98,7 +137,10 @@ class TaylorSystem {
     last_ = 0;
   }
   std::size_t num_cached() const { return cache_.size(); }
+  // Tapes built (recorded and turned into a TaylorTape); re-used identical tapes not counted.
   std::size_t num_recordings() const { return recordings_; }
+  // Lookups answered by an identical kept tape after unbind().
+  std::size_t num_reuses() const { return reuses_; }
 
  private:
   struct Entry {
@@ -106,17 +148,33 @@ class TaylorSystem {
     Key key;
     TaylorTape tape;
   };
-  static bool matches(const Entry& e, const Sys& sys, const Key& key) {
-    if (e.sys != &sys) return false;
+  static bool same_key(const Key& a, const Key& b) {
     if constexpr (std::is_empty_v<Key>) return true;  // e.g. `struct Mode {}`: one mode only
-    else if constexpr (std::equality_comparable<Key>) return e.key == key;
-    else return std::memcmp(&e.key, &key, sizeof(Key)) == 0;
+    else if constexpr (std::equality_comparable<Key>) return a == b;
+    else return std::memcmp(&a, &b, sizeof(Key)) == 0;
   }
+  static bool matches(const Entry& e, const Sys& sys, const Key& key) { return e.sys == &sys && same_key(e.key, key); }
 
   int order_;
   std::vector<std::unique_ptr<Entry>> cache_;
   std::size_t last_ = 0;
   std::size_t recordings_ = 0;
+  std::size_t reuses_ = 0;
 };
+
+// One TaylorSystem per thread and system type that outlives the propagations (the mission
+// layer's with_stepper() lends it to each TSI stepper, TaylorStepper::attach). Not shared between
+// threads; `in_use` stops a nested propagation of the same type on the same thread from
+// taking it (that one uses the stepper's own TaylorSystem).
+template <class Sys>
+struct ThreadTapeCache {
+  TaylorSystem<Sys> system{20};
+  bool in_use = false;
+};
+template <class Sys>
+ThreadTapeCache<Sys>& thread_tape_cache() {
+  static thread_local ThreadTapeCache<Sys> cache;
+  return cache;
+}
 
 }  // namespace trajopt::taylor
