@@ -265,6 +265,20 @@ TEST(Plot, PngsFromTheSweepsAndATrajectory) {
   EXPECT_TRUE(non_empty_png(tr));
 }
 
+TEST(Plot, TableListsEveryAdaptiveMethodPerTolerance) {
+  if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  const auto& s = sweeps();
+  ASSERT_EQ(s.tolerances_run.rc, 0);
+  const fs::path md = temp_dir() / "table.md";
+  const int st = std::system(("cd '" + kSrc + "' && scripts/plot table " + s.tolerances.string() +
+                              " --tolerances 1e-6,1e-9 > " + md.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  const std::string text = slurp(md);
+  for (const char* row : {"| kepler | 1e-06 | RKF4(5) |", "| kepler | 1e-06 | TSI order 10 |",
+                          "| kepler | 1e-09 | RKF4(5) |", "| kepler | 1e-09 | TSI order 10 |"})
+    EXPECT_NE(text.find(row), std::string::npos) << row << "\n" << text;
+}
+
 TEST(Plot, BadArgumentsExit2AndUnplottableInputExit1) {
   if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
   const fs::path out = temp_dir() / "bad.png";
