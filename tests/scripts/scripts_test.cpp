@@ -218,6 +218,7 @@ TEST(Sweeps, BadArgumentsExit2WithUsageAndWriteNothing) {
       "scripts/sweep-tolerances " + kepler + " --integrators rk4 --out " + out.string(),
       "scripts/sweep-tolerances " + kepler + " --set integrator.method --out " + out.string(),
       "scripts/sweep-tolerances /nonexistent.yaml --out " + out.string(),
+      "scripts/sweep-steps " + kepler + " --out /nonexistent_dir/x.csv",
       // Rejected by trajopt bench itself (exit 2 passed on, nothing merged):
       "scripts/sweep-tolerances " + kepler + " --tolerances -1 --repeat 1 --quiet --out " + out.string(),
       "scripts/sweep-orders " + kepler + " --orders 0 --repeat 1 --quiet --out " + out.string(),
@@ -226,7 +227,7 @@ TEST(Sweeps, BadArgumentsExit2WithUsageAndWriteNothing) {
     const ScriptRun r = run(bad[i], "bad" + std::to_string(i));
     EXPECT_EQ(r.rc, 2) << bad[i] << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << bad[i];
-    if (i < 10) {
+    if (i < 11) {
       EXPECT_NE(r.err.find("usage:"), std::string::npos) << bad[i] << "\n" << r.err;
     }
     EXPECT_FALSE(fs::exists(out)) << bad[i];
