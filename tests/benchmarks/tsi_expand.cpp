@@ -1,0 +1,134 @@
+// Cost of one TSI expansion on V2 (mav_two_stage_gravity_turn) in RHS-evaluation equivalents
+// (issue 4 "must show"): every mode's tape is taken from a TSI order-20 propagation (the
+// stepper's own TaylorSystem, so the tapes of exactly the modes flown), then for each order the
+// expansion at the first step of the mode (one mode per row: the mode's live operations, µs per
+// expansion, µs per double RHS in that mode, ratio), and the cost of recording a tape (tracing
+// the model code) against building its TaylorTape.
+//   bench_tsi_expand [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "integrators/propagate.hpp"
+#include "integrators/taylor/taylor_stepper.hpp"
+#include "mission/ascent_from_scenario.hpp"
+#include "mission/propagation_run.hpp"
+#include "ode/ascent.hpp"
+#include "scenario/load.hpp"
+
+namespace {
+
+using namespace trajopt;
+using Sys = ode::AscentSystem;
+using State7 = Eigen::Matrix<double, 7, 1>;
+
+struct Sample {
+  Sys::Mode mode;
+  double t;
+  State7 x;
+};
+
+struct Fixture {
+  scenario::Scenario sc;
+  Sys sys;
+  std::vector<Sample> samples;  // the first step of every distinct tape key
+  Fixture()
+      : sc(scenario::load_scenario(std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/verification/mav_two_stage_gravity_turn.yaml",
+                                   {"integrator.method=tsi", "integrator.tolerance=1e-10"})),
+        sys(mission::ascent_config_explicit(sc)) {
+    // Step by hand through the driver's stepper: the sampling recorder sees every step start.
+    struct Rec {
+      Fixture* f;
+      std::map<std::array<int, 10>, bool> seen;
+      void sample(double t, const State7& x, const Sys::Mode& m, integrators::SampleKind k) {
+        // grid samples only: interior points (not the pad, where V_G = 0 needs the one-sided √)
+        if (k == integrators::SampleKind::grid && seen.emplace(f->sys.tape_key(m), true).second) f->samples.push_back({m, t, x});
+      }
+      void event(const integrators::EventRecord&) {}
+    } rec{this, {}};
+    integrators::ToleranceSettings tol;
+    tol.rtol = 1e-10;
+    taylor::TaylorStepper<Sys> st(tol, {}, {.order = 20});
+    integrators::PropagateOptions opt;
+    opt.t_end = sys.config().end.end_time_s;
+    opt.sample_step_s = 1.0;
+    const auto a = sys.initial_state();
+    (void)integrators::propagate(sys, st, 0.0, State7(a.data()), opt, rec);
+  }
+};
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+// thread CPU time per call (the machine is shared: wall time would count other processes)
+double seconds_per(auto&& f, int n) {
+  const double t0 = mission::thread_cpu_seconds();
+  for (int i = 0; i < n; ++i) f();
+  return (mission::thread_cpu_seconds() - t0) / n;
+}
+
+void BM_ExpandAllModes(benchmark::State& state) {
+  Fixture& fx = fixture();
+  const int order = static_cast<int>(state.range(0));
+  std::vector<taylor::TaylorTape> tapes;
+  for (const auto& s : fx.samples) tapes.emplace_back(taylor::record_tape(fx.sys, s.mode), Sys::N, order);
+  double rhs_s = 0, exp_s = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < tapes.size(); ++i) {
+      const auto& s = fx.samples[i];
+      (void)tapes[i].expand(s.t, s.x.data());
+      benchmark::DoNotOptimize(tapes[i].state_series(0)[order]);
+    }
+  }
+  // per-mode table (thread CPU time of long loops)
+  std::printf("\norder %d: %zu modes\n%4s %6s %6s %10s %10s %8s\n", order, tapes.size(), "mode", "phase", "ops", "expand_us",
+              "rhs_us", "ratio");
+  for (std::size_t i = 0; i < tapes.size(); ++i) {
+    const auto& s = fx.samples[i];
+    State7 dx;
+    const double te = seconds_per([&] { (void)tapes[i].expand(s.t, s.x.data()); }, 2000);
+    const double tr = seconds_per(
+        [&] {
+          fx.sys.rhs(s.t, s.x.data(), dx.data(), s.mode);
+          benchmark::DoNotOptimize(dx.data());
+        },
+        200000);
+    exp_s += te;
+    rhs_s += tr;
+    std::printf("%4zu %6d %6zu %10.3f %10.4f %8.1f\n", i, s.mode.phase, tapes[i].num_live_operations(), te * 1e6, tr * 1e6,
+                te / tr);
+  }
+  std::printf("all modes: expansion %.3f us, rhs %.4f us, ratio %.1f RHS evaluations per expansion\n",
+              exp_s * 1e6 / static_cast<double>(tapes.size()), rhs_s * 1e6 / static_cast<double>(tapes.size()), exp_s / rhs_s);
+  state.counters["rhs_equiv"] = exp_s / rhs_s;
+}
+BENCHMARK(BM_ExpandAllModes)->Arg(10)->Arg(20)->Arg(30)->Iterations(200)->Unit(benchmark::kMicrosecond);
+
+void BM_RecordAllModes(benchmark::State& state) {
+  Fixture& fx = fixture();
+  for (auto _ : state)
+    for (const auto& s : fx.samples) {
+      taylor::Tape t = taylor::record_tape(fx.sys, s.mode);
+      benchmark::DoNotOptimize(t.size());
+    }
+  state.counters["modes"] = static_cast<double>(fx.samples.size());
+}
+BENCHMARK(BM_RecordAllModes)->Unit(benchmark::kMicrosecond);
+
+void BM_BuildAllModes(benchmark::State& state) {  // record + TaylorTape (what a cache miss costs)
+  Fixture& fx = fixture();
+  for (auto _ : state)
+    for (const auto& s : fx.samples) {
+      taylor::TaylorTape t(taylor::record_tape(fx.sys, s.mode), Sys::N, 20);
+      benchmark::DoNotOptimize(t.num_live_operations());
+    }
+}
+BENCHMARK(BM_BuildAllModes)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
