@@ -12,17 +12,24 @@
 //
 // What the driver calls, in order, per iteration:
 //   1. if t ≥ next time event: sample(before), sys.on_time_event, event, sample(after),
-//      stepper.reset(t, x, h_ref); if t ≥ t_end: sample(end), stop.
+//      stepper.reset(t, x, h_ref) — skipped for explicit RK steppers when the event changed
+//      neither x nor the mode (the k1 cache stays valid: no RHS call); if t ≥ t_end:
+//      sample(end), stop.
 //   2. stepper.step(sys, mode, t, x, h_max = min(next time event, t_end) − t, h, x_new) —
 //      so no step ever straddles a time event; the step that reaches it ends exactly on it
 //      (t_new is set to the event time, not t + h, to avoid rounding drift).
 //   3. sys.switching at (t_new, x_new). For every switch whose sign differs from the step
 //      start: a root of g_i(τ, dense(τ)) is bracketed on the dense output (cheap), the earliest
-//      one is then refined on g_i(τ, state_at(τ)) (full accuracy) by bracket_root() until the
-//      bracket is ≤ event_time_tolerance; the driver lands on the *post-crossing* end of the
-//      bracket (g_i already has its new sign there, so a system that selects its mode from
-//      the state sees the new side). If another switch also changed sign by then, its root
-//      is refined too and the earlier one wins (dense output may misorder close roots).
+//      one is then refined to a bracket ≤ event_time_tolerance whose ends have full accuracy.
+//      With PropagateOptions::newton_event_location, explicit RK steppers (state_at() = a
+//      re-step, stages − 1 RHS calls) do ONE re-step to the dense root, then Newton on the
+//      trajectory from that exact point (f there: one RHS call; short RK4 / midpoint steps
+//      from it: see refine_fast()) — ~15–20 RHS calls per event.
+//      Otherwise, and in the rare case the Newton path gives up: bracket_root() on
+//      g_i(τ, state_at(τ)). The driver lands on the *post-crossing* end of the bracket (g_i
+//      already has its new sign there, so a system that selects its mode from the state sees
+//      the new side). If another switch also changed sign by then, its root is refined too
+//      and the earlier one wins (dense output may misorder close roots).
 //   4. on the event: dense()/state_at() samples on the grid before the event, sample(before),
 //      sys.on_switch(i, direction, t_e, x, mode) for the located switch and — while the mode
 //      stays unchanged (byte compare) — for every other switch that crossed at the same
@@ -46,6 +53,7 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "integrators/events.hpp"
 #include "integrators/stepper.hpp"
@@ -81,6 +89,13 @@ struct PropagateOptions {
   // Grid samples by state_at() (full method accuracy, stages − 1 RHS calls per sample) when true;
   // by the cubic Hermite dense() (O(h⁴), free) when false. Default: accuracy.
   bool exact_samples = true;
+  // State-event location for explicit RK steppers: false = bracket_root() on state_at() re-steps
+  // (~3–4 re-steps, ~40 RHS calls per RKF7(8) event); true = one re-step to the dense root, then
+  // Newton on the trajectory (refine_fast() in the driver: ~15–20 RHS calls per event, same
+  // ≤ event_time_tolerance bracket). Off by default for now: results move at the integrator's
+  // round-off/truncation level (event times ~1e-12 s, final V2 states ~1e-8 m), which the
+  // SLSQP test from the nominal start (tests/mission) and its golden run do not tolerate.
+  bool newton_event_location = false;
 };
 
 enum class SampleKind { start, grid, event_before, event_after, end };
@@ -210,7 +225,7 @@ class Propagator {
     const IntegratorCounters& c = st_.counters();
     result_.counters.steps = c.steps - c0_.steps;
     result_.counters.rejected_steps = c.rejected_steps - c0_.rejected_steps;
-    result_.counters.rhs_evaluations = c.rhs_evaluations - c0_.rhs_evaluations;
+    result_.counters.rhs_evaluations = c.rhs_evaluations - c0_.rhs_evaluations + driver_rhs_;
     return result_;
   }
 
@@ -268,7 +283,16 @@ class Propagator {
     EventRecord e;
     e.t = t_;
     e.source = EventSource::time_event;
+    xs_ = x_;
+    const Mode mode_before = mode_;
     e.action = sys_.on_time_event(t_, x_.data(), mode_);
+    // An explicit RK stepper's reset() only drops its k1 cache (and re-proposes the step it
+    // would take anyway): when the event changed neither the state nor the mode, keeping the
+    // cache saves the RHS call at the restart and changes nothing else.
+    const bool unchanged =
+        x_ == xs_ && (std::is_empty_v<Mode> ||  // an empty Mode's byte is never written
+                      std::memcmp(static_cast<const void*>(&mode_before),
+                                  static_cast<const void*>(&mode_), sizeof(Mode)) == 0);
     ++result_.events;
     ++result_.time_events;
     obs_.event(e);
@@ -281,7 +305,7 @@ class Propagator {
       finish(PropagationStatus::non_finite, msg("state not finite after time event"));
       return false;
     }
-    st_.reset(t_, x_, h_restart());
+    if (!(costly_state_at && unchanged)) st_.reset(t_, x_, h_restart());
     if (!rebase()) {
       finish(PropagationStatus::non_finite, msg("switching function not finite"));
       return false;
@@ -463,6 +487,9 @@ class Propagator {
 
   // refine switch i over [ta_i, t1] (end state x_new_) starting from its dense root
   bool refine_switch(int i, double t1, double& te, State& xe) {
+    const int fast = refine_fast(i, ta_[i], t1, td_[i], te, xe);
+    if (fast > 0) return true;
+    if (fast < 0) return fail_locate();
     double ga = ga_[i];
     if (ta_[i] != t_) {  // reference point from the dense output: make it exact if possible
       if (st_.state_at(sys_, mode_, ta_[i], xr_) == StepStatus::ok) {
@@ -470,21 +497,172 @@ class Propagator {
         if (events::sign_of(gr_[i]) == s0_[i]) ga = gr_[i];
       }
     }
-    if (!refine(i, ta_[i], ga, t1, g1_[i], x_new_, td_[i], te, xe)) {
-      finish(PropagationStatus::non_finite, msg("non-finite value while locating an event"));
-      return false;
-    }
+    if (!refine(i, ta_[i], ga, t1, g1_[i], x_new_, td_[i], te, xe)) return fail_locate();
     return true;
   }
 
   // refine switch j over [ta_j, tb] where its exact value at tb is gb (state xb)
   bool refine_switch_to(int j, double tb, double gb, const State& xb, double& tj, State& xj) {
-    const double guess = crossed_[j] ? td_[j] : 0.5 * (ta_[j] + tb);
-    if (!refine(j, ta_[j], ga_[j], tb, gb, xb, guess, tj, xj)) {
-      finish(PropagationStatus::non_finite, msg("non-finite value while locating an event"));
-      return false;
-    }
+    const double guess = crossed_[j] && td_[j] < tb ? td_[j] : 0.5 * (ta_[j] + tb);
+    const int fast = refine_fast(j, ta_[j], tb, guess, tj, xj);
+    if (fast > 0) return true;
+    if (fast < 0) return fail_locate();
+    if (!refine(j, ta_[j], ga_[j], tb, gb, xb, guess, tj, xj)) return fail_locate();
     return true;
+  }
+
+  bool fail_locate() {
+    finish(PropagationStatus::non_finite, msg("non-finite value while locating an event"));
+    return false;
+  }
+
+  // ---- fast event location (explicit RK steppers) ----
+  // state_at() costs a full re-step (stages − 1 RHS calls) per trial point; root finding on it
+  // alone took ~3–4 trials per event. Instead (Newton on the trajectory, one re-step per event):
+  //   1. one exact re-step to the dense-output root τ1 (x1 = state_at(τ1), full accuracy);
+  //   2. f1 = f(τ1, x1) (one RHS call) and the slope of g_i along the trajectory,
+  //      ġ = (g(τ1+ε, x1+εf1) − g(τ1−ε, x1−εf1)) / 2ε (the O(ε²) position terms cancel);
+  //   3. Newton root τr = τ1 − g(τ1)/ġ, and the two points τr ± tol/4 reached from (τ1, x1) by
+  //      one explicit-midpoint step each (one RHS call; local error O(d³·x⁽³⁾), d = |τ − τ1|
+  //      ≤ 1e-5·h, far below the RK step's own error);
+  //   4. if g_i has the pre-crossing sign at τr − tol/4 and the post-crossing sign (or 0) at
+  //      τr + tol/4, the bracket (width tol/2) is verified and the driver lands on τr + tol/4;
+  //      otherwise Newton continues from the end point that failed (at most 3 rounds).
+  // Result: 12 + 3 RHS calls per located event (RKF7(8)) instead of ~40. Anything unusual
+  // (guess outside the step, flat or non-finite g, correction too large) returns 0 and the
+  // caller falls back to bracket_root() on state_at() — the previous, slower path. Steppers
+  // whose state_at() is cheap (TSI: its Taylor polynomial; no `stages`) always use that path.
+  static constexpr bool costly_state_at = requires { St::stages; };
+
+  // x(τ1 + d) from (τ1, x1, f1) by the explicit midpoint rule (one RHS call).
+  void mini_step(double tau1, double d, State& out) {
+    xm_ = x1_ + (0.5 * d) * f1_;
+    sys_.rhs(tau1 + 0.5 * d, xm_.data(), fm_.data(), mode_);
+    ++driver_rhs_;
+    out = x1_ + d * fm_;
+  }
+
+  // At the base point (τ1, x1_): g_i, f1_ = f(τ1, x1) (one RHS call) and the slope of g_i along
+  // the trajectory by a central difference along f1 (the O(ε²) position terms cancel).
+  bool base_point(int i, double tau1, double h, double& g1, double& slope) {
+    eval_g(tau1, x1_, gr_);
+    g1 = gr_[i];
+    sys_.rhs(tau1, x1_.data(), f1_.data(), mode_);
+    ++driver_rhs_;
+    if (!std::isfinite(g1) || !f1_.allFinite()) return false;
+    const double eps = 1e-5 * h;
+    xs_ = x1_ + eps * f1_;
+    eval_g(tau1 + eps, xs_, gr_);
+    const double gp = gr_[i];
+    xs_ = x1_ - eps * f1_;
+    eval_g(tau1 - eps, xs_, gr_);
+    slope = (gp - gr_[i]) / (2.0 * eps);
+    return std::isfinite(slope) && slope != 0.0;
+  }
+
+  // x(τ1 + d) from (τ1, x1, f1) by the classical RK4 step (three RHS calls).
+  void rk4_step(double tau1, double d, State& out) {
+    xm_ = x1_ + (0.5 * d) * f1_;
+    sys_.rhs(tau1 + 0.5 * d, xm_.data(), fm_.data(), mode_);
+    xq_ = x1_ + (0.5 * d) * fm_;
+    out = f1_ + 2.0 * fm_;
+    sys_.rhs(tau1 + 0.5 * d, xq_.data(), fm_.data(), mode_);
+    xm_ = x1_ + d * fm_;
+    out += 2.0 * fm_;
+    sys_.rhs(tau1 + d, xm_.data(), fm_.data(), mode_);
+    driver_rhs_ += 3;
+    out = x1_ + (d / 6.0) * (out + fm_);
+  }
+
+  // 1: located (te, xe: post-crossing end of a verified bracket ≤ tol); 0: use the fallback;
+  // −1: the state became non-finite.
+  int refine_fast(int i, double ta, double tb, double guess, double& te, State& xe) {
+    if constexpr (!costly_state_at) {
+      (void)i, (void)ta, (void)tb, (void)guess, (void)te, (void)xe;
+      return 0;
+    } else {
+      if (!opt_.newton_event_location) return 0;
+      const double tol = opt_.event_time_tolerance;
+      const double h = tb - t_;
+      if (!(guess > ta && guess < tb) || !(tol > 0.0) || !(h > 4.0 * tol)) return 0;
+      if (st_.state_at(sys_, mode_, guess, x1_) != StepStatus::ok) return -1;
+      double tau1 = guess, g1 = 0.0, slope = 0.0;
+      if (!base_point(i, tau1, h, g1, slope)) return 0;
+      const double d_mid = 1e-5 * h, d_rk4 = 1e-3 * h;
+      const int s_pre = s0_[i];
+      double tr = tau1 - g1 / slope;
+      for (int round = 0; round < 5; ++round) {
+        const double tp = tr + 0.25 * tol, tm = tr - 0.25 * tol;
+        if (!(tm > ta && tp < tb)) return 0;
+        if (!(std::abs(tr - tau1) <= d_mid)) {
+          // Newton correction too long for the midpoint rule: move the base point there by one
+          // classical RK4 step (3 RHS calls, k1 = f1; local error O(d⁵·x⁽⁵⁾)) and iterate.
+          if (!(std::abs(tr - tau1) <= d_rk4)) return 0;
+          rk4_step(tau1, tr - tau1, xp_);
+          x1_ = xp_;
+          tau1 = tr;
+          if (!base_point(i, tau1, h, g1, slope)) return 0;
+          tr = tau1 - g1 / slope;
+          continue;
+        }
+        mini_step(tau1, tp - tau1, xp_);
+        eval_g(tp, xp_, gr_);
+        const double g_post = gr_[i];
+        if (!std::isfinite(g_post)) return 0;
+        double g_pre = 0.0;
+        if (events::sign_of(g_post) != s_pre) {
+          mini_step(tau1, tm - tau1, xq_);
+          eval_g(tm, xq_, gr_);
+          g_pre = gr_[i];
+          if (!std::isfinite(g_pre)) return 0;
+          if (events::sign_of(g_pre) == s_pre) {  // verified bracket [tm, tp], width tol/2
+            if (!xp_.allFinite()) return -1;
+            te = tp;
+            xe = xp_;
+            return 1;
+          }
+        }
+        // Newton missed (g resolved only to its round-off, or the midpoint trajectory's root
+        // differs from the Newton estimate): bracket_root() on the midpoint trajectory from
+        // (τ1, x1) — one RHS call per trial instead of stages − 1. The bracket is found by
+        // stepping outward from the failed end by doubling steps.
+        const bool root_after = events::sign_of(g_post) == s_pre;
+        if (!root_after) xp_ = xq_;  // the post-crossing end is tm (state xq_)
+        double lo = root_after ? tp : 0.0, glo = g_post, hi = root_after ? 0.0 : tm, ghi = g_pre;
+        double step = std::max(2.0 * std::abs((root_after ? g_post : g_pre) / slope), tol);
+        bool found = false;
+        for (int k = 0; k < 20 && !found; ++k, step *= 2.0) {
+          const double tk = root_after ? lo + step : hi - step;
+          if (!(tk > ta && tk < tb) || !(std::abs(tk - tau1) <= d_mid)) return 0;
+          mini_step(tau1, tk - tau1, xq_);
+          eval_g(tk, xq_, gr_);
+          const double gk = gr_[i];
+          if (!std::isfinite(gk)) return 0;
+          const bool pre = events::sign_of(gk) == s_pre;
+          if (root_after) {
+            if (pre) lo = tk, glo = gk;
+            else hi = tk, ghi = gk, xp_ = xq_, found = true;
+          } else {
+            if (pre) lo = tk, glo = gk, found = true;
+            else hi = tk, ghi = gk, xp_ = xq_;
+          }
+        }
+        if (!found) return 0;
+        auto gm = [&](double tau) {
+          mini_step(tau1, tau - tau1, xq_);
+          eval_g(tau, xq_, gr_);
+          return gr_[i];
+        };
+        auto on_post = [&](double) { xp_ = xq_; };
+        const events::RootBracket rb = events::bracket_root(gm, lo, glo, hi, ghi, tol, tr, on_post, 60);
+        if (!rb.finite || !rb.converged) return 0;
+        if (!xp_.allFinite()) return -1;
+        te = rb.tb;
+        xe = xp_;
+        return 1;
+      }
+      return 0;
+    }
   }
 
   const Sys& sys_;
@@ -497,7 +675,9 @@ class Propagator {
   double t0_ = 0.0, t_ = 0.0, t_te_ = ode::never, h_ref_ = 0.0;
   std::int64_t k_grid_ = 1;
   State x_ = State::Zero(), x_new_ = State::Zero(), xs_ = State::Zero(), xr_ = State::Zero(),
-        xe_ = State::Zero(), xj_ = State::Zero();
+        xe_ = State::Zero(), xj_ = State::Zero(), x1_ = State::Zero(), f1_ = State::Zero(),
+        xm_ = State::Zero(), fm_ = State::Zero(), xp_ = State::Zero(), xq_ = State::Zero();
+  std::int64_t driver_rhs_ = 0;    // RHS calls made by the driver itself (fast event location)
   Mode mode_{};
   int nsw_ = 0;
   G g0_{}, g1_{}, gr_{}, ge_{}, ga_{}, ta_{}, td_{};

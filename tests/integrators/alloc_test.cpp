@@ -78,12 +78,13 @@ TEST(NoAllocation, StepDenseStateAt) {
   check_steps(d);
 }
 
-TEST(NoAllocation, WholePropagationWithEvents) {
+void whole_propagation_with_events(bool newton) {
   // a whole propagate() — steps, event location, on_switch (short SSO names), resets, result
   testsys::BouncingBall sys;
   EmbeddedStepper<testsys::BouncingBall, RKF78> st;
   PropagateOptions opt;
   opt.t_end = 20.0;
+  opt.newton_event_location = newton;
   NullObserver obs;
   propagate(sys, st, 0.0, Eigen::Vector2d(10.0, 0.0), opt, obs);  // warm-up
   long n = 0;
@@ -97,6 +98,9 @@ TEST(NoAllocation, WholePropagationWithEvents) {
   EXPECT_GT(events, 5);
   EXPECT_EQ(n, 0);
 }
+
+TEST(NoAllocation, WholePropagationWithEvents) { whole_propagation_with_events(false); }
+TEST(NoAllocation, WholePropagationWithNewtonEventLocation) { whole_propagation_with_events(true); }
 
 }  // namespace
 }  // namespace trajopt::integrators::rk

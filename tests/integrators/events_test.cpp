@@ -105,11 +105,12 @@ TEST(Events, OscillatorCrossingsFixedRK4) {
 // Bouncing ball: piecewise quadratic, integrated exactly by every method, so event times are
 // limited only by the location tolerance.
 template <class St>
-void check_bounces(St& st, const char* name) {
+void check_bounces(St& st, const char* name, bool newton = false) {
   BouncingBall sys;
   const double y0 = 10.0;
   Recorder<BouncingBall> rec;
   PropagateOptions opt;
+  opt.newton_event_location = newton;
   opt.t_end = sys.bounce_time(y0, 6) + 0.05;
   const auto r = propagate(sys, st, 0.0, Eigen::Vector2d(y0, 0.0), opt, rec);
   ASSERT_EQ(r.status, PropagationStatus::ok) << r.message;
@@ -335,6 +336,86 @@ TEST(RootFinder, IllinoisBracketShrinksBelowTolerance) {
   EXPECT_GE(rb.fb, 0.0);  // post-crossing side (or an exact zero)
   EXPECT_NEAR(rb.tb, std::cbrt(2.0), 1e-13);
   EXPECT_LT(rb.evaluations, 20);
+}
+
+}  // namespace
+}  // namespace trajopt::integrators::rk
+
+namespace trajopt::integrators::rk {
+namespace {
+
+// Cost of event location (counts, not timings). Every step costs 13 RHS calls (RKF7(8), k1 from
+// the previous step's end), every rejection 12, the start 1; each state event adds the restart
+// k1 (1) and its location. The Newton location on the trajectory costs one re-step (12) plus a
+// few single RHS calls; the previous root finding on state_at() alone took ~3–4 re-steps
+// (~40 calls) per event.
+TEST(EventCost, StateEventLocationCostsAboutOneReStep) {
+  SwitchedOscillator sys;
+  EmbeddedStepper<SwitchedOscillator, RKF78> st(tight(1e-12));
+  PropagateOptions opt;
+  opt.newton_event_location = true;
+  opt.t_end = 10.0 * std::numbers::pi + 0.5;
+  const auto r = propagate(sys, st, 0.0, Eigen::Vector2d(1.0, 0.0), opt);
+  ASSERT_EQ(r.status, PropagationStatus::ok) << r.message;
+  ASSERT_EQ(r.state_events, 20);
+  const auto base = 1 + 13 * r.counters.steps + 12 * r.counters.rejected_steps;
+  const double per_event = static_cast<double>(r.counters.rhs_evaluations - base) / 20.0;
+  EXPECT_LE(per_event, 1 + 12 + 10) << "RHS calls per located event";
+}
+
+// A time event that changes neither the state nor the mode costs no RHS call: the k1 cache of
+// the step that landed on it stays valid.
+struct NoOpTicks : testsys::Oscillator {
+  double next_time_event(double t, const Mode&) const { return std::floor(t) + 1.0; }
+};
+static_assert(ode::HybridSystem<NoOpTicks>);
+
+TEST(EventCost, NoOpTimeEventsCostNoRhsCall) {
+  NoOpTicks sys;
+  EmbeddedStepper<NoOpTicks, RKF78> st(tight(1e-12));
+  PropagateOptions opt;
+  opt.t_end = 10.5;
+  const auto r = propagate(sys, st, 0.0, Eigen::Vector2d(1.0, 0.0), opt);
+  ASSERT_EQ(r.status, PropagationStatus::ok) << r.message;
+  EXPECT_EQ(r.time_events, 10);
+  EXPECT_EQ(r.counters.rhs_evaluations, 1 + 13 * r.counters.steps + 12 * r.counters.rejected_steps);
+  EXPECT_NEAR(r.x[0], std::cos(10.5), 1e-10);
+}
+
+// The Newton location (opt-in) meets the same analytic crossing times as the default path:
+// oscillator roots to 1e-12 s, bouncing-ball impacts to 1e-12·k, for every embedded pair.
+template <class T>
+void newton_oscillator() {
+  SwitchedOscillator sys;
+  EmbeddedStepper<SwitchedOscillator, T> st(tight(1e-14));
+  Recorder<SwitchedOscillator> rec;
+  PropagateOptions opt;
+  opt.newton_event_location = true;
+  opt.t_end = 6.0 * std::numbers::pi + 0.5;
+  const auto r = propagate(sys, st, 0.0, Eigen::Vector2d(1.0, 0.0), opt, rec);
+  ASSERT_EQ(r.status, PropagationStatus::ok) << r.message;
+  int k0 = 0, k1 = 1;
+  for (const auto& e : rec.events) {
+    if (e.source != EventSource::state_event) continue;
+    const double root = e.switch_index == 0 ? 0.5 * std::numbers::pi + std::numbers::pi * k0++
+                                            : std::numbers::pi * k1++;
+    EXPECT_NEAR(e.t, root, 1e-12) << T::name << " switch " << e.switch_index;
+  }
+  EXPECT_EQ(r.state_events, 12);
+}
+TEST(EventNewton, OscillatorCrossingsAllPairs) {
+  newton_oscillator<RKF45>();
+  newton_oscillator<RKF78>();
+  newton_oscillator<DOPRI87>();
+}
+
+TEST(EventNewton, BouncingBallImpactsWithoutRetriggering) {
+  EmbeddedStepper<BouncingBall, RKF45> a(tight(1e-14));
+  check_bounces(a, "RKF45 newton", true);
+  EmbeddedStepper<BouncingBall, RKF78> b(tight(1e-14));
+  check_bounces(b, "RKF78 newton", true);
+  EmbeddedStepper<BouncingBall, DOPRI87> c(tight(1e-14));
+  check_bounces(c, "DOPRI87 newton", true);
 }
 
 }  // namespace
