@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "ode/hybrid_system.hpp"
+#include "ode/single_mode.hpp"
 
 namespace trajopt::ode {
 
@@ -15,19 +16,17 @@ struct FallingBodyConfig {
   double end_time_s = std::numeric_limits<double>::infinity();
 };
 
-class FallingBodySystem {
+class FallingBodySystem : public SingleModeSystem {
  public:
   static constexpr int N = 6;
-  static constexpr int max_switches = 0;
   static constexpr std::array<StateKind, N> state_kinds{StateKind::position, StateKind::position, StateKind::position,
                                                         StateKind::velocity, StateKind::velocity, StateKind::velocity};
-  struct Mode {};
+  using Mode = SingleModeSystem::Mode;
 
-  explicit FallingBodySystem(FallingBodyConfig c = {}) : cfg_(c) {}
+  explicit FallingBodySystem(FallingBodyConfig c = {}) : SingleModeSystem(c.end_time_s), cfg_(c) {}
   const FallingBodyConfig& config() const { return cfg_; }
   std::array<double, N> initial_state() const { return cfg_.initial_state; }
 
-  Mode initial_mode(double, const double*) const { return {}; }
   template <class S>
   void rhs(const S& /*t*/, const S* x, S* dxdt, const Mode&) const {
     dxdt[0] = x[3];
@@ -37,12 +36,6 @@ class FallingBodySystem {
     dxdt[4] = S(0.0);
     dxdt[5] = S(-cfg_.gravity_mps2);
   }
-  int num_switches(const Mode&) const { return 0; }
-  template <class S>
-  void switching(const S&, const S*, const Mode&, S*) const {}
-  double next_time_event(double t, const Mode&) const { return t < cfg_.end_time_s ? cfg_.end_time_s : never; }
-  EventAction on_time_event(double, double*, Mode&) const { return {true, true, "end", "end time"}; }
-  EventAction on_switch(int, int, double, double*, Mode&) const { return {false, false, "", ""}; }
 
  private:
   FallingBodyConfig cfg_;

@@ -8,6 +8,7 @@
 #include "core/elements.hpp"
 #include "models/gravity.hpp"
 #include "ode/hybrid_system.hpp"
+#include "ode/single_mode.hpp"
 
 namespace trajopt::ode {
 
@@ -17,15 +18,14 @@ struct TwoBodyConfig {
   double end_time_s = std::numeric_limits<double>::infinity();
 };
 
-class TwoBodySystem {
+class TwoBodySystem : public SingleModeSystem {
  public:
   static constexpr int N = 6;
-  static constexpr int max_switches = 0;
   static constexpr std::array<StateKind, N> state_kinds{StateKind::position, StateKind::position, StateKind::position,
                                                         StateKind::velocity, StateKind::velocity, StateKind::velocity};
-  struct Mode {};
+  using Mode = SingleModeSystem::Mode;
 
-  explicit TwoBodySystem(TwoBodyConfig c = {}) : cfg_(c) {}
+  explicit TwoBodySystem(TwoBodyConfig c = {}) : SingleModeSystem(c.end_time_s), cfg_(c) {}
   const TwoBodyConfig& config() const { return cfg_; }
   std::array<double, N> initial_state() const {
     const auto s = elements::cartesian_from_kepler(cfg_.initial_elements, cfg_.gravity.mu);
@@ -45,7 +45,6 @@ class TwoBodySystem {
     return elements::cartesian_from_kepler(el, cfg_.gravity.mu);
   }
 
-  Mode initial_mode(double, const double*) const { return {}; }
   template <class S>
   void rhs(const S& /*t*/, const S* x, S* dxdt, const Mode&) const {
     const Vec3<S> a = models::gravity_acceleration(Vec3<S>{x[0], x[1], x[2]}, cfg_.gravity);
@@ -56,12 +55,6 @@ class TwoBodySystem {
     dxdt[4] = a.y;
     dxdt[5] = a.z;
   }
-  int num_switches(const Mode&) const { return 0; }
-  template <class S>
-  void switching(const S&, const S*, const Mode&, S*) const {}
-  double next_time_event(double t, const Mode&) const { return t < cfg_.end_time_s ? cfg_.end_time_s : never; }
-  EventAction on_time_event(double, double*, Mode&) const { return {true, true, "end", "end time"}; }
-  EventAction on_switch(int, int, double, double*, Mode&) const { return {false, false, "", ""}; }
 
  private:
   TwoBodyConfig cfg_;
