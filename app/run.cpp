@@ -21,10 +21,9 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "mission/ascent_optimisation.hpp"
 #include "mission/ascent_problem.hpp"
-#include "optimise/ipopt_solver.hpp"
 #include "optimise/mbh.hpp"
-#include "optimise/nlopt_slsqp.hpp"
 #include "output/atomic_file.hpp"
 #include "output/result_tables.hpp"
 #include "scenario/load.hpp"
@@ -64,41 +63,6 @@ class StopSignals {
   struct sigaction old_term_ {};
 };
 
-optimise::LocalOptions local_options(const scenario::Optimiser& o) {
-  optimise::LocalOptions l;
-  l.constraint_tolerance = o.constraint_tolerance;
-  l.xtol_rel = o.xtol_rel;
-  l.ftol_rel = o.ftol_rel;
-  l.max_evaluations = static_cast<std::size_t>(o.local_max_evaluations);
-  l.max_iterations = o.local_max_evaluations;  // never the binding limit: every iteration costs ≥ 1 evaluation
-  l.gradient = o.gradient == scenario::Gradient::central ? optimise::GradientMode::central
-                                                         : optimise::GradientMode::forward;
-  return l;
-}
-
-optimise::MbhOptions mbh_options(const scenario::Optimiser& o, const mission::AscentProblem& p, int threads) {
-  optimise::MbhOptions m;
-  m.stop = static_cast<unsigned>(o.stop);
-  m.perturb = o.perturb;
-  // A list has one value per active parameter; the reserve (last variable) gets the largest.
-  if (m.perturb.size() > 1 && m.perturb.size() + 1 == p.dimension())
-    m.perturb.push_back(*std::max_element(o.perturb.begin(), o.perturb.end()));
-  switch (o.perturbation) {
-    case scenario::Perturbation::uniform: m.perturbation = optimise::Perturbation::uniform; break;
-    case scenario::Perturbation::cauchy: m.perturbation = optimise::Perturbation::cauchy; break;
-    case scenario::Perturbation::pareto: m.perturbation = optimise::Perturbation::bipolar_pareto; break;
-  }
-  m.max_hops = static_cast<std::size_t>(o.hops);
-  m.max_evaluations = static_cast<std::size_t>(o.max_evaluations);
-  m.max_wall_s = o.max_wall_s;
-  m.chains = static_cast<unsigned>(o.chains);
-  m.threads = static_cast<unsigned>(threads);  // 0: all cores (capped at the chain count)
-  m.seed = o.seed;
-  m.constraint_tolerance = o.constraint_tolerance;
-  m.stop_flag = &g_stop;
-  return m;
-}
-
 std::vector<output::MbhLogRow> log_rows(const std::vector<optimise::MbhLogRow>& in) {
   std::vector<output::MbhLogRow> out;
   out.reserve(in.size());
@@ -113,11 +77,10 @@ std::vector<output::MbhLogRow> log_rows(const std::vector<optimise::MbhLogRow>& 
 
 int run_optimise(const RunOptions& o) {
   scenario::Scenario sc;
-  std::unique_ptr<mission::AscentProblem> problem;
   try {
     sc = scenario::load_scenario(o.common.scenario, o.common.sets);
     if (o.seed >= 0) sc.optimiser.seed = static_cast<std::uint64_t>(o.seed);
-    problem = std::make_unique<mission::AscentProblem>(sc);
+    const mission::AscentProblem check(sc);  // a scenario that is not an optimisable ascent: usage error
   } catch (const std::exception& e) {  // ScenarioError (file:line: key message) or invalid_argument
     fmt::print(stderr, "trajopt run: {}\n", e.what());
     return exit_usage;
@@ -125,33 +88,24 @@ int run_optimise(const RunOptions& o) {
   const double wall0 = wall_seconds(), cpu0 = process_cpu_seconds();
   const auto& opt = sc.optimiser;
 
-  const optimise::LocalOptions lo = local_options(opt);
-  std::unique_ptr<optimise::LocalSolver> local;
-  if (opt.local == scenario::LocalSolver::ipopt)
-    local = std::make_unique<optimise::IpoptSolver>(lo);
-  else
-    local = std::make_unique<optimise::NloptSlsqp>(lo);
-
   StopSignals signals;
-  optimise::MbhOptions mo = mbh_options(opt, *problem, o.common.threads);
-  mo.x0 = problem->nominal_point();  // chain 0 starts its first funnel from the scenario's values
-  optimise::Mbh mbh(*local, mo);
+  mission::OptimisationControl control;
+  control.threads = o.common.threads;
+  control.stop_flag = &g_stop;
   if (!o.common.quiet)
-    mbh.set_progress([](const optimise::MbhProgress& p) { fmt::print(stderr, "{}\n", optimise::format_progress(p)); });
-  optimise::MbhResult res;
+    control.progress = [](const optimise::MbhProgress& p) { fmt::print(stderr, "{}\n", optimise::format_progress(p)); };
+  mission::OptimisationResult out_r;
   try {
-    res = mbh.evolve(*problem);
+    out_r = mission::optimise_ascent(sc, control);
   } catch (const std::invalid_argument& e) {  // unusable options (e.g. perturb list size)
     fmt::print(stderr, "trajopt run: {}: {}\n", o.common.scenario, e.what());
     return exit_usage;
   }
+  const optimise::MbhResult& res = out_r.mbh;
   const bool interrupted = res.status == optimise::MbhStatus::interrupted || g_stop.load();
-  if (res.x.empty()) res.x = mo.x0;  // interrupted before the first local solve finished
-
-  // The best point, re-propagated with its trajectory rows for the result files.
-  const mission::AscentEvaluation best = problem->ascent(res.x.data(), true);
-  const optimise::Evaluation best_eval = problem->evaluation_of(res.x.data(), best);
-  const optimise::Assessment a = optimise::assess(best_eval, opt.constraint_tolerance);
+  const mission::AscentEvaluation& best = out_r.best;
+  const optimise::Evaluation& best_eval = out_r.best_evaluation;
+  const optimise::Assessment& a = out_r.assessment;
   const double wall_s = wall_seconds() - wall0, cpu_s = process_cpu_seconds() - cpu0;
 
   output::KeyValueTable summary;
@@ -159,14 +113,14 @@ int run_optimise(const RunOptions& o) {
   summary.set("status", interrupted ? "interrupted" : a.feasible ? "ok" : "infeasible");
   summary.set("feasible", a.feasible ? "true" : "false");
   summary.set("objective", a.objective);
-  summary.set("objective_unit", fmt::format("GLOM / {} kg", mission::AscentProblem::objective_scale_kg));
+  summary.set("objective_unit", fmt::format("GLOM / {} kg", mission::objective_scale_kg));
   add_ascent_summary(summary, sc, best);
   if (!best.reached_insertion) add_orbit_summary(summary, sc.body, best.propagation.final_x);  // where it ended
   summary.set("constraint_violation", a.violation);
   summary.set("constraint_tolerance", opt.constraint_tolerance);
   if (!best_eval.ok) summary.set("evaluation_failure", best_eval.reason);
   summary.set("mbh_status", optimise::to_string(res.status));
-  summary.set("local_solver", local->name());
+  summary.set("local_solver", out_r.local_solver);
   summary.set("hops", static_cast<long long>(res.hops));
   summary.set("funnels", static_cast<long long>(res.funnels));
   summary.set("local_solves", static_cast<long long>(res.log.size()));
@@ -182,7 +136,7 @@ int run_optimise(const RunOptions& o) {
   summary.set("threads", static_cast<long long>(o.common.threads));
   summary.set("best_chain", static_cast<long long>(res.best_chain));
 
-  output::FileSet files = result_files(best.propagation, problem->parameter_rows(res.x.data()), summary);
+  output::FileSet files = result_files(best.propagation, out_r.parameters, summary);
   files.insert(files.end() - 1, {"mbh_log.csv", output::mbh_log_table(log_rows(res.log)).text()});
   const std::filesystem::path out = output_dir(o.common, sc);
   try {

@@ -1,0 +1,76 @@
+#include "mission/ascent_optimisation.hpp"
+
+#include <algorithm>
+#include <memory>
+
+#include "mission/ascent_problem.hpp"
+#include "optimise/ipopt_solver.hpp"
+#include "optimise/nlopt_slsqp.hpp"
+
+namespace trajopt::mission {
+namespace {
+
+static_assert(objective_scale_kg == AscentProblem::objective_scale_kg);
+
+optimise::LocalOptions local_options(const scenario::Optimiser& o) {
+  optimise::LocalOptions l;
+  l.constraint_tolerance = o.constraint_tolerance;
+  l.xtol_rel = o.xtol_rel;
+  l.ftol_rel = o.ftol_rel;
+  l.max_evaluations = static_cast<std::size_t>(o.local_max_evaluations);
+  l.max_iterations = o.local_max_evaluations;  // never the binding limit: every iteration costs ≥ 1 evaluation
+  l.gradient = o.gradient == scenario::Gradient::central ? optimise::GradientMode::central
+                                                         : optimise::GradientMode::forward;
+  return l;
+}
+
+optimise::MbhOptions mbh_options(const scenario::Optimiser& o, const AscentProblem& p, const OptimisationControl& c) {
+  optimise::MbhOptions m;
+  m.stop = static_cast<unsigned>(o.stop);
+  m.perturb = o.perturb;
+  // A list has one value per active parameter; the reserve (last variable) gets the largest.
+  if (m.perturb.size() > 1 && m.perturb.size() + 1 == p.dimension())
+    m.perturb.push_back(*std::max_element(o.perturb.begin(), o.perturb.end()));
+  switch (o.perturbation) {
+    case scenario::Perturbation::uniform: m.perturbation = optimise::Perturbation::uniform; break;
+    case scenario::Perturbation::cauchy: m.perturbation = optimise::Perturbation::cauchy; break;
+    case scenario::Perturbation::pareto: m.perturbation = optimise::Perturbation::bipolar_pareto; break;
+  }
+  m.max_hops = static_cast<std::size_t>(o.hops);
+  m.max_evaluations = static_cast<std::size_t>(o.max_evaluations);
+  m.max_wall_s = o.max_wall_s;
+  m.chains = static_cast<unsigned>(o.chains);
+  m.threads = static_cast<unsigned>(c.threads);
+  m.seed = o.seed;
+  m.constraint_tolerance = o.constraint_tolerance;
+  m.stop_flag = c.stop_flag;
+  m.x0 = p.nominal_point();  // chain 0 starts its first funnel from the scenario's values
+  return m;
+}
+
+}  // namespace
+
+OptimisationResult optimise_ascent(const scenario::Scenario& s, const OptimisationControl& control) {
+  const AscentProblem problem(s);
+  const auto& opt = s.optimiser;
+  const optimise::LocalOptions lo = local_options(opt);
+  std::unique_ptr<optimise::LocalSolver> local;
+  if (opt.local == scenario::LocalSolver::ipopt)
+    local = std::make_unique<optimise::IpoptSolver>(lo);
+  else
+    local = std::make_unique<optimise::NloptSlsqp>(lo);
+  const optimise::MbhOptions mo = mbh_options(opt, problem, control);
+  optimise::Mbh mbh(*local, mo);
+  if (control.progress) mbh.set_progress(control.progress);
+  OptimisationResult r;
+  r.local_solver = local->name();
+  r.mbh = mbh.evolve(problem);
+  r.x = r.mbh.x.empty() ? mo.x0 : r.mbh.x;  // interrupted before the first local solve finished
+  r.best = problem.ascent(r.x.data(), control.record_best_trajectory);
+  r.best_evaluation = problem.evaluation_of(r.x.data(), r.best);
+  r.assessment = optimise::assess(r.best_evaluation, opt.constraint_tolerance);
+  r.parameters = problem.parameter_rows(r.x.data());
+  return r;
+}
+
+}  // namespace trajopt::mission
