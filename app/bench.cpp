@@ -5,6 +5,7 @@
 // Exit codes: 0 done (individual settings may have failed: NaN errors in their rows, listed in
 // summary.csv); 1 no usable reference solution (files still written); 2 invalid input/usage.
 // Settings run one after another on one thread (thread CPU time; --threads is not used).
+// --mode run times complete optimisations instead (MBH threads: --threads; process CPU time).
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 
 #include "commands.hpp"
 #include "mission/bench.hpp"
+#include "mission/bench_run.hpp"
 #include "output/atomic_file.hpp"
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
@@ -19,14 +21,60 @@
 #include "summary.hpp"
 
 namespace trajopt::app {
+namespace {
 
-int run_bench(const BenchOptions& o) {
-  if (o.mode == "run") {
-    // Timing complete optimisations needs a library entry point for one `trajopt run` (today the
-    // MBH orchestration lives in app/run.cpp): not available yet.
-    fmt::print(stderr, "trajopt bench: --mode run is not available yet (use --mode propagate)\n");
+// --mode run: complete optimisations per setting (lib/mission/bench_run.hpp says what each
+// cpu_times.csv column means in this mode; summary.csv repeats it).
+int bench_optimisations(const BenchOptions& o, const scenario::Scenario& sc,
+                        const std::vector<mission::BenchSetting>& settings, const mission::BenchConfig& cfg,
+                        double wall0) {
+  mission::RunBenchReport rep;
+  try {
+    rep = mission::run_bench_optimisation(sc, settings, cfg, o.common.threads);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "trajopt bench: {}: {}\n", o.common.scenario, e.what());
     return exit_usage;
   }
+  std::vector<output::CpuTimeRow> rows;
+  std::string failed;
+  for (const auto& r : rep.rows) {
+    rows.push_back(r.row);
+    if (!r.ok) failed += (failed.empty() ? "" : "; ") + r.setting.label() + ": " + r.message;
+  }
+  const mission::MachineInfo mi = mission::machine_info();
+  output::KeyValueTable kv;
+  begin_summary(kv, sc, "bench");
+  if (!rep.reference_feasible) kv.set("status", "reference_failed");
+  kv.set("mode", "run").set("reference", rep.reference);
+  kv.set("reference_feasible", rep.reference_feasible ? "true" : "false").set("reference_GLOM_kg", rep.reference_glom_kg);
+  kv.set("columns",
+         "cpu_s = process CPU time of one whole optimisation; steps = propagations; rhs_evaluations = local "
+         "solves; position/velocity_error = final state of the optimum vs the reference optimum; mass_error_kg = "
+         "|GLOM - reference GLOM|");
+  kv.set("settings", static_cast<long long>(rep.rows.size())).set("failed_settings", static_cast<long long>(rep.failed));
+  kv.set("failures", failed);
+  kv.set("repeats", o.repeat).set("warmup_runs", 1).set("cpu_clock", "process CPU time (CLOCK_PROCESS_CPUTIME_ID)");
+  kv.set("threads", static_cast<long long>(o.common.threads)).set("chains", static_cast<long long>(sc.optimiser.chains));
+  kv.set("hops", static_cast<long long>(sc.optimiser.hops)).set("seed", static_cast<long long>(sc.optimiser.seed));
+  kv.set("machine_nproc", static_cast<long long>(mi.nproc)).set("machine_cpu_model", mi.cpu_model);
+  kv.set("wall_s", wall_seconds() - wall0);
+  const std::filesystem::path out = output_dir(o.common, sc);
+  try {
+    output::write_files_atomically(out, {{"cpu_times.csv", output::cpu_times_table(rows).text()},
+                                         {"summary.csv", kv.text()}});
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "trajopt bench: {}\n", e.what());
+    return exit_failed;
+  }
+  if (!o.common.quiet)
+    fmt::print(stderr, "bench {} (run mode): {} settings ({} infeasible) → {}\n", sc.name, rep.rows.size(), rep.failed,
+               out.string());
+  return rep.reference_feasible ? exit_ok : exit_failed;
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& o) {
   if (o.repeat < 1) {
     fmt::print(stderr, "trajopt bench: --repeat must be ≥ 1\n");
     return exit_usage;
@@ -45,6 +93,7 @@ int run_bench(const BenchOptions& o) {
   cfg.repeat = o.repeat;
   if (!o.common.quiet)
     cfg.progress = [&](std::string_view line) { fmt::print(stderr, "bench {}: {}\n", sc.name, line); };
+  if (o.mode == "run") return bench_optimisations(o, sc, settings, cfg, wall0);
   mission::BenchReport rep;
   try {
     rep = mission::run_bench(sc, settings, cfg);

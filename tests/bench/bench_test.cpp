@@ -150,7 +150,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"--integrators rk4,rk5", "unknown integrator 'rk5'"},
                       BadCase{"--steps 0.1,-0.2", "--steps: step size must be > 0"},
                       BadCase{"--set integrator.tolerance=-1", "tolerance"},
-                      BadCase{"--mode run", "not available yet"}));
+                      BadCase{"--mode run", "needs an ascent scenario in parameter mode"}));
 
 TEST(BenchCli, MissingScenarioExitsTwo) {
   const BenchRun r = run_bench("/nonexistent/scenario.yaml", "missing");

@@ -107,7 +107,7 @@ TEST(Cli, BadScenarioNamesFileLineKeyAndWritesNothing) {
                                        "/configs/mars.yaml\npropagation:\n  kepler:\n    periapsis_altitude_m: 460e3\n"
                                        "    apoapsis_altitude_m: 580e3\n    inclination_deg: 45\nintegrator:\n  method: rk5\n");
   const std::string msg = "bad.yaml:10: integrator.method: unknown integrator method 'rk5'; did you mean 'rk4'?";
-  for (const char* cmd : {"propagate"}) expect_rejected(sb, cmd, bad, "", msg);
+  for (const char* cmd : {"propagate", "run", "bench"}) expect_rejected(sb, cmd, bad, "", msg);
   const auto r = sb.run("check " + bad);
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.err, msg)) << r.err;

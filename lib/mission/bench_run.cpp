@@ -1,0 +1,104 @@
+#include "mission/bench_run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
+
+#include "mission/ascent_optimisation.hpp"
+#include "mission/ascent_problem.hpp"
+
+namespace trajopt::mission {
+namespace {
+
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Outcome {
+  OptimisationResult result;
+  double cpu_s = 0;
+};
+
+Outcome optimise(const scenario::Scenario& s, int threads) {
+  OptimisationControl c;
+  c.threads = threads;
+  c.record_best_trajectory = false;
+  const double c0 = process_cpu_s();
+  Outcome o;
+  o.result = optimise_ascent(s, c);
+  o.cpu_s = process_cpu_s() - c0;
+  return o;
+}
+
+double distance3(const std::vector<double>& a, const std::vector<double>& b, int first) {
+  if (a.size() < 6 || b.size() < 6) return std::numeric_limits<double>::quiet_NaN();
+  double d = 0;
+  for (int i = first; i < first + 3; ++i) d += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(d);
+}
+
+}  // namespace
+
+RunBenchReport run_bench_optimisation(const scenario::Scenario& s, const std::vector<BenchSetting>& settings,
+                                      const BenchConfig& config, int threads) {
+  const AscentProblem check(s);  // not an optimisable ascent → std::invalid_argument (usage)
+  RunBenchReport rep;
+  scenario::Scenario ref_s = s;
+  BenchSetting ref_setting;
+  ref_setting.method = scenario::Method::dopri87;
+  ref_setting.tolerance = 1e-13;
+  ref_s.integrator = integrator_for(s.integrator, ref_setting);
+  rep.reference = "optimisation with " + ref_setting.label();
+  const Outcome ref = optimise(ref_s, threads);
+  rep.reference_feasible = ref.result.assessment.feasible;
+  rep.reference_glom_kg = ref.result.best.glom_kg;
+  const auto& ref_x = ref.result.best.propagation.final_x;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    const BenchSetting& st = settings[i];
+    scenario::Scenario si = s;
+    si.integrator = integrator_for(s.integrator, st);
+    BenchRow br;
+    br.setting = st;
+    output::CpuTimeRow& r = br.row;
+    r.integrator = std::string(scenario::to_string(st.method));
+    r.order = st.method == scenario::Method::tsi ? std::to_string(st.order) : "";
+    r.tolerance = st.tolerance;
+    r.step_s = st.method == scenario::Method::rk4 ? st.step_s : si.integrator.step_s;
+    r.repeats = config.repeat;
+    const Outcome warm = optimise(si, threads);  // warm-up: also gives the counts and the optimum
+    std::vector<double> times;
+    for (int k = 0; k < config.repeat; ++k) times.push_back(optimise(si, threads).cpu_s);
+    std::sort(times.begin(), times.end());
+    const std::size_t n = times.size();
+    r.cpu_s_median = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+    r.cpu_s_min = times.front();
+    r.steps = static_cast<long long>(warm.result.mbh.evaluations);
+    r.rhs_evaluations = static_cast<long long>(warm.result.mbh.log.size());
+    br.ok = warm.result.assessment.feasible;
+    br.status = br.ok ? "feasible" : "infeasible";
+    const auto& x = warm.result.best.propagation.final_x;
+    const bool comparable = br.ok && rep.reference_feasible;
+    r.position_error_m = comparable ? distance3(x, ref_x, 0) : nan;
+    r.velocity_error_mps = comparable ? distance3(x, ref_x, 3) : nan;
+    r.mass_error_kg = comparable ? std::abs(warm.result.best.glom_kg - rep.reference_glom_kg) : nan;
+    if (!br.ok) {
+      ++rep.failed;
+      br.message = warm.result.best_evaluation.ok ? "no feasible optimum" : warm.result.best_evaluation.reason;
+    }
+    if (config.progress)
+      config.progress(fmt::format("[{}/{}] {}: {} optimisation cpu median {:.4g} s, {} propagations, GLOM {:.6f} kg", i + 1,
+                                  settings.size(), st.label(), br.status, r.cpu_s_median, r.steps,
+                                  warm.result.best.glom_kg));
+    rep.rows.push_back(std::move(br));
+  }
+  return rep;
+}
+
+}  // namespace trajopt::mission

@@ -1,0 +1,71 @@
+// `trajopt bench --mode run`: complete optimisations per integrator setting, through the binary.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "output/csv.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run(const std::string& args, const fs::path& out) {
+  const std::string cmd = std::string(TRAJOPT_EXE) + " bench " + args + " --quiet --out " + out.string() +
+                          " > " + out.string() + ".log 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(BenchRunMode, TimesCompleteOptimisationsPerSetting) {
+  const fs::path out = fs::temp_directory_path() / ("trajopt_bench_run_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const int rc = run(std::string(TRAJOPT_SOURCE_DIR) +
+                         "/scenarios/mav_baseline.yaml --mode run --integrators rkf78,tsi --tolerances 1e-8 "
+                         "--orders 10 --repeat 1 --set optimiser.hops=3",
+                     out);
+  ASSERT_EQ(rc, 0) << slurp(out.string() + ".log");
+  const auto t = trajopt::output::parse_csv(slurp(out / "cpu_times.csv"));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0][0], "rkf78");
+  EXPECT_EQ(t.rows[1][0], "tsi");
+  EXPECT_EQ(t.rows[1][1], "10");
+  for (const auto& r : t.rows) {
+    EXPECT_GT(std::stod(r[5]), 0.0);   // cpu_s_median of a whole optimisation
+    EXPECT_GT(std::stoll(r[7]), 3);    // propagations: more than one per hop
+    EXPECT_EQ(std::stoll(r[8]), 3);    // local solves = hops
+    EXPECT_TRUE(std::isfinite(std::stod(r[11])));  // |GLOM − reference|: both feasible
+    EXPECT_LT(std::stod(r[11]), 1.0);  // the same optimum within 1 kg of the DOPRI8(7) reference
+  }
+  const std::string summary = slurp(out / "summary.csv");
+  EXPECT_NE(summary.find("mode,run"), std::string::npos);
+  EXPECT_NE(summary.find("reference,optimisation with dopri87"), std::string::npos);
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}
+
+TEST(BenchRunMode, NonOptimisableScenarioIsAUsageError) {
+  const fs::path out = fs::temp_directory_path() / ("trajopt_bench_run_bad_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  EXPECT_EQ(run(std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/verification/kepler.yaml --mode run --integrators rkf78 "
+                                                 "--tolerances 1e-8 --repeat 1",
+                out),
+            2);
+  EXPECT_NE(slurp(out.string() + ".log").find("parameter mode"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(out.string() + ".log");
+}
+
+}  // namespace
