@@ -23,6 +23,42 @@
 namespace trajopt::app {
 namespace {
 
+// The cpu_times.csv rows of a bench and the failed settings, "label: status (message); ...".
+struct BenchTable {
+  std::vector<output::CpuTimeRow> rows;
+  std::string failures;
+};
+BenchTable collect(const std::vector<mission::BenchRow>& rows) {
+  BenchTable t;
+  for (const auto& r : rows) {
+    t.rows.push_back(r.row);
+    if (!r.ok)
+      t.failures += (t.failures.empty() ? "" : "; ") + r.setting.label() + ": " + r.status + " (" + r.message + ")";
+  }
+  return t;
+}
+
+// Summary lines both modes share, then cpu_times.csv and summary.csv written atomically.
+// Returns false (after printing why) when the files cannot be written.
+bool write_bench_files(const BenchOptions& o, const scenario::Scenario& sc, const BenchTable& t, int failed,
+                       const char* cpu_clock, double wall0, output::KeyValueTable& kv, std::filesystem::path& out) {
+  const mission::MachineInfo mi = mission::machine_info();
+  kv.set("settings", static_cast<long long>(t.rows.size())).set("failed_settings", static_cast<long long>(failed));
+  kv.set("failures", t.failures);
+  kv.set("repeats", o.repeat).set("warmup_runs", 1).set("cpu_clock", cpu_clock);
+  kv.set("machine_nproc", static_cast<long long>(mi.nproc)).set("machine_cpu_model", mi.cpu_model);
+  kv.set("wall_s", wall_seconds() - wall0);
+  out = output_dir(o.common, sc);
+  try {
+    output::write_files_atomically(out, {{"cpu_times.csv", output::cpu_times_table(t.rows).text()},
+                                         {"summary.csv", kv.text()}});
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "trajopt bench: {}\n", e.what());
+    return false;
+  }
+  return true;
+}
+
 // --mode run: complete optimisations per setting (lib/mission/bench_run.hpp says what each
 // cpu_times.csv column means in this mode; summary.csv repeats it).
 int bench_optimisations(const BenchOptions& o, const scenario::Scenario& sc,
@@ -35,13 +71,7 @@ int bench_optimisations(const BenchOptions& o, const scenario::Scenario& sc,
     fmt::print(stderr, "trajopt bench: {}: {}\n", o.common.scenario, e.what());
     return exit_usage;
   }
-  std::vector<output::CpuTimeRow> rows;
-  std::string failed;
-  for (const auto& r : rep.rows) {
-    rows.push_back(r.row);
-    if (!r.ok) failed += (failed.empty() ? "" : "; ") + r.setting.label() + ": " + r.message;
-  }
-  const mission::MachineInfo mi = mission::machine_info();
+  const BenchTable table = collect(rep.rows);
   output::KeyValueTable kv;
   begin_summary(kv, sc, "bench");
   if (!rep.reference_feasible) kv.set("status", "reference_failed");
@@ -51,21 +81,11 @@ int bench_optimisations(const BenchOptions& o, const scenario::Scenario& sc,
          "cpu_s = process CPU time of one whole optimisation; steps = propagations; rhs_evaluations = local "
          "solves; position/velocity_error = final state of the optimum vs the reference optimum; mass_error_kg = "
          "|GLOM - reference GLOM|");
-  kv.set("settings", static_cast<long long>(rep.rows.size())).set("failed_settings", static_cast<long long>(rep.failed));
-  kv.set("failures", failed);
-  kv.set("repeats", o.repeat).set("warmup_runs", 1).set("cpu_clock", "process CPU time (CLOCK_PROCESS_CPUTIME_ID)");
   kv.set("threads", static_cast<long long>(o.common.threads)).set("chains", static_cast<long long>(sc.optimiser.chains));
   kv.set("hops", static_cast<long long>(sc.optimiser.hops)).set("seed", static_cast<long long>(sc.optimiser.seed));
-  kv.set("machine_nproc", static_cast<long long>(mi.nproc)).set("machine_cpu_model", mi.cpu_model);
-  kv.set("wall_s", wall_seconds() - wall0);
-  const std::filesystem::path out = output_dir(o.common, sc);
-  try {
-    output::write_files_atomically(out, {{"cpu_times.csv", output::cpu_times_table(rows).text()},
-                                         {"summary.csv", kv.text()}});
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "trajopt bench: {}\n", e.what());
+  std::filesystem::path out;
+  if (!write_bench_files(o, sc, table, rep.failed, "process CPU time (CLOCK_PROCESS_CPUTIME_ID)", wall0, kv, out))
     return exit_failed;
-  }
   if (!o.common.quiet)
     fmt::print(stderr, "bench {} (run mode): {} settings ({} infeasible) → {}\n", sc.name, rep.rows.size(), rep.failed,
                out.string());
@@ -102,14 +122,8 @@ int run_bench(const BenchOptions& o) {
     return exit_usage;
   }
 
-  std::vector<output::CpuTimeRow> rows;
-  std::string failed;
-  for (const auto& r : rep.rows) {
-    rows.push_back(r.row);
-    if (!r.ok) failed += (failed.empty() ? "" : "; ") + r.setting.label() + ": " + r.status + " (" + r.message + ")";
-  }
+  const BenchTable table = collect(rep.rows);
   const auto& ref = rep.reference;
-  const mission::MachineInfo mi = mission::machine_info();
   output::KeyValueTable kv;
   begin_summary(kv, sc, "bench");
   if (!ref.ok) kv.set("status", "reference_failed");
@@ -124,23 +138,12 @@ int run_bench(const BenchOptions& o) {
   kv.set("reference_disagreement_velocity_mps", ref.candidates_difference.velocity_mps);
   kv.set("reference_disagreement_mass_kg", ref.candidates_difference.mass_kg);
   kv.set("reference_final_time_s", ref.state().t_s);
-  kv.set("settings", static_cast<long long>(rep.rows.size())).set("failed_settings", static_cast<long long>(rep.failed));
-  kv.set("failures", failed);
-  kv.set("repeats", o.repeat).set("warmup_runs", 1).set("cpu_clock", "thread CPU time (CLOCK_THREAD_CPUTIME_ID)");
   // Kept fixed across the settings (only method/order/tolerance/step vary):
   kv.set("atol_position_m", sc.integrator.atol_position_m).set("atol_velocity_mps", sc.integrator.atol_velocity_mps);
   kv.set("atol_mass_kg", sc.integrator.atol_mass_kg).set("adaptive_initial_step_s", sc.integrator.step_s);
-  kv.set("machine_nproc", static_cast<long long>(mi.nproc)).set("machine_cpu_model", mi.cpu_model);
-  kv.set("wall_s", wall_seconds() - wall0);
-
-  const std::filesystem::path out = output_dir(o.common, sc);
-  try {
-    output::write_files_atomically(out, {{"cpu_times.csv", output::cpu_times_table(rows).text()},
-                                         {"summary.csv", kv.text()}});
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "trajopt bench: {}\n", e.what());
+  std::filesystem::path out;
+  if (!write_bench_files(o, sc, table, rep.failed, "thread CPU time (CLOCK_THREAD_CPUTIME_ID)", wall0, kv, out))
     return exit_failed;
-  }
   if (!o.common.quiet)
     fmt::print(stderr, "bench {}: {} settings ({} failed), reference {} → {}\n", sc.name, rep.rows.size(), rep.failed,
                ref.used, out.string());

@@ -85,7 +85,7 @@ int run_optimise(const RunOptions& o) {
     fmt::print(stderr, "trajopt run: {}\n", e.what());
     return exit_usage;
   }
-  const double wall0 = wall_seconds(), cpu0 = process_cpu_seconds();
+  const double wall0 = wall_seconds(), cpu0 = mission::process_cpu_seconds();
   const auto& opt = sc.optimiser;
 
   StopSignals signals;
@@ -106,7 +106,7 @@ int run_optimise(const RunOptions& o) {
   const mission::AscentEvaluation& best = out_r.best;
   const optimise::Evaluation& best_eval = out_r.best_evaluation;
   const optimise::Assessment& a = out_r.assessment;
-  const double wall_s = wall_seconds() - wall0, cpu_s = process_cpu_seconds() - cpu0;
+  const double wall_s = wall_seconds() - wall0, cpu_s = mission::process_cpu_seconds() - cpu0;
 
   output::KeyValueTable summary;
   begin_summary(summary, sc, "run");

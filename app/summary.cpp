@@ -21,12 +21,6 @@ double wall_seconds() {
   return duration<double>(steady_clock::now().time_since_epoch()).count();
 }
 
-double process_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 output::FileSet result_files(const mission::PropagationReport& rep,
                              const std::vector<output::ParameterRow>& parameter_rows,
                              const output::KeyValueTable& summary) {

@@ -29,8 +29,6 @@ void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario
                              const mission::PropagationReport& rep, double wall_s);
 void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario& s);
 
-// CPU time of the whole process so far [s] (all threads).
-double process_cpu_seconds();
 
 // The four files every ascent/propagation result set has (trajectory.csv, events.csv,
 // final_state.csv, parameters.csv) plus summary.csv, ready for output::write_files_atomically.

@@ -4,20 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <limits>
 
 #include "mission/ascent_optimisation.hpp"
 #include "mission/ascent_problem.hpp"
+#include "mission/propagation_run.hpp"
 
 namespace trajopt::mission {
 namespace {
-
-double process_cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 struct Outcome {
   OptimisationResult result;
@@ -28,10 +22,10 @@ Outcome optimise(const scenario::Scenario& s, int threads) {
   OptimisationControl c;
   c.threads = threads;
   c.record_best_trajectory = false;
-  const double c0 = process_cpu_s();
+  const double c0 = process_cpu_seconds();
   Outcome o;
   o.result = optimise_ascent(s, c);
-  o.cpu_s = process_cpu_s() - c0;
+  o.cpu_s = process_cpu_seconds() - c0;
   return o;
 }
 
