@@ -21,10 +21,15 @@
 //   3. sys.switching at (t_new, x_new). For every switch whose sign differs from the step
 //      start: a root of g_i(τ, dense(τ)) is bracketed on the dense output (cheap), the earliest
 //      one is then refined to a bracket ≤ event_time_tolerance whose ends have full accuracy.
-//      With PropagateOptions::newton_event_location, explicit RK steppers (state_at() = a
-//      re-step, stages − 1 RHS calls) do ONE re-step to the dense root, then Newton on the
-//      trajectory from that exact point (f there: one RHS call; short RK4 / midpoint steps
-//      from it: see refine_fast()) — ~15–20 RHS calls per event.
+//      With PropagateOptions::newton_event_location (the default), explicit RK steppers
+//      (state_at() = a re-step, stages − 1 RHS calls) avoid most straddling steps: after each
+//      step without a crossing, a crossing predicted inside the next step (cubic Hermite of g
+//      over the step from its values and trajectory slopes, extrapolated; after an event: linear
+//      from the event point) ends that step there; a crossing just ahead of or just behind a
+//      step end (≤ hop_fraction·h) is located by Newton on the trajectory from the step end,
+//      whose state and slope the step computed anyway (crossing_after_step(), newton_from()) —
+//      ~2–7 RHS calls per event. A step that straddles a crossing farther inside costs ONE
+//      re-step to the dense root, then Newton from that exact point (refine_fast()).
 //      Otherwise, and in the rare case the Newton path gives up: bracket_root() on
 //      g_i(τ, state_at(τ)). The driver lands on the *post-crossing* end of the bracket (g_i
 //      already has its new sign there, so a system that selects its mode from the state sees
@@ -90,12 +95,14 @@ struct PropagateOptions {
   // by the cubic Hermite dense() (O(h⁴), free) when false. Default: accuracy.
   bool exact_samples = true;
   // State-event location for explicit RK steppers: false = bracket_root() on state_at() re-steps
-  // (~3–4 re-steps, ~40 RHS calls per RKF7(8) event); true = one re-step to the dense root, then
-  // Newton on the trajectory (refine_fast() in the driver: ~15–20 RHS calls per event, same
-  // ≤ event_time_tolerance bracket). Off by default for now: results move at the integrator's
-  // round-off/truncation level (event times ~1e-12 s, final V2 states ~1e-8 m), which the
-  // SLSQP test from the nominal start (tests/mission) and its golden run do not tolerate.
-  bool newton_event_location = false;
+  // (~3–4 re-steps, ~40–60 RHS calls per RKF7(8) event); true = crossings predicted from the
+  // switching functions' trajectory slopes so that a step ends near them, then Newton on the
+  // trajectory from an exact point (the step end, or one re-step to the dense root when a step
+  // straddles a crossing) with short RK4 / midpoint hops — same ≤ event_time_tolerance verified
+  // bracket, ~2–5 RHS calls per event when the prediction lands (see crossing_after_step()).
+  // Results differ from the bracket_root() path by the integrator's truncation level (a
+  // different step sequence), not by the event tolerance.
+  bool newton_event_location = true;
 };
 
 enum class SampleKind { start, grid, event_before, event_after, end };
@@ -190,11 +197,15 @@ class Propagator {
         return finish(PropagationStatus::max_steps,
                       msg(fmt::format("max_steps = {} reached", opt_.max_steps)));
       const double t_stop = std::min(t_te_, opt_.t_end);
-      const double h_max = t_stop - t_;
+      // A predicted state event (predict_crossing()) ends the step there instead of inside it.
+      pred_clip_ = t_pred_ > t_ && t_pred_ < t_stop;
+      const double t_lim = pred_clip_ ? t_pred_ : t_stop;
+      t_pred_ = ode::never;
+      const double h_max = t_lim - t_;
       double h = 0.0;
       const StepStatus s = st_.step(sys_, mode_, t_, x_, h_max, h, x_new_);
       if (s != StepStatus::ok) return finish(map(s), msg(fmt::format("stepper: {}", to_string(s))));
-      const double t1 = h >= h_max ? t_stop : t_ + h;
+      const double t1 = h >= h_max ? t_lim : t_ + h;
       if (!(h > 0.0) || !(t1 > t_))
         return finish(PropagationStatus::step_underflow, msg("step below the time resolution"));
       ++steps;
@@ -310,6 +321,7 @@ class Propagator {
       finish(PropagationStatus::non_finite, msg("switching function not finite"));
       return false;
     }
+    if constexpr (fast_rk) predict_after_event(!unchanged);
     return true;
   }
 
@@ -402,7 +414,19 @@ class Propagator {
       }
     }
     if (best < 0) {  // no state event: accept the step as it is
+      const double t_prev = t_;
+      if constexpr (fast_rk) {
+        gp_ = g0_;
+        xp0_ = x_;
+      }
       accept_plain(t1, at_stop);
+      if constexpr (fast_rk) {
+        if (opt_.newton_event_location) {
+          const int fwd = crossing_after_step(t_prev, at_stop);
+          if (fwd < 0) return fail_locate();
+          if (fwd > 0) return fire_event(fwd_switch_, t_ev_);
+        }
+      }
       return true;
     }
     // exact refinement of the earliest dense root
@@ -425,6 +449,14 @@ class Propagator {
       }
       if (!changed) break;
     }
+    return fire_event(best, te);
+  }
+
+  // The state event of switch `best` at (te, xe_) with switching values ge_ there (s0_: the
+  // pre-crossing signs, the last step covers te).
+  bool fire_event(int best, double te) {
+    t_pred_ = ode::never;
+    pred_clips_ = 0;
     if (!g_finite(ge_) || !xe_.allFinite()) {
       finish(PropagationStatus::non_finite, msg("state not finite at an event"));
       return false;
@@ -482,12 +514,23 @@ class Propagator {
     }
     for (int q = 0; q < n_handled; ++q)
       if (handled[q] < nsw_) s0_[handled[q]] = 0;
+    if constexpr (fast_rk) predict_after_event(true);
     return true;
   }
 
   // refine switch i over [ta_i, t1] (end state x_new_) starting from its dense root
   bool refine_switch(int i, double t1, double& te, State& xe) {
-    const int fast = refine_fast(i, ta_[i], t1, td_[i], te, xe);
+    int fast = 0;
+    if constexpr (fast_rk) {
+      // Dense root within the trusted hop length of the step end (a step that ended at a
+      // predicted crossing and overshot it slightly): Newton from the end point, whose state
+      // and slope the step has computed anyway — no re-step.
+      const double h = t1 - t_;
+      if (opt_.newton_event_location && t1 - td_[i] <= hop_fraction * h)
+        fast = newton_from(i, t1, x_new_, st_.last_end_slope(), h, ta_[i],
+                           t1 + 2.0 * hop_fraction * h, te, xe);
+    }
+    if (fast == 0) fast = refine_fast(i, ta_[i], t1, td_[i], te, xe);
     if (fast > 0) return true;
     if (fast < 0) return fail_locate();
     double ga = ga_[i];
@@ -533,6 +576,142 @@ class Propagator {
   // caller falls back to bracket_root() on state_at() — the previous, slower path. Steppers
   // whose state_at() is cheap (TSI: its Taylor polynomial; no `stages`) always use that path.
   static constexpr bool costly_state_at = requires { St::stages; };
+  // Longest RK4 hop of the Newton location, as a fraction of the step h it starts from. The
+  // hop's local error is ~|x|(d/T)^5/120 for a solution with time scale T, while the step's own
+  // is ~|x|·rtol with h/T ≈ rtol^(1/8) for an 8(7) pair (0.056 at 1e-10, 0.032 at 1e-12): at
+  // d = 0.01·h that is 5e-19·|x| (1e-10) and 3e-20·|x| (1e-12), far below the step's error
+  // for rtol ≥ 1e-15. (The earlier 1e-3·h limit made a prediction that landed 0.007 s short
+  // of a crossing cost another full step.)
+  static constexpr double hop_fraction = 1e-2;
+  // ... and the RK steppers expose the slopes at both ends of their last step.
+  static constexpr bool fast_rk =
+      costly_state_at && requires(St& s, const Sys& sys, const Mode& m, const State& x) {
+        s.last_end_slope();
+        s.last_start_slope();
+        s.seed_slope(0.0, x, m, x);
+      };
+
+  // Slopes of all g along the trajectory at (t, x) with ẋ = f: central differences along f.
+  void slopes_at(double t, const State& x, const State& f, double eps, G& out) {
+    xs_ = x + eps * f;
+    eval_g(t + eps, xs_, gr_);
+    xs_ = x - eps * f;
+    eval_g(t - eps, xs_, gm_);
+    for (int i = 0; i < nsw_; ++i) out[i] = (gr_[i] - gm_[i]) / (2.0 * eps);
+  }
+
+  // After a step [t_prev, t_] without a sign change (accept_plain() done: x_, g0_, s0_ are the
+  // step end; gp_/xp0_ the step start). Two cheap ways to avoid the straddling step + re-step:
+  // * the crossing is just ahead: Newton from the step end (its state and slope are exact,
+  //   hops ≤ hop_fraction·h) — returns 1 with the event in (fwd_switch_, t_ev_, xe_, ge_);
+  // * otherwise a crossing predicted inside the next step, from the cubic Hermite of each g over
+  //   the step (values and trajectory slopes at both ends) extrapolated over the next step's
+  //   proposal, sets t_pred_: the next step ends there (then one of the two Newton paths from
+  //   its end locates the event). At most 3 consecutive steps are shortened by predictions that
+  //   did not lead to an event (a g approaching 0 tangentially).
+  // 0: nothing to do; −1: the state became non-finite.
+  int crossing_after_step(double t_prev, bool at_stop) {
+    const bool was_clip = pred_clip_;
+    pred_clip_ = false;
+    const double h = t_ - t_prev;
+    if (at_stop || nsw_ == 0 || !(h > 0.0)) return 0;
+    const double tol = opt_.event_time_tolerance, eps = 1e-5 * h, d_fwd = hop_fraction * h;
+    const State& f1 = st_.last_end_slope();
+    slopes_at(t_, x_, f1, eps, gd1_);
+    int best = -1;
+    double best_d = 0.0;
+    for (int i = 0; i < nsw_; ++i) {
+      if (s0_[i] == 0 || !(gd1_[i] != 0.0)) continue;
+      const double d = -g0_[i] / gd1_[i];
+      if (d > 0.0 && (best < 0 || d < best_d)) best = i, best_d = d;
+    }
+    if (best >= 0 && best_d <= d_fwd && !grid_point_in(t_, t_ + 2.0 * d_fwd)) {
+      double te = 0.0;
+      const int r = newton_from(best, t_, x_, f1, h, t_, t_ + 2.0 * d_fwd, te, xe_);
+      if (r < 0) return -1;
+      if (r > 0) {
+        eval_g(te, xe_, ge_);
+        for (int j = 0; j < nsw_; ++j)  // another switch crossed as well: the next step sorts it out
+          if (j != best && s0_[j] != 0 && events::sign_of(ge_[j]) != s0_[j]) return 0;
+        fwd_switch_ = best;
+        t_ev_ = te;
+        return 1;
+      }
+    }
+    pred_clips_ = was_clip ? pred_clips_ + 1 : 0;
+    if (pred_clips_ >= 3) return 0;
+    double horizon = std::min(std::min(t_te_, opt_.t_end) - t_, h_restart());
+    if (!(horizon > 16.0 * tol)) return 0;
+    slopes_at(t_prev, xp0_, st_.last_start_slope(), eps, gd0_);
+    const double smax = 1.0 + horizon / h;
+    double best_t = ode::never;
+    for (int i = 0; i < nsw_; ++i) {
+      if (s0_[i] == 0) continue;
+      // cubic Hermite in θ = (τ − t_prev)/h: p(0) = g(t_prev), p(1) = g(t_), p' = h·ġ
+      const double p0 = gp_[i], p1 = g0_[i], m0 = h * gd0_[i], m1 = h * gd1_[i];
+      if (!std::isfinite(p0 + p1 + m0 + m1)) continue;
+      auto p = [&](double th) {
+        const double t2 = th * th, t3 = t2 * th;
+        return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + th) * m0 + (-2 * t3 + 3 * t2) * p1 +
+               (t3 - t2) * m1;
+      };
+      constexpr int pieces = 8;
+      double lo = 1.0;
+      for (int k = 1; k <= pieces; ++k) {
+        const double hi = 1.0 + (smax - 1.0) * k / pieces;
+        if (events::sign_of(p(hi)) == s0_[i]) {
+          lo = hi;
+          continue;
+        }
+        double a = lo, b = hi;  // p(a) pre-crossing sign, p(b) not
+        for (int it = 0; it < 60 && (b - a) * h > tol; ++it) {
+          const double c = 0.5 * (a + b);
+          (events::sign_of(p(c)) == s0_[i] ? a : b) = c;
+        }
+        best_t = std::min(best_t, t_prev + 0.5 * (a + b) * h);
+        break;
+      }
+    }
+    if (best_t > t_ + 16.0 * tol) t_pred_ = best_t;
+    return 0;
+  }
+
+  // After an event (the new mode's switches and signs are set by rebase()): the first step has
+  // no history for the cubic prediction, so a crossing inside it would cost the straddling step
+  // and a re-step. Linear prediction from g and its trajectory slope at the event point instead,
+  // with f there computed here and handed to the stepper as its k1 (no extra RHS call when the
+  // stepper was reset; `fresh` = false: the k1 cache is still valid and is used as it is).
+  void predict_after_event(bool fresh) {
+    t_pred_ = ode::never;
+    if (!opt_.newton_event_location || nsw_ == 0) return;
+    if (fresh) {
+      sys_.rhs(t_, x_.data(), fe_.data(), mode_);
+      ++driver_rhs_;
+      st_.seed_slope(t_, x_, mode_, fe_);
+    } else {
+      fe_ = st_.last_end_slope();
+    }
+    if (!fe_.allFinite()) return;
+    const double tol = opt_.event_time_tolerance;
+    const double horizon = std::min(std::min(t_te_, opt_.t_end) - t_, h_restart());
+    if (!(horizon > 16.0 * tol)) return;
+    slopes_at(t_, x_, fe_, 1e-5 * horizon, gd1_);
+    double best_t = ode::never;
+    for (int i = 0; i < nsw_; ++i) {
+      // A switch just handled has no reference sign yet (s0_ = 0), but after a mode change its
+      // g may measure the next boundary: predicted as well when its root is not the event's.
+      if (!(gd1_[i] != 0.0) || !std::isfinite(g0_[i])) continue;
+      const double d = -g0_[i] / gd1_[i];
+      if (d > 16.0 * tol && d < horizon) best_t = std::min(best_t, t_ + d);
+    }
+    t_pred_ = best_t;
+  }
+
+  bool grid_point_in(double a, double b) const {
+    if (!(opt_.sample_step_s > 0.0)) return false;
+    const double k = std::ceil((a - t0_) / opt_.sample_step_s);
+    return t0_ + k * opt_.sample_step_s <= b;
+  }
 
   // x(τ1 + d) from (τ1, x1, f1) by the explicit midpoint rule (one RHS call).
   void mini_step(double tau1, double d, State& out) {
@@ -544,11 +723,13 @@ class Propagator {
 
   // At the base point (τ1, x1_): g_i, f1_ = f(τ1, x1) (one RHS call) and the slope of g_i along
   // the trajectory by a central difference along f1 (the O(ε²) position terms cancel).
-  bool base_point(int i, double tau1, double h, double& g1, double& slope) {
+  bool base_point(int i, double tau1, double h, double& g1, double& slope, bool with_rhs) {
     eval_g(tau1, x1_, gr_);
     g1 = gr_[i];
-    sys_.rhs(tau1, x1_.data(), f1_.data(), mode_);
-    ++driver_rhs_;
+    if (with_rhs) {
+      sys_.rhs(tau1, x1_.data(), f1_.data(), mode_);
+      ++driver_rhs_;
+    }
     if (!std::isfinite(g1) || !f1_.allFinite()) return false;
     const double eps = 1e-5 * h;
     xs_ = x1_ + eps * f1_;
@@ -586,9 +767,29 @@ class Propagator {
       const double h = tb - t_;
       if (!(guess > ta && guess < tb) || !(tol > 0.0) || !(h > 4.0 * tol)) return 0;
       if (st_.state_at(sys_, mode_, guess, x1_) != StepStatus::ok) return -1;
-      double tau1 = guess, g1 = 0.0, slope = 0.0;
-      if (!base_point(i, tau1, h, g1, slope)) return 0;
-      const double d_mid = 1e-5 * h, d_rk4 = 1e-3 * h;
+      sys_.rhs(guess, x1_.data(), f1_.data(), mode_);
+      ++driver_rhs_;
+      return newton(i, guess, h, ta, tb, te, xe);
+    }
+  }
+
+  // Newton from a base point the last step has computed exactly (its end t1: state x1, slope
+  // f1), limits [ta, tb] for the hops. Same result codes as refine_fast().
+  int newton_from(int i, double t1, const State& x1, const State& f1, double h, double ta,
+                  double tb, double& te, State& xe) {
+    x1_ = x1;
+    f1_ = f1;
+    return newton(i, t1, h, ta, tb, te, xe);
+  }
+
+  // Newton on the trajectory from the base (τ1, x1_, f1_ = f(τ1, x1_)), hops ≤ hop_fraction·h inside
+  // (ta, tb).
+  int newton(int i, double tau1, double h, double ta, double tb, double& te, State& xe) {
+    {
+      const double tol = opt_.event_time_tolerance;
+      double g1 = 0.0, slope = 0.0;
+      if (!f1_.allFinite() || !base_point(i, tau1, h, g1, slope, false)) return 0;
+      const double d_mid = 1e-5 * h, d_rk4 = hop_fraction * h;
       const int s_pre = s0_[i];
       double tr = tau1 - g1 / slope;
       for (int round = 0; round < 5; ++round) {
@@ -601,7 +802,7 @@ class Propagator {
           rk4_step(tau1, tr - tau1, xp_);
           x1_ = xp_;
           tau1 = tr;
-          if (!base_point(i, tau1, h, g1, slope)) return 0;
+          if (!base_point(i, tau1, h, g1, slope, true)) return 0;
           tr = tau1 - g1 / slope;
           continue;
         }
@@ -678,6 +879,12 @@ class Propagator {
         xe_ = State::Zero(), xj_ = State::Zero(), x1_ = State::Zero(), f1_ = State::Zero(),
         xm_ = State::Zero(), fm_ = State::Zero(), xp_ = State::Zero(), xq_ = State::Zero();
   std::int64_t driver_rhs_ = 0;    // RHS calls made by the driver itself (fast event location)
+  // crossing prediction (crossing_after_step())
+  State xp0_ = State::Zero(), fe_ = State::Zero();
+  G gp_{}, gm_{}, gd0_{}, gd1_{};
+  double t_pred_ = ode::never, t_ev_ = 0.0;
+  bool pred_clip_ = false;
+  int pred_clips_ = 0, fwd_switch_ = -1;
   Mode mode_{};
   int nsw_ = 0;
   G g0_{}, g1_{}, gr_{}, ge_{}, ga_{}, ta_{}, td_{};

@@ -17,8 +17,14 @@
 // tests/verification/ascent_verification_test.cpp does. The schedule part of the mode is that of
 // the interval (computed once per interval); the state-dependent sections (atmosphere section
 // from the altitude, C_D segment from the Mach number) are chosen from the state at every call,
-// and odeint's error control steps across those kinks. We instead locate every section crossing
-// as a state event (root finding on switching functions), so our run does strictly more work.
+// and odeint's error control steps across those kinks. Cases for ours:
+//   v2_same_ode    that very ODE (KinkCrossingAscent below): the like-for-like stepper comparison
+//   v2_events      every section crossing located as a state event to 1e-12 s (what `trajopt
+//                  propagate` does; default location: crossings predicted so that a step ends
+//                  near them, Newton on the trajectory from the step end)
+//   v2_ev_bracket  the same with the previous location (bracket_root() on state_at() re-steps)
+// The v2_events* rows are timed against odeint on the kink-crossing ODE (it has no event
+// location), so they compare the cost of a more accurate answer.
 //
 // Output: the usual Google Benchmark table (time per propagation, steps, rhs counters), then a
 // ratio table from interleaved runs (ours, odeint, ours, odeint, …; thread CPU time; median of
@@ -79,7 +85,8 @@ std::array<double, 3> head3(const X& x) {
 
 // ---- ours ----------------------------------------------------------------------------------
 template <class Sys>
-RunStats run_ours(const Sys& sys, const Eigen::Matrix<double, Sys::N, 1>& x0, double t_end, double rtol) {
+RunStats run_ours(const Sys& sys, const Eigen::Matrix<double, Sys::N, 1>& x0, double t_end, double rtol,
+                  bool newton_events = true) {
   integrators::ToleranceSettings tol;
   tol.rtol = rtol;
   tol.atol_position_m = tol.atol_velocity_mps = tol.atol_mass_kg = tol.atol_other = atol_all;
@@ -89,6 +96,7 @@ RunStats run_ours(const Sys& sys, const Eigen::Matrix<double, Sys::N, 1>& x0, do
   integrators::PropagateOptions opt;
   opt.t_end = t_end;
   opt.initial_step_s = 1.0;
+  opt.newton_event_location = newton_events;
   const auto r = integrators::propagate(sys, st, 0.0, x0, opt);
   if (!r.success()) {
     std::fprintf(stderr, "ours failed: %s\n", r.message.c_str());
@@ -220,13 +228,18 @@ const Cases& cases() {
   return c;
 }
 
-enum class Case { kepler, v2_same_ode, v2_events };
+// v2_events: the driver's default event location (predicted crossings, Newton from step ends);
+// v2_ev_bracket: the same with PropagateOptions::newton_event_location = false (bracket_root()
+// on state_at() re-steps), for comparison.
+enum class Case { kepler, v2_same_ode, v2_events, v2_ev_bracket };
+constexpr Case all_cases[] = {Case::kepler, Case::v2_same_ode, Case::v2_events, Case::v2_ev_bracket};
 
 const char* case_name(Case c) {
   switch (c) {
     case Case::kepler: return "kepler_100";
     case Case::v2_same_ode: return "v2_same_ode";
-    default: return "v2_events";
+    case Case::v2_events: return "v2_events";
+    default: return "v2_ev_bracket";
   }
 }
 enum class Impl { ours, odeint };
@@ -236,7 +249,8 @@ RunStats run(Case c, Impl impl, double rtol) {
   if (c == Case::kepler)
     return impl == Impl::ours ? run_ours(k.kepler, k.kepler_x0, k.kepler_t_end, rtol) : run_odeint_kepler(k.kepler, k.kepler_t_end, rtol);
   if (impl == Impl::odeint) return run_odeint_ascent(k.v2, rtol);
-  return c == Case::v2_same_ode ? run_ours(k.v2_kinks, k.v2_x0, k.v2_t_end, rtol) : run_ours(k.v2, k.v2_x0, k.v2_t_end, rtol);
+  if (c == Case::v2_same_ode) return run_ours(k.v2_kinks, k.v2_x0, k.v2_t_end, rtol);
+  return run_ours(k.v2, k.v2_x0, k.v2_t_end, rtol, c == Case::v2_events);
 }
 
 void bm(benchmark::State& state, Case c, Impl impl, double rtol) {
@@ -282,9 +296,9 @@ double distance(const std::array<double, 3>& a, const std::array<double, 3>& b) 
 
 void ratio_table(int repeats) {
   std::printf("\nInterleaved thread-CPU timing (median of %d pairs, warm-up pair excluded)\n", repeats);
-  std::printf("%-12s %-6s %12s %12s %8s %8s %8s %8s %8s %10s %10s\n", "case", "rtol", "ours_ms", "odeint_ms", "ratio",
+  std::printf("%-13s %-6s %12s %12s %8s %8s %8s %8s %8s %10s %10s\n", "case", "rtol", "ours_ms", "odeint_ms", "ratio",
               "steps_o", "steps_b", "rhs_o", "rhs_b", "err_o_m", "err_b_m");
-  for (Case c : {Case::kepler, Case::v2_same_ode, Case::v2_events})
+  for (Case c : all_cases)
     for (double rtol : {1e-10, 1e-12}) {
       std::vector<double> to, tb;
       RunStats so, sb;
@@ -302,7 +316,7 @@ void ratio_table(int repeats) {
       }
       const double mo = median(to), mb = median(tb);
       const auto ref = reference_position(c);
-      std::printf("%-12s %-6.0e %12.4f %12.4f %8.3f %8lld %8lld %8lld %8lld %10.2e %10.2e\n", case_name(c), rtol,
+      std::printf("%-13s %-6.0e %12.4f %12.4f %8.3f %8lld %8lld %8lld %8lld %10.2e %10.2e\n", case_name(c), rtol,
                   1e3 * mo, 1e3 * mb, mo / mb, so.steps, sb.steps, so.rhs, sb.rhs, distance(so.r, ref), distance(sb.r, ref));
     }
 }
@@ -317,7 +331,7 @@ int main(int argc, char** argv) {
     else args.push_back(argv[i]);
   }
   int n = static_cast<int>(args.size());
-  for (Case c : {Case::kepler, Case::v2_same_ode, Case::v2_events})
+  for (Case c : all_cases)
     for (double rtol : {1e-10, 1e-12})
       for (Impl impl : {Impl::ours, Impl::odeint}) {
         const std::string name = std::string(case_name(c)) + "/" +

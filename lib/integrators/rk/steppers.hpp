@@ -198,6 +198,22 @@ class RkBase {
 
   double last_step_start() const { return t0_; }
   double last_step_size() const { return h_; }
+  // f at the start and at the end of the last accepted step (the latter is the next step's k1
+  // when it continues from there): the event driver uses them for the slopes of the switching
+  // functions and as the base of its short hops, without RHS calls of its own.
+  const State& last_start_slope() const { return f0_; }
+  const State& last_end_slope() const { return f1_; }
+
+  // Hands f = f(t, x) in mode m (computed by the caller, e.g. the event driver after an event)
+  // to the k1 cache, so that the next step from (t, x, m) does not evaluate it again. Call after
+  // reset(); replaces the last step's end data, so dense()/state_at() of that step are gone.
+  void seed_slope(double t, const State& x, const Mode& m, const State& f) {
+    t_cache_ = t;
+    x1_ = x;
+    f1_ = f;
+    mode_cache_ = m;
+    cache_valid_ = f.allFinite();
+  }
   Propagated propagated() const { return propagated_; }
 
  protected:
@@ -302,7 +318,8 @@ class FixedStepper : public detail::RkBase<Sys, Tableau> {
 // atol_i from ToleranceSettings by Sys::state_kinds[i]. Controller (elementary, on the max-norm
 // ratio r = max_i |e_i|/tol_i):  h_new = h·clamp(safety·r^(−1/(q+1)), min_shrink, max_growth),
 // q = T::order_low (the estimate is O(h^(q+1)); seed 002 digest §5.5 / erratum 14: 1/8 for
-// 8(7)); no growth right after a rejection; h clamped to [min_step_s, max_step_s].
+// 8(7)); no growth right after a rejection; h clamped to [min_step_s, max_step_s]. The first
+// rejection after reset() may shrink below min_shrink (down to 0.01, see reject_factor()).
 // Failures: h below min_step_s needed → step_underflow; NaN/Inf in k1 or (after shrinking to
 // min_step_s) in the trial → non_finite. A step with h_max ≤ min_step_s (landing on an event
 // that is very close) is taken without error control: its error is negligible.
@@ -333,6 +350,7 @@ class EmbeddedStepper : public detail::RkBase<Sys, Tableau> {
   // h0 > 0: next trial step; h0 ≤ 0: StepControl::initial_step_s. Drops the k1 cache.
   void reset(double /*t0*/, const State& /*x0*/, double h0) {
     this->invalidate();
+    fresh_ = true;
     h_next_ = clamp_h(h0 > 0.0 ? h0 : ctl_.initial_step_s);
   }
 
@@ -364,9 +382,8 @@ class EmbeddedStepper : public detail::RkBase<Sys, Tableau> {
       }
       if (uncontrolled || ratio <= 1.0) break;
       ++this->counters_.rejected_steps;
+      const double h_try = h * reject_factor(ratio, rejected);
       rejected = true;
-      const double f = std::max(ctl_.min_shrink, ctl_.safety * std::pow(ratio, -exponent));
-      const double h_try = h * std::min(f, 1.0);
       if (h_try < ctl_.min_step_s) {
         h_next_ = ctl_.min_step_s;
         return StepStatus::step_underflow;
@@ -374,6 +391,7 @@ class EmbeddedStepper : public detail::RkBase<Sys, Tableau> {
       h = h_try;
     }
     if (!this->accept(sys, m, t, x, h, x_new)) return StepStatus::non_finite;
+    fresh_ = false;
     h_taken = h;
     if (!uncontrolled) {
       double f = ratio > 0.0 ? ctl_.safety * std::pow(ratio, -exponent) : ctl_.max_growth;
@@ -409,12 +427,27 @@ class EmbeddedStepper : public detail::RkBase<Sys, Tableau> {
     finite = ok;
     return ratio;
   }
+  // Shrink factor after a rejected trial: safety·r^(−1/(q+1)) within [min_shrink, 1], except
+  // for the first rejection after reset() (an event): that proposal was made in the old mode,
+  // so the shrink limit (a guard against noisy estimates in smooth running) does not apply and
+  // the factor is limited to [0.01, 1] only. V2 second-stage ignition at 480 s, rtol 1e-12:
+  // r = 5.8e5 at h = 50 s; the 0.2 limit cost a second rejection (10 s: r = 1.24, 8.8 s: 0.48).
+  // (Measured and not adopted: a rejection exponent other than 1/(q+1), or the order estimated
+  // from two rejected trials. Rejections on the kink-crossing V2 are steps straddling a C_D or
+  // atmosphere kink, where the error is ~binary in h; RHS counts moved by ±15% at random across
+  // rtol 1e-9…1e-13 with any such rule.)
+  double reject_factor(double ratio, bool again) const {
+    const double f = ctl_.safety * std::pow(ratio, -exponent);
+    const double lo = fresh_ && !again ? std::min(0.01, ctl_.min_shrink) : ctl_.min_shrink;
+    return std::clamp(f, lo, 1.0);
+  }
   double clamp_h(double h) const { return std::clamp(h, ctl_.min_step_s, ctl_.max_step_s); }
 
   ToleranceSettings tol_;
   StepControl ctl_;
   State atol_ = State::Zero();
   double h_next_ = 1.0;
+  bool fresh_ = true;  // no step accepted since the last reset()
 };
 
 template <ode::HybridSystem Sys> using RK4Stepper = FixedStepper<Sys, RK4>;
