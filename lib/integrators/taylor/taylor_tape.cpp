@@ -37,6 +37,7 @@ TaylorTape::TaylorTape(Tape tape, int num_states, int order) : tape_(std::move(t
   }
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (live[i] && nodes[i].op != Op::input && nodes[i].op != Op::constant) program_.push_back(static_cast<std::int32_t>(i));
+  compute_degrees();
   lag_.assign(nodes.size(), 0);
   std::size_t n_sqrt = 0;
   for (const std::int32_t id : program_) n_sqrt += nodes[static_cast<std::size_t>(id)].op == Op::sqrt ? 1 : 0;
@@ -46,7 +47,7 @@ TaylorTape::TaylorTape(Tape tape, int num_states, int order) : tape_(std::move(t
 
 TaylorTape::TaylorTape(const TaylorTape& o)
     : tape_(o.tape_), num_states_(o.num_states_), order_(o.order_), stride_(o.stride_), coef_(o.coef_), program_(o.program_),
-      t0_(o.t0_), complete_(o.complete_), failed_node_(o.failed_node_), one_sided_sqrt_(o.one_sided_sqrt_), sweeps_(o.sweeps_),
+      deg_(o.deg_), t0_(o.t0_), complete_(o.complete_), failed_node_(o.failed_node_), one_sided_sqrt_(o.one_sided_sqrt_), sweeps_(o.sweeps_),
       extra_passes_(o.extra_passes_), lag_(o.lag_), lagged_(o.lagged_), prev_states_(o.prev_states_) {
   lagged_.reserve(o.lagged_.capacity());
   link();
@@ -68,7 +69,62 @@ void TaylorTape::link() {
   for (const std::int32_t id : program_) {
     const Node& n = tape_.nodes()[static_cast<std::size_t>(id)];
     auto at = [&](std::int32_t j) -> double* { return j >= 0 ? C + static_cast<std::size_t>(j) * stride_ : nullptr; };
-    instr_.push_back({n.op, id, at(id), at(n.a), at(n.b), at(n.aux), n.c});
+    auto d = [&](std::int32_t j) { return j >= 0 ? deg_[static_cast<std::size_t>(j)] : 0; };
+    instr_.push_back({n.op, id, at(id), at(n.a), at(n.b), at(n.aux), n.c, d(id), d(n.a), d(n.b), d(n.aux)});
+  }
+}
+
+// Degree bounds (header comment). The states' degrees are the least fixed point of
+// deg x_i = deg(dx_i/dt) + 1, found by iterating from 0: the degrees only grow, a state whose
+// degree is finite depends on the others through an acyclic chain of at most N links, so one
+// still growing after N + 1 rounds is unbounded (e.g. x' = x).
+void TaylorTape::compute_degrees() {
+  constexpr int inf = unbounded();
+  const auto& nodes = tape_.nodes();
+  const auto& in = tape_.inputs();
+  const auto& out = tape_.outputs();
+  auto sat = [](long v) { return v >= inf ? inf : static_cast<int>(v); };
+  deg_.assign(nodes.size(), 0);
+  std::vector<int> state_deg(static_cast<std::size_t>(num_states_), 0);
+  for (int round = 0;; ++round) {
+    for (int i = 0; i < num_states_; ++i)
+      deg_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)])] = state_deg[static_cast<std::size_t>(i)];
+    deg_[static_cast<std::size_t>(in[0])] = 1;  // t
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const Node& n = nodes[i];
+      if (n.op == Op::input) continue;
+      const int da = n.a >= 0 ? deg_[static_cast<std::size_t>(n.a)] : 0;
+      const int db = n.b >= 0 ? deg_[static_cast<std::size_t>(n.b)] : 0;
+      int d = inf;
+      switch (n.op) {
+        case Op::constant: d = 0; break;
+        case Op::add:
+        case Op::sub: d = std::max(da, db); break;
+        case Op::neg:
+        case Op::scale:
+        case Op::divc:
+        case Op::shift:
+        case Op::rsub: d = da; break;
+        case Op::mul: d = sat(static_cast<long>(da) + db); break;
+        case Op::square: d = sat(2L * da); break;
+        case Op::div: d = db == 0 ? da : inf; break;
+        case Op::atan2: d = da == 0 && db == 0 ? 0 : inf; break;
+        default: d = da == 0 ? 0 : inf; break;  // transcendental of a non-constant: a series
+      }
+      deg_[i] = d;
+    }
+    bool changed = false;
+    for (int i = 0; i < num_states_; ++i) {
+      const int f = deg_[static_cast<std::size_t>(out[static_cast<std::size_t>(i)])];
+      int nd = f >= inf ? inf : f + 1;
+      int& sd = state_deg[static_cast<std::size_t>(i)];
+      if (nd != sd && round > num_states_ + 1) nd = inf;
+      if (nd != sd) {
+        sd = nd;
+        changed = true;
+      }
+    }
+    if (!changed) break;
   }
 }
 
@@ -188,11 +244,30 @@ TaylorStatus TaylorTape::complete() {
   return s;
 }
 
+namespace {
+// Σ_{j=lo..hi} a[j]·b[k−j], summed in order of increasing j (a single running sum: the
+// rounding, and with it every result, stays that of the plain recurrences; splitting the sum
+// into partial sums was measured ≈ 8 % faster at order 20 but moves the results by round-off).
+inline double conv(const double* a, const double* b, int k, int lo, int hi) {
+  double s = 0.0;
+  for (int j = lo; j <= hi; ++j) s += a[j] * b[k - j];
+  return s;
+}
+// Σ_{j=lo..hi} j·a[j]·b[k−j], the same way.
+inline double wconv(const double* a, const double* b, int k, int lo, int hi) {
+  double s = 0.0;
+  for (int j = lo; j <= hi; ++j) s += static_cast<double>(j) * a[j] * b[k - j];
+  return s;
+}
+}  // namespace
+
 // One order of every recurrence. Every node refers to earlier nodes only, except the partner of
-// sin/cos and the square of tan, of which only orders < k are read.
+// sin/cos and the square of tan, of which only orders < k are read. Terms that are zero by the
+// degree bounds are skipped (header comment): j ≤ d(a) for a[j], k − j ≤ d(b) for b[k − j].
 TaylorStatus TaylorTape::pass(int k) {
   const double dk = static_cast<double>(k);
   for (const Instr& n : instr_) {
+    if (k > n.dy) continue;  // an exact zero, never written (set_order zeroed the storage)
     const std::int32_t id = n.id;
     double* const y = n.y;
     const double* const a = n.a;
@@ -210,16 +285,12 @@ TaylorStatus TaylorTape::pass(int k) {
       case Op::rsub: y[k] = k == 0 ? n.c - a[0] : -a[k]; break;
       case Op::mul: {
         // Cauchy product (seed-000 digest eq. 6.83).
-        double s = 0.0;
-        for (int j = 0; j <= k; ++j) s += a[j] * b[k - j];
-        y[k] = s;
+        y[k] = conv(a, b, k, std::max(0, k - n.db), std::min(k, n.da));
         break;
       }
       case Op::square: {
         // Symmetric Cauchy product: half the multiplications.
-        double s = 0.0;
-        for (int j = 0; 2 * j < k; ++j) s += a[j] * a[k - j];
-        s *= 2.0;
+        double s = 2.0 * conv(a, a, k, std::max(0, k - n.da), (k + 1) / 2 - 1);
         if (k % 2 == 0) s += a[k / 2] * a[k / 2];
         y[k] = s;
         break;
@@ -231,7 +302,8 @@ TaylorStatus TaylorTape::pass(int k) {
           y[0] = a[0] / b[0];
         } else {
           double s = a[k];
-          for (int j = 1; j <= k; ++j) s -= b[j] * y[k - j];
+          const int hi = std::min(k, n.db);
+          for (int j = 1; j <= hi; ++j) s -= b[j] * y[k - j];
           y[k] = s / b[0];
         }
         break;
@@ -242,9 +314,7 @@ TaylorStatus TaylorTape::pass(int k) {
           if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
           y[0] = n.c / a[0];
         } else {
-          double s = 0.0;
-          for (int j = 1; j <= k; ++j) s += a[j] * y[k - j];
-          y[k] = -s / a[0];
+          y[k] = -conv(a, y, k, 1, std::min(k, n.da)) / a[0];
         }
         break;
       }
@@ -265,9 +335,7 @@ TaylorStatus TaylorTape::pass(int k) {
         } else if (lag_[static_cast<std::size_t>(id)] != 0) {
           y[k] = lagged_sqrt(id, a, y, k);
         } else {
-          double s = 0.0;
-          for (int j = 1; 2 * j < k; ++j) s += y[j] * y[k - j];
-          s *= 2.0;
+          double s = 2.0 * conv(y, y, k, 1, (k + 1) / 2 - 1);
           if (k % 2 == 0) s += y[k / 2] * y[k / 2];
           y[k] = (a[k] - s) / (2.0 * y[0]);
         }
@@ -280,7 +348,8 @@ TaylorStatus TaylorTape::pass(int k) {
           y[0] = std::pow(a[0], n.c);
         } else {
           double s = 0.0;
-          for (int j = 0; j < k; ++j) s += (n.c * static_cast<double>(k - j) - static_cast<double>(j)) * a[k - j] * y[j];
+          for (int j = std::max(0, k - n.da); j < k; ++j)
+            s += (n.c * static_cast<double>(k - j) - static_cast<double>(j)) * a[k - j] * y[j];
           y[k] = s / (dk * a[0]);
         }
         break;
@@ -290,9 +359,7 @@ TaylorStatus TaylorTape::pass(int k) {
         if (k == 0) {
           y[0] = std::exp(a[0]);
         } else {
-          double s = 0.0;
-          for (int j = 1; j <= k; ++j) s += static_cast<double>(j) * a[j] * y[k - j];
-          y[k] = s / dk;
+          y[k] = wconv(a, y, k, 1, std::min(k, n.da)) / dk;
         }
         break;
       }
@@ -304,7 +371,7 @@ TaylorStatus TaylorTape::pass(int k) {
           y[0] = std::log(a[0]);
         } else {
           double s = 0.0;
-          for (int j = 1; j < k; ++j) s += static_cast<double>(j) * y[j] * a[k - j];
+          for (int j = std::max(1, k - n.da); j < k; ++j) s += static_cast<double>(j) * y[j] * a[k - j];
           y[k] = (a[k] - s / dk) / a[0];
         }
         break;
@@ -316,8 +383,7 @@ TaylorStatus TaylorTape::pass(int k) {
         if (k == 0) {
           y[0] = n.op == Op::sin ? std::sin(a[0]) : std::cos(a[0]);
         } else {
-          double s = 0.0;
-          for (int j = 1; j <= k; ++j) s += static_cast<double>(j) * a[j] * w[k - j];
+          const double s = wconv(a, w, k, 1, std::min(k, n.da));
           y[k] = n.op == Op::sin ? s / dk : -s / dk;
         }
         break;
@@ -327,9 +393,7 @@ TaylorStatus TaylorTape::pass(int k) {
         if (k == 0) {
           y[0] = std::tan(a[0]);
         } else {
-          double s = 0.0;
-          for (int j = 1; j <= k; ++j) s += static_cast<double>(j) * a[j] * w[k - j];
-          y[k] = a[k] + s / dk;
+          y[k] = a[k] + wconv(a, w, k, 1, std::min(k, n.da)) / dk;
         }
         break;
       }
@@ -358,7 +422,8 @@ TaylorStatus TaylorTape::pass(int k) {
           } else {
             num = n.op == Op::acos ? -dk * a[k] : dk * a[k];
           }
-          for (int j = 1; j < k; ++j) num -= w[j] * static_cast<double>(k - j) * y[k - j];
+          const int hi = std::min(k - 1, n.dw);
+          for (int j = 1; j <= hi; ++j) num -= w[j] * static_cast<double>(k - j) * y[k - j];
           y[k] = num / (dk * w[0]);
         }
         break;

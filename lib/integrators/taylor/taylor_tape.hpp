@@ -9,6 +9,14 @@
 // simply a function of t and expand() yields its Taylor series about t0.
 //
 // Nodes that do not reach an output are not evaluated (dead-code elimination).
+// Polynomial degrees: every node gets a bound d on its degree as a polynomial in τ = t − t0
+// (constants 0, t 1, a state whose derivative has degree d: d + 1 — found by a fixed point over
+// the states; sums max, products sums, quotients by a degree-0 series keep the numerator's;
+// anything else of a non-constant argument is unbounded). Coefficients above d are exact zeros
+// (every term of their recurrence has a zero factor), so they are not computed, and the
+// convolutions skip the terms that are zero by degree: m/c with a linearly falling mass, the
+// spline thrust (a cubic in t), a steering angle linear in t cost O(1) per order, not O(k). The
+// coefficients are bit for bit those of the full recurrences (only exact zero terms are dropped).
 // Storage: one contiguous array [nodes × (K+1)], node-major, allocated by set_order() and reused
 // by every expand() — no allocation per step.
 //
@@ -77,6 +85,9 @@ class TaylorTape {
   const Tape& tape() const { return tape_; }
   // Operation nodes evaluated per order (those that reach an output; dead code is skipped).
   std::size_t num_live_operations() const { return program_.size(); }
+  // The bound on the degree of `node` as a polynomial in τ (header comment); unbounded() if none.
+  int degree(std::int32_t node) const { return deg_[static_cast<std::size_t>(node)]; }
+  static constexpr int unbounded() { return 1 << 29; }
 
   // Coefficients of every state to order K and of every other node to order K − 1 (K too when
   // all_nodes_to_order_K; or call complete() later). x0 may be null when num_states() == 0.
@@ -114,6 +125,7 @@ class TaylorTape {
   TaylorStatus pass(int k);  // every operation node at order k
   void close_states(int k);  // x_i[k+1] = (dx_i/dt)[k] / (k+1)
   void link();
+  void compute_degrees();
   TaylorStatus resolve_lagged();  // the fixed-point sweeps of a one-sided √
   double lagged_sqrt(std::int32_t id, const double* a, const double* y, int k) const;
   TaylorStatus fail(TaylorStatus s, std::int32_t node) {
@@ -127,6 +139,7 @@ class TaylorTape {
   std::size_t stride_ = 1;
   std::vector<double> coef_;
   std::vector<std::int32_t> program_;  // operation nodes in tape order
+  std::vector<int> deg_;                // degree bound of every node
   // The program with its coefficient pointers resolved (rebuilt by set_order): the per-node
   // overhead of a pass (index arithmetic, node lookup) dominated the cost at orders ≤ 30.
   struct Instr {
@@ -137,6 +150,7 @@ class TaylorTape {
     const double* b;
     const double* w;
     double c;
+    int dy, da, db, dw;  // degree bounds of the node and of its arguments (unbounded() if none)
   };
   std::vector<Instr> instr_;
   double t0_ = 0.0;
