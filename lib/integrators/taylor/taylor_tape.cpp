@@ -38,6 +38,7 @@ TaylorTape::TaylorTape(Tape tape, int num_states, int order) : tape_(std::move(t
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (live[i] && nodes[i].op != Op::input && nodes[i].op != Op::constant) program_.push_back(static_cast<std::int32_t>(i));
   compute_degrees();
+  fuse();
   lag_.assign(nodes.size(), 0);
   std::size_t n_sqrt = 0;
   for (const std::int32_t id : program_) n_sqrt += nodes[static_cast<std::size_t>(id)].op == Op::sqrt ? 1 : 0;
@@ -47,7 +48,7 @@ TaylorTape::TaylorTape(Tape tape, int num_states, int order) : tape_(std::move(t
 
 TaylorTape::TaylorTape(const TaylorTape& o)
     : tape_(o.tape_), num_states_(o.num_states_), order_(o.order_), stride_(o.stride_), coef_(o.coef_), program_(o.program_),
-      deg_(o.deg_), t0_(o.t0_), complete_(o.complete_), failed_node_(o.failed_node_), one_sided_sqrt_(o.one_sided_sqrt_), sweeps_(o.sweeps_),
+      deg_(o.deg_), fused_(o.fused_), t0_(o.t0_), complete_(o.complete_), failed_node_(o.failed_node_), one_sided_sqrt_(o.one_sided_sqrt_), sweeps_(o.sweeps_),
       extra_passes_(o.extra_passes_), lag_(o.lag_), lagged_(o.lagged_), prev_states_(o.prev_states_) {
   lagged_.reserve(o.lagged_.capacity());
   link();
@@ -64,13 +65,67 @@ TaylorTape& TaylorTape::operator=(const TaylorTape& o) {
 // Resolves the coefficient pointers of the program (after coef_ was (re)allocated or copied).
 void TaylorTape::link() {
   instr_.clear();
-  instr_.reserve(program_.size());
+  instr_.reserve(fused_.size());
   double* const C = coef_.data();
-  for (const std::int32_t id : program_) {
-    const Node& n = tape_.nodes()[static_cast<std::size_t>(id)];
+  for (const Fused& f : fused_) {
+    const Node& n = tape_.nodes()[static_cast<std::size_t>(f.id)];
     auto at = [&](std::int32_t j) -> double* { return j >= 0 ? C + static_cast<std::size_t>(j) * stride_ : nullptr; };
     auto d = [&](std::int32_t j) { return j >= 0 ? deg_[static_cast<std::size_t>(j)] : 0; };
-    instr_.push_back({n.op, id, at(id), at(n.a), at(n.b), at(n.aux), n.c, d(id), d(n.a), d(n.b), d(n.aux)});
+    Instr in{n.op, f.id, at(f.store), at(n.a), at(n.b), at(n.aux), n.c, d(f.id), d(n.a), d(n.b), d(n.aux), f.npost, {}, {}};
+    for (int i = 0; i < f.npost; ++i) {
+      in.post_op[i] = f.post_op[i];
+      in.post_c[i] = f.post_c[i];
+    }
+    instr_.push_back(in);
+  }
+}
+
+namespace {
+bool is_unary_constant_op(Op op) {
+  return op == Op::scale || op == Op::shift || op == Op::rsub || op == Op::divc || op == Op::neg;
+}
+// Operations whose recurrence does not read the node's own lower coefficients: their value can
+// be transformed before it is stored.
+bool is_stateless(Op op) {
+  return is_unary_constant_op(op) || op == Op::add || op == Op::sub || op == Op::mul || op == Op::square;
+}
+}  // namespace
+
+// Fusion (header comment). A unary constant operation u whose argument p is a live stateless
+// operation used by u alone (not an output, no other argument or aux reference) is appended to
+// p's post-operations and p then stores into u's slot; u leaves the program. Degrees: a unary
+// constant operation has its argument's degree, so p's bound is u's.
+void TaylorTape::fuse() {
+  const auto& nodes = tape_.nodes();
+  std::vector<int> uses(nodes.size(), 0);
+  for (const std::int32_t id : program_) {
+    const Node& n = nodes[static_cast<std::size_t>(id)];
+    for (const std::int32_t d : {n.a, n.b, n.aux})
+      if (d >= 0) ++uses[static_cast<std::size_t>(d)];
+  }
+  for (const std::int32_t o : tape_.outputs()) uses[static_cast<std::size_t>(o)] += 2;  // never fused away
+  // where[node] = index in fused_ of the instruction that currently produces node's value
+  std::vector<std::int32_t> where(nodes.size(), -1);
+  fused_.clear();
+  fused_.reserve(program_.size());
+  for (const std::int32_t id : program_) {
+    const Node& n = nodes[static_cast<std::size_t>(id)];
+    if (is_unary_constant_op(n.op) && n.a >= 0 && uses[static_cast<std::size_t>(n.a)] == 1) {
+      const std::int32_t w = where[static_cast<std::size_t>(n.a)];
+      if (w >= 0) {
+        Fused& p = fused_[static_cast<std::size_t>(w)];
+        if (is_stateless(nodes[static_cast<std::size_t>(p.id)].op) && p.npost < Instr::max_post) {
+          p.post_op[p.npost] = n.op;
+          p.post_c[p.npost] = n.c;
+          ++p.npost;
+          p.store = id;
+          where[static_cast<std::size_t>(id)] = w;
+          continue;
+        }
+      }
+    }
+    where[static_cast<std::size_t>(id)] = static_cast<std::int32_t>(fused_.size());
+    fused_.push_back(Fused{id, id, 0, {}, {}});
   }
 }
 
@@ -259,7 +314,25 @@ inline double wconv(const double* a, const double* b, int k, int lo, int hi) {
   for (int j = lo; j <= hi; ++j) s += static_cast<double>(j) * a[j] * b[k - j];
   return s;
 }
+// Coefficient k of a unary operation with the constant c applied to a value whose coefficient k
+// is v (the shifts act on order 0 only).
+inline double unary(Op op, double c, int k, double v) {
+  switch (op) {
+    case Op::neg: return -v;
+    case Op::scale: return v * c;
+    case Op::divc: return v / c;
+    case Op::shift: return k == 0 ? v + c : v;
+    case Op::rsub: return k == 0 ? c - v : -v;
+    default: return v;
+  }
+}
 }  // namespace
+
+// The fused unary operations of n applied to its value (fuse()).
+inline double TaylorTape::post(const Instr& n, int k, double v) {
+  for (int i = 0; i < n.npost; ++i) v = unary(n.post_op[i], n.post_c[i], k, v);
+  return v;
+}
 
 // One order of every recurrence. Every node refers to earlier nodes only, except the partner of
 // sin/cos and the square of tan, of which only orders < k are read. Terms that are zero by the
@@ -276,23 +349,23 @@ TaylorStatus TaylorTape::pass(int k) {
     switch (n.op) {
       case Op::constant:
       case Op::input: break;
-      case Op::add: y[k] = a[k] + b[k]; break;
-      case Op::sub: y[k] = a[k] - b[k]; break;
-      case Op::neg: y[k] = -a[k]; break;
-      case Op::scale: y[k] = a[k] * n.c; break;
-      case Op::divc: y[k] = a[k] / n.c; break;
-      case Op::shift: y[k] = k == 0 ? a[0] + n.c : a[k]; break;
-      case Op::rsub: y[k] = k == 0 ? n.c - a[0] : -a[k]; break;
+      case Op::add: y[k] = post(n, k, a[k] + b[k]); break;
+      case Op::sub: y[k] = post(n, k, a[k] - b[k]); break;
+      case Op::neg:
+      case Op::scale:
+      case Op::divc:
+      case Op::shift:
+      case Op::rsub: y[k] = post(n, k, unary(n.op, n.c, k, a[k])); break;
       case Op::mul: {
         // Cauchy product (seed-000 digest eq. 6.83).
-        y[k] = conv(a, b, k, std::max(0, k - n.db), std::min(k, n.da));
+        y[k] = post(n, k, conv(a, b, k, std::max(0, k - n.db), std::min(k, n.da)));
         break;
       }
       case Op::square: {
         // Symmetric Cauchy product: half the multiplications.
         double s = 2.0 * conv(a, a, k, std::max(0, k - n.da), (k + 1) / 2 - 1);
         if (k % 2 == 0) s += a[k / 2] * a[k / 2];
-        y[k] = s;
+        y[k] = post(n, k, s);
         break;
       }
       case Op::div: {

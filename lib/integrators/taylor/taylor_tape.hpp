@@ -17,6 +17,12 @@
 // convolutions skip the terms that are zero by degree: m/c with a linearly falling mass, the
 // spline thrust (a cubic in t), a steering angle linear in t cost O(1) per order, not O(k). The
 // coefficients are bit for bit those of the full recurrences (only exact zero terms are dropped).
+// Fusion: a unary operation with a constant (c·x, x + c, c − x, x/c, −x) whose argument has no
+// other use and is itself a sum, difference, product, square or such a unary operation is
+// applied to the argument's value before it is stored (Horner's a·p + c, chains like
+// (x − c₁)·c₂·c₃): the same arithmetic in the same order, one node fewer per order. The fused
+// arguments' coefficients are then not stored (node_series() is meaningful for the inputs, the
+// outputs and every node that is not such a fused argument).
 // Storage: one contiguous array [nodes × (K+1)], node-major, allocated by set_order() and reused
 // by every expand() — no allocation per step.
 //
@@ -85,6 +91,8 @@ class TaylorTape {
   const Tape& tape() const { return tape_; }
   // Operation nodes evaluated per order (those that reach an output; dead code is skipped).
   std::size_t num_live_operations() const { return program_.size(); }
+  // Instructions dispatched per order (the live operations less those fused into others).
+  std::size_t num_instructions() const { return fused_.size(); }
   // The bound on the degree of `node` as a polynomial in τ (header comment); unbounded() if none.
   int degree(std::int32_t node) const { return deg_[static_cast<std::size_t>(node)]; }
   static constexpr int unbounded() { return 1 << 29; }
@@ -151,7 +159,23 @@ class TaylorTape {
     const double* w;
     double c;
     int dy, da, db, dw;  // degree bounds of the node and of its arguments (unbounded() if none)
+    // fused unary operations applied to the value, in order, before it is stored (header)
+    static constexpr int max_post = 3;
+    int npost;
+    Op post_op[max_post];
+    double post_c[max_post];
   };
+  // The live operation nodes in evaluation order, after fusion; `store[i]` is the node whose
+  // storage the i-th one writes (itself, or the last unary operation fused into it).
+  struct Fused {
+    std::int32_t id, store;
+    int npost;
+    Op post_op[Instr::max_post];
+    double post_c[Instr::max_post];
+  };
+  std::vector<Fused> fused_;
+  void fuse();
+  static double post(const Instr& n, int k, double v);
   std::vector<Instr> instr_;
   double t0_ = 0.0;
   bool complete_ = false;
