@@ -96,6 +96,16 @@ std::int32_t Tape::append(const Node& n) {
 }
 
 Var Tape::input() {
+  if (ref_ != nullptr) {
+    if (!replay_ok_) return Var::from_node(0);
+    const std::int32_t id = replayed_;
+    if (static_cast<std::size_t>(id) >= ref_->nodes_.size() || ref_->nodes_[static_cast<std::size_t>(id)].op != Op::input ||
+        in_cursor_ >= ref_->inputs_.size() || ref_->inputs_[in_cursor_] != id)
+      return Var::from_node(replay_fail());
+    ++in_cursor_;
+    ++replayed_;
+    return Var::from_node(id);
+  }
   Node n;
   n.op = Op::input;
   const std::int32_t id = append(n);
@@ -104,7 +114,14 @@ Var Tape::input() {
 }
 
 void Tape::add_output(const Var& v) {
-  outputs_.push_back(v.is_constant() ? constant(v.constant_value()) : v.id());
+  const std::int32_t id = v.is_constant() ? constant(v.constant_value()) : v.id();
+  if (ref_ != nullptr) {
+    if (!replay_ok_) return;
+    if (out_cursor_ >= ref_->outputs_.size() || ref_->outputs_[out_cursor_] != id) replay_fail();
+    ++out_cursor_;
+    return;
+  }
+  outputs_.push_back(id);
 }
 
 std::size_t Tape::num_operations() const {
@@ -131,13 +148,97 @@ void Tape::clear() {
   outputs_.clear();
   slots_.clear();
   num_indexed_ = 0;
+  index_stale_ = false;
+  log_.clear();
+  ref_ = nullptr;
+}
+
+void Tape::rebuild_index() {
+  slots_.clear();
+  num_indexed_ = 0;
+  index_stale_ = false;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& n = nodes_[i];
+    if (n.op == Op::input) continue;
+    const Key k{n.op, n.a, n.b, std::bit_cast<std::uint64_t>(n.c)};
+    if (find(k) < 0) insert(k, static_cast<std::int32_t>(i));
+  }
+}
+
+void Tape::set_constants(const std::vector<double>& c) {
+  if (c.size() != nodes_.size()) throw std::invalid_argument("Tape::set_constants: one constant per node");
+  for (std::size_t i = 0; i < nodes_.size(); ++i) nodes_[i].c = c[i];
+  index_stale_ = true;  // the CSE keys contain the constants
+}
+
+void Tape::begin_replay(const Tape& ref) {
+  ref_ = &ref;
+  cursor_ = in_cursor_ = out_cursor_ = 0;
+  replayed_ = 0;
+  replay_ok_ = true;
+  replay_same_c_ = true;
+  newc_.assign(ref.nodes_.size(), 0.0);  // keeps its capacity: no allocation once warm
+  for (std::size_t i = 0; i < ref.nodes_.size(); ++i)
+    if (ref.nodes_[i].op == Op::input) newc_[i] = ref.nodes_[i].c;
+}
+
+Tape::ReplayResult Tape::end_replay() {
+  const Tape& r = *ref_;
+  const bool ok = replay_ok_ && cursor_ == r.log_.size() && static_cast<std::size_t>(replayed_) == r.nodes_.size() &&
+                  in_cursor_ == r.inputs_.size() && out_cursor_ == r.outputs_.size();
+  ref_ = nullptr;
+  if (!ok) return ReplayResult::different;
+  return replay_same_c_ ? ReplayResult::identical : ReplayResult::constants_differ;
+}
+
+// The call at this position of ref's recording returned node `id`: a new node then (id = the
+// next one) must have the call's operation and arguments, its constant is collected; a re-used
+// one must also have the call's constant as replayed so far (header comment).
+std::int32_t Tape::replay_push(const Key& k) {
+  if (!replay_ok_) return 0;
+  if (cursor_ >= ref_->log_.size()) return replay_fail();
+  const std::int32_t id = ref_->log_[cursor_++];
+  const Node& n = ref_->nodes_[static_cast<std::size_t>(id)];
+  if (n.op != k.op || n.a != k.a || n.b != k.b) return replay_fail();
+  if (id == replayed_) {
+    newc_[static_cast<std::size_t>(id)] = std::bit_cast<double>(k.c_bits);
+    if (k.c_bits != std::bit_cast<std::uint64_t>(n.c)) replay_same_c_ = false;
+    ++replayed_;
+    return id;
+  }
+  if (id < replayed_ && k.c_bits == std::bit_cast<std::uint64_t>(newc_[static_cast<std::size_t>(id)])) return id;
+  return replay_fail();
+}
+
+std::int32_t Tape::lookup(const Key& k) {
+  if (ref_ != nullptr) {
+    // nodes [0, replayed_) equal ref's; the builders' keys carry no constant (c = 0), so ref's
+    // index finds them even after set_constants() changed other keys
+    const std::int32_t id = ref_->find(k);
+    return id >= 0 && id < replayed_ ? id : -1;
+  }
+  if (index_stale_) rebuild_index();
+  return find(k);
+}
+
+void Tape::set_aux(std::int32_t node, std::int32_t aux) {
+  if (ref_ != nullptr) {
+    if (replay_ok_ && ref_->nodes_[static_cast<std::size_t>(node)].aux != aux) replay_fail();
+    return;
+  }
+  nodes_[static_cast<std::size_t>(node)].aux = aux;
 }
 
 std::int32_t Tape::push(Op op, std::int32_t a, std::int32_t b, double c) {
   // Commutative operations are keyed with ordered arguments so that a·b and b·a are shared.
   if ((op == Op::add || op == Op::mul) && b < a) std::swap(a, b);
   const Key key{op, a, b, std::bit_cast<std::uint64_t>(c)};
-  if (const std::int32_t found = find(key); found >= 0) return found;
+  if (ref_ != nullptr) return replay_push(key);
+  if (index_stale_) rebuild_index();
+  if (const std::int32_t found = find(key); found >= 0) {
+    log_.push_back(found);
+    return found;
+  }
   Node n;
   n.op = op;
   n.a = a;
@@ -145,6 +246,7 @@ std::int32_t Tape::push(Op op, std::int32_t a, std::int32_t b, double c) {
   n.c = c;
   const std::int32_t id = append(n);
   insert(key, id);
+  log_.push_back(id);
   return id;
 }
 
@@ -152,53 +254,53 @@ std::int32_t Tape::constant(double c) { return push(Op::constant, -1, -1, c); }
 
 std::int32_t Tape::sin_cos(std::int32_t a, bool want_cos) {
   const Key ks{Op::sin, a, -1, 0};
-  const std::int32_t found = find(ks);
+  const std::int32_t found = lookup(ks);
   std::int32_t s = 0, c = 0;
   if (found >= 0) {
     s = found;
-    c = nodes_[static_cast<std::size_t>(s)].aux;
+    c = nodes()[static_cast<std::size_t>(s)].aux;
   } else {
     s = push(Op::sin, a);
     c = push(Op::cos, a);
-    nodes_[static_cast<std::size_t>(s)].aux = c;
-    nodes_[static_cast<std::size_t>(c)].aux = s;
+    set_aux(s, c);
+    set_aux(c, s);
   }
   return want_cos ? c : s;
 }
 
 std::int32_t Tape::tan(std::int32_t a) {
   const Key k{Op::tan, a, -1, 0};
-  if (const std::int32_t found = find(k); found >= 0) return found;
+  if (const std::int32_t found = lookup(k); found >= 0) return found;
   const std::int32_t t = push(Op::tan, a);
   const std::int32_t q = push(Op::square, t);  // recorded after t: tan[k] needs q[0..k−1] only
-  nodes_[static_cast<std::size_t>(t)].aux = q;
+  set_aux(t, q);
   return t;
 }
 
 std::int32_t Tape::atan(std::int32_t a) {
   const Key k{Op::atan, a, -1, 0};
-  if (const std::int32_t found = find(k); found >= 0) return found;
+  if (const std::int32_t found = lookup(k); found >= 0) return found;
   const std::int32_t d = push(Op::shift, push(Op::square, a), -1, 1.0);  // 1 + a²
   const std::int32_t y = push(Op::atan, a);
-  nodes_[static_cast<std::size_t>(y)].aux = d;
+  set_aux(y, d);
   return y;
 }
 
 std::int32_t Tape::atan2(std::int32_t y, std::int32_t x, std::int32_t d) {
   const Key k{Op::atan2, y, x, 0};
-  if (const std::int32_t found = find(k); found >= 0) return found;
+  if (const std::int32_t found = lookup(k); found >= 0) return found;
   const std::int32_t th = push(Op::atan2, y, x);
-  nodes_[static_cast<std::size_t>(th)].aux = d;
+  set_aux(th, d);
   return th;
 }
 
 std::int32_t Tape::asin_acos(std::int32_t a, bool want_acos) {
   const Op op = want_acos ? Op::acos : Op::asin;
   const Key k{op, a, -1, 0};
-  if (const std::int32_t found = find(k); found >= 0) return found;
+  if (const std::int32_t found = lookup(k); found >= 0) return found;
   const std::int32_t d = push(Op::sqrt, push(Op::rsub, push(Op::square, a), -1, 1.0));  // √(1 − a²)
   const std::int32_t y = push(op, a);
-  nodes_[static_cast<std::size_t>(y)].aux = d;
+  set_aux(y, d);
   return y;
 }
 

@@ -26,6 +26,17 @@
 //  * No comparisons exist on Var: piecewise models choose their piece through the Mode, outside
 //    the traced code (ode/hybrid_system.hpp).
 //
+// Replay (used by taylor_system.hpp to re-use a kept tape without recording it again): a tape
+// logs the result of every push() while it records. A tape put in replay mode against such a
+// `ref` records nothing; each call of the model is checked against the call at the same position
+// of ref's recording — same operation, same arguments, a new node exactly where ref created one,
+// an existing node exactly where ref re-used one (and then with the same constant), the same
+// inputs and outputs. If every call matches, a fresh recording would have produced ref's nodes
+// except possibly for the folded constants, which the replay collects (replay_constants()):
+// end_replay() says identical, constants_differ (ref with those constants is a tape of the new
+// model: every node computes the same function of its arguments) or different. It is sound
+// because the calls are deterministic: equal call sequences give equal tapes.
+//
 // Var is a handle valid only for the tape that was active when it was created; the active tape is
 // a thread_local pointer set by the RAII `Recording` guard (nestable; restores the previous one).
 #include <cstdint>
@@ -79,7 +90,8 @@ class Tape {
   // Marks v as the next output (dx/dt components first, then observed functions g_i).
   void add_output(const Var& v);
 
-  const std::vector<Node>& nodes() const { return nodes_; }
+  // (in replay mode: the nodes of the reference tape, of which those already replayed are valid)
+  const std::vector<Node>& nodes() const { return ref_ != nullptr ? ref_->nodes_ : nodes_; }
   const std::vector<std::int32_t>& inputs() const { return inputs_; }
   const std::vector<std::int32_t>& outputs() const { return outputs_; }
   std::size_t size() const { return nodes_.size(); }
@@ -94,6 +106,16 @@ class Tape {
   // when there is one (common-subexpression reuse); `aux` nodes are created by the builders.
   std::int32_t push(Op op, std::int32_t a, std::int32_t b = -1, double c = 0.0);
   std::int32_t constant(double c);
+
+  // Replay mode (header comment). `ref` must outlive the replay and not change during it.
+  enum class ReplayResult { identical, constants_differ, different };
+  void begin_replay(const Tape& ref);
+  ReplayResult end_replay();  // leaves replay mode
+  bool replaying() const { return ref_ != nullptr; }
+  // After a replay: the constant of every node of ref as the replayed model folded it.
+  const std::vector<double>& replay_constants() const { return newc_; }
+  // Replaces the constant of every node (c[i] for node i); the operations and arguments stay.
+  void set_constants(const std::vector<double>& c);
 
   // The builders of the paired / auxiliary-node operations.
   std::int32_t sin_cos(std::int32_t a, bool want_cos);
@@ -115,12 +137,28 @@ class Tape {
   std::int32_t append(const Node& n);
   std::int32_t find(const Key& k) const;  // node index or −1
   void insert(const Key& k, std::int32_t id);
+  void rebuild_index();
+  void set_aux(std::int32_t node, std::int32_t aux);
+  std::int32_t replay_push(const Key& k);
+  std::int32_t lookup(const Key& k);  // find() for the builders, in either mode
+  std::int32_t replay_fail() {
+    replay_ok_ = false;
+    return 0;
+  }
 
   std::vector<Node> nodes_;
   std::vector<std::int32_t> inputs_;
   std::vector<std::int32_t> outputs_;
   std::vector<std::int32_t> slots_;  // hash-consing index (tape.cpp)
   std::size_t num_indexed_ = 0;
+  bool index_stale_ = false;       // set_constants() changed keys: rebuild before the next lookup
+  std::vector<std::int32_t> log_;  // result of every push(), in call order
+  // replay state
+  const Tape* ref_ = nullptr;
+  std::size_t cursor_ = 0, in_cursor_ = 0, out_cursor_ = 0;
+  std::int32_t replayed_ = 0;  // nodes of ref replayed so far
+  bool replay_ok_ = true, replay_same_c_ = true;
+  std::vector<double> newc_;
 };
 
 namespace detail {

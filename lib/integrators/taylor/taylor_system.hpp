@@ -15,13 +15,16 @@
 //
 // Reuse across systems (a TaylorSystem that outlives one propagation, thread_tape_cache()):
 // unbind() forgets which Sys object each tape belongs to but keeps the tapes. The next lookup of
-// a mode records its tape again (the cheap part: a pass of the model code with the tracing
-// scalar) and compares it node by node — op, arguments and every folded constant, bit for bit —
-// with the kept tapes of the same key; an identical one is re-used with its program and
-// coefficient storage (no TaylorTape construction, no allocation). So the content of the system
-// (parameters, tables, anything folded into constants) is the key, never its address. A tape
-// that differs replaces a kept unbound tape of the same key (in place), so a chain of changing
-// parameters does not grow the cache.
+// a mode replays the model code against each kept unbound tape of the same key (tape.hpp,
+// "Replay": the model's calls are checked one by one against those that built the kept tape —
+// no hashing, no node storage, no allocation). An identical replay re-uses the tape with its
+// program and coefficient storage; a replay that differs only in folded constants (a changed
+// parameter, as from one optimiser iterate to the next) writes the new constants into the kept
+// tape (TaylorTape::update_constants) and re-uses its program too. So the content of the system
+// (parameters, tables, anything folded into constants) is the key, never its address. Anything
+// else (a different operation sequence: a new mode structure, a constant that folds away such as
+// a factor becoming 1) records the tape afresh, which replaces a kept unbound tape of the same
+// key in place, so a chain of changing parameters does not grow the cache.
 #include <array>
 #include <concepts>
 #include <cstring>
@@ -45,11 +48,10 @@ auto tape_key(const Sys& sys, const typename Sys::Mode& m) {
 }
 }  // namespace detail
 
-// Records the tape of one mode (no caching).
+// Evaluates the model of mode m on `tape` (recording it, or replaying it: tape.hpp).
 template <ode::HybridSystem Sys>
-Tape record_tape(const Sys& sys, const typename Sys::Mode& m) {
+void trace(const Sys& sys, const typename Sys::Mode& m, Tape& tape) {
   constexpr int N = Sys::N;
-  Tape tape;
   Recording rec(tape);
   const Var t = tape.input();
   std::array<Var, N> x{}, dx{};
@@ -62,6 +64,13 @@ Tape record_tape(const Sys& sys, const typename Sys::Mode& m) {
     sys.switching(t, x.data(), m, g.data());
     for (int i = 0; i < ns; ++i) tape.add_output(g[static_cast<std::size_t>(i)]);
   }
+}
+
+// Records the tape of one mode (no caching).
+template <ode::HybridSystem Sys>
+Tape record_tape(const Sys& sys, const typename Sys::Mode& m) {
+  Tape tape;
+  trace(sys, m, tape);
   return tape;
 }
 
@@ -96,20 +105,28 @@ class TaylorSystem {
         return cache_[i]->tape;
       }
     }
-    Tape recorded = record_tape(sys, m);
-    // an unbound tape of the same key and identical content: re-bind it (see the header)
+    // an unbound tape of the same key that the model replays: re-bind it (see the header)
     std::size_t replace = cache_.size();
     for (std::size_t i = 0; i < cache_.size(); ++i) {
       Entry& e = *cache_[i];
       if (e.sys != nullptr || !same_key(e.key, key)) continue;
-      if (e.tape.tape().same_content(recorded)) {
+      scratch_.begin_replay(e.tape.tape());
+      trace(sys, m, scratch_);
+      const Tape::ReplayResult r = scratch_.end_replay();
+      if (r != Tape::ReplayResult::different) {
+        if (r == Tape::ReplayResult::constants_differ) {
+          e.tape.update_constants(scratch_.replay_constants());
+          ++constant_updates_;
+        } else {
+          ++reuses_;
+        }
         e.sys = &sys;
-        ++reuses_;
         last_ = i;
         return e.tape;
       }
       if (replace == cache_.size()) replace = i;
     }
+    Tape recorded = record_tape(sys, m);
     ++recordings_;
     if (replace < cache_.size()) {
       Entry& e = *cache_[replace];
@@ -141,6 +158,8 @@ class TaylorSystem {
   std::size_t num_recordings() const { return recordings_; }
   // Lookups answered by an identical kept tape after unbind().
   std::size_t num_reuses() const { return reuses_; }
+  // Lookups answered by a kept tape after unbind() with new constants written into it.
+  std::size_t num_constant_updates() const { return constant_updates_; }
 
  private:
   struct Entry {
@@ -160,6 +179,8 @@ class TaylorSystem {
   std::size_t last_ = 0;
   std::size_t recordings_ = 0;
   std::size_t reuses_ = 0;
+  std::size_t constant_updates_ = 0;
+  Tape scratch_;  // replays (keeps its buffers: no allocation per lookup once warm)
 };
 
 // One TaylorSystem per thread and system type that outlives the propagations (the mission

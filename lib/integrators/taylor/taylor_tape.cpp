@@ -117,6 +117,7 @@ void TaylorTape::fuse() {
         if (is_stateless(nodes[static_cast<std::size_t>(p.id)].op) && p.npost < Instr::max_post) {
           p.post_op[p.npost] = n.op;
           p.post_c[p.npost] = n.c;
+          p.post_id[p.npost] = id;
           ++p.npost;
           p.store = id;
           where[static_cast<std::size_t>(id)] = w;
@@ -125,7 +126,7 @@ void TaylorTape::fuse() {
       }
     }
     where[static_cast<std::size_t>(id)] = static_cast<std::int32_t>(fused_.size());
-    fused_.push_back(Fused{id, id, 0, {}, {}});
+    fused_.push_back(Fused{id, id, 0, {}, {}, {}});
   }
 }
 
@@ -194,6 +195,17 @@ void TaylorTape::set_order(int order) {
   for (std::size_t i = 0; i < tape_.size(); ++i)
     if (tape_.nodes()[i].op == Op::constant) coef_[i * stride_] = tape_.nodes()[i].c;
   complete_ = false;
+}
+
+void TaylorTape::update_constants(const std::vector<double>& c) {
+  tape_.set_constants(c);
+  for (Fused& f : fused_)
+    for (int i = 0; i < f.npost; ++i) f.post_c[i] = c[static_cast<std::size_t>(f.post_id[i])];
+  link();  // instr_ keeps its capacity
+  for (std::size_t i = 0; i < tape_.size(); ++i)
+    if (tape_.nodes()[i].op == Op::constant) coef_[i * stride_] = tape_.nodes()[i].c;
+  complete_ = false;
+  failed_node_ = -1;
 }
 
 TaylorStatus TaylorTape::expand(double t0, const double* x0, bool all_nodes_to_order_K) {

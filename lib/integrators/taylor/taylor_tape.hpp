@@ -85,6 +85,9 @@ class TaylorTape {
   ~TaylorTape() = default;
 
   void set_order(int order);  // K ≥ 1; (re)allocates the coefficient array
+  // Gives every node the constant c[i] (a replay's replay_constants(), tape.hpp): the tape of a
+  // model that differs only in folded constants, without rebuilding the program (no allocation).
+  void update_constants(const std::vector<double>& c);
   int order() const { return order_; }
   int num_states() const { return num_states_; }
   int num_observed() const { return static_cast<int>(tape_.outputs().size()) - num_states_; }
@@ -172,6 +175,7 @@ class TaylorTape {
     int npost;
     Op post_op[Instr::max_post];
     double post_c[Instr::max_post];
+    std::int32_t post_id[Instr::max_post];  // the fused nodes (their constants: update_constants)
   };
   std::vector<Fused> fused_;
   void fuse();
