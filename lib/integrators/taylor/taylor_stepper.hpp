@@ -347,15 +347,26 @@ class TaylorStepper {
       if (K >= 2) cK1[b] = std::max(cK1[b], std::abs(c[K - 1]));
     }
     double h = std::numeric_limits<double>::infinity();
+    if (opt_.rule == StepSizeRule::jorba_zou || K < 2) {
+      // min over blocks of (tol_b/|X_b(K−1)|)^{1/(K−1)} = (min_b tol_b/|X_b(K−1)|)^{1/(K−1)}: the
+      // root is monotone, so two powers per step whatever the number of blocks
+      double q1 = std::numeric_limits<double>::infinity(), q = q1;
+      for (int b = 0; b < num_blocks_; ++b) {
+        const auto bi = static_cast<std::size_t>(b);
+        const double tol = block_atol_[bi] + tol_.rtol * scale[bi];
+        if (cK1[bi] > 0.0) q1 = std::min(q1, tol / cK1[bi]);
+        if (cK[bi] > 0.0) q = std::min(q, tol / cK[bi]);
+      }
+      if (K >= 2 && q1 < std::numeric_limits<double>::infinity()) h = std::min(h, std::pow(q1, 1.0 / (K - 1)));
+      if (q < std::numeric_limits<double>::infinity()) h = std::min(h, std::pow(q, 1.0 / K));
+      return ctl_.safety * h;
+    }
     for (int b = 0; b < num_blocks_; ++b) {
       const auto bi = static_cast<std::size_t>(b);
       const double tol = block_atol_[bi] + tol_.rtol * scale[bi];
       const double aK = cK[bi], aK1 = cK1[bi];
       double hb = std::numeric_limits<double>::infinity();
-      if (opt_.rule == StepSizeRule::jorba_zou || K < 2) {
-        if (aK1 > 0.0) hb = std::min(hb, std::pow(tol / aK1, 1.0 / (K - 1)));
-        if (aK > 0.0) hb = std::min(hb, std::pow(tol / aK, 1.0 / K));
-      } else if (aK1 > 0.0 || aK > 0.0) {
+      if (aK1 > 0.0 || aK > 0.0) {
         // Scott & Martini: |X(K−1)| h^{K−1} + |X(K)| h^K = tol, by fixed-point iteration from
         // the upper bound given by the first term alone (the map is decreasing in h).
         hb = aK1 > 0.0 ? std::pow(tol / aK1, 1.0 / (K - 1)) : std::pow(tol / aK, 1.0 / K);
