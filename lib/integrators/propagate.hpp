@@ -9,6 +9,8 @@
 //   StepStatus state_at(const Sys&, const Mode&, double t, State& x);   full accuracy, same range
 //   const IntegratorCounters& counters() const;
 //   optional: double suggested_step() const;               next step proposal (used for reset)
+//   optional (explicit RK, `stages`): last_start_slope(), last_end_slope(), seed_slope(t, x, m, f)
+//             — f at both ends of the last step and a k1 hand-over: the predicted event location
 //
 // What the driver calls, in order, per iteration:
 //   1. if t ≥ next time event: sample(before), sys.on_time_event, event, sample(after),
@@ -24,12 +26,14 @@
 //      With PropagateOptions::newton_event_location (the default), explicit RK steppers
 //      (state_at() = a re-step, stages − 1 RHS calls) avoid most straddling steps: after each
 //      step without a crossing, a crossing predicted inside the next step (cubic Hermite of g
-//      over the step from its values and trajectory slopes, extrapolated; after an event: linear
-//      from the event point) ends that step there; a crossing just ahead of or just behind a
-//      step end (≤ hop_fraction·h) is located by Newton on the trajectory from the step end,
-//      whose state and slope the step computed anyway (crossing_after_step(), newton_from()) —
-//      ~2–7 RHS calls per event. A step that straddles a crossing farther inside costs ONE
-//      re-step to the dense root, then Newton from that exact point (refine_fast()).
+//      over the step from its values and trajectory slopes, extrapolated; after an event:
+//      quadratic from g, ġ, g̈ at the event point, predict_after_event()) ends that step there;
+//      a crossing just ahead of or just behind a step end (≤ hop_fraction·h) is located by
+//      Newton on the trajectory from the step end, whose state and slope the step computed
+//      anyway (crossing_after_step(), newton_from()) — ~2–8 RHS calls per event, including the
+//      restart. A step that straddles a crossing farther inside costs ONE re-step to the dense
+//      root, then Newton from that exact point (refine_fast()). Time events / t_end come first:
+//      no hop goes past them.
 //      Otherwise, and in the rare case the Newton path gives up: bracket_root() on
 //      g_i(τ, state_at(τ)). The driver lands on the *post-crossing* end of the bracket (g_i
 //      already has its new sign there, so a system that selects its mode from the state sees
@@ -99,7 +103,7 @@ struct PropagateOptions {
   // switching functions' trajectory slopes so that a step ends near them, then Newton on the
   // trajectory from an exact point (the step end, or one re-step to the dense root when a step
   // straddles a crossing) with short RK4 / midpoint hops — same ≤ event_time_tolerance verified
-  // bracket, ~2–5 RHS calls per event when the prediction lands (see crossing_after_step()).
+  // bracket, ~2–8 RHS calls per event when the prediction lands (see crossing_after_step()).
   // Results differ from the bracket_root() path by the integrator's truncation level (a
   // different step sequence), not by the event tolerance.
   bool newton_event_location = true;
@@ -456,6 +460,7 @@ class Propagator {
   // pre-crossing signs, the last step covers te).
   bool fire_event(int best, double te) {
     t_pred_ = ode::never;
+    t_slopes_ = std::nan("");
     pred_clips_ = 0;
     if (!g_finite(ge_) || !xe_.allFinite()) {
       finish(PropagationStatus::non_finite, msg("state not finite at an event"));
@@ -528,7 +533,8 @@ class Propagator {
       const double h = t1 - t_;
       if (opt_.newton_event_location && t1 - td_[i] <= hop_fraction * h)
         fast = newton_from(i, t1, x_new_, st_.last_end_slope(), h, ta_[i],
-                           t1 + 2.0 * hop_fraction * h, te, xe);
+                           std::min(t1 + 2.0 * hop_fraction * h, std::min(t_te_, opt_.t_end)), te,
+                           xe);
     }
     if (fast == 0) fast = refine_fast(i, ta_[i], t1, td_[i], te, xe);
     if (fast > 0) return true;
@@ -561,17 +567,21 @@ class Propagator {
 
   // ---- fast event location (explicit RK steppers) ----
   // state_at() costs a full re-step (stages − 1 RHS calls) per trial point; root finding on it
-  // alone took ~3–4 trials per event. Instead (Newton on the trajectory, one re-step per event):
+  // alone took ~3–4 trials per event. Instead, Newton on the trajectory from an exact base point:
+  // the end of a step that ended near the crossing (predicted, crossing_after_step(); no RHS
+  // call for the base) or, for a step straddling a crossing farther inside, refine_fast():
   //   1. one exact re-step to the dense-output root τ1 (x1 = state_at(τ1), full accuracy);
   //   2. f1 = f(τ1, x1) (one RHS call) and the slope of g_i along the trajectory,
   //      ġ = (g(τ1+ε, x1+εf1) − g(τ1−ε, x1−εf1)) / 2ε (the O(ε²) position terms cancel);
   //   3. Newton root τr = τ1 − g(τ1)/ġ, and the two points τr ± tol/4 reached from (τ1, x1) by
   //      one explicit-midpoint step each (one RHS call; local error O(d³·x⁽³⁾), d = |τ − τ1|
-  //      ≤ 1e-5·h, far below the RK step's own error);
+  //      ≤ 1e-5·h, far below the RK step's own error; an Euler step, no RHS call, for
+  //      d ≤ 1e-7·h); a longer correction (≤ hop_fraction·h) moves the base by an RK4 hop;
   //   4. if g_i has the pre-crossing sign at τr − tol/4 and the post-crossing sign (or 0) at
   //      τr + tol/4, the bracket (width tol/2) is verified and the driver lands on τr + tol/4;
   //      otherwise Newton continues from the end point that failed (at most 3 rounds).
-  // Result: 12 + 3 RHS calls per located event (RKF7(8)) instead of ~40. Anything unusual
+  // Result: 12 + 3 RHS calls per event located from a re-step, ~0–5 from a step end, instead of
+  // ~40. Anything unusual
   // (guess outside the step, flat or non-finite g, correction too large) returns 0 and the
   // caller falls back to bracket_root() on state_at() — the previous, slower path. Steppers
   // whose state_at() is cheap (TSI: its Taylor polynomial; no `stages`) always use that path.
@@ -591,13 +601,13 @@ class Propagator {
         s.seed_slope(0.0, x, m, x);
       };
 
-  // Slopes of all g along the trajectory at (t, x) with ẋ = f: central differences along f.
-  void slopes_at(double t, const State& x, const State& f, double eps, G& out) {
+  // Slopes of all g along the trajectory at (t, x) with ẋ = f and g(t, x) = g: forward
+  // differences along f (one switching evaluation; O(eps·g̈) is ample for a prediction — the
+  // Newton steps use central differences, base_point()).
+  void slopes_at(double t, const State& x, const State& f, const G& g, double eps, G& out) {
     xs_ = x + eps * f;
     eval_g(t + eps, xs_, gr_);
-    xs_ = x - eps * f;
-    eval_g(t - eps, xs_, gm_);
-    for (int i = 0; i < nsw_; ++i) out[i] = (gr_[i] - gm_[i]) / (2.0 * eps);
+    for (int i = 0; i < nsw_; ++i) out[i] = (gr_[i] - g[i]) / eps;
   }
 
   // After a step [t_prev, t_] without a sign change (accept_plain() done: x_, g0_, s0_ are the
@@ -617,7 +627,12 @@ class Propagator {
     if (at_stop || nsw_ == 0 || !(h > 0.0)) return 0;
     const double tol = opt_.event_time_tolerance, eps = 1e-5 * h, d_fwd = hop_fraction * h;
     const State& f1 = st_.last_end_slope();
-    slopes_at(t_, x_, f1, eps, gd1_);
+    // the slopes at the step start: those computed at the previous step's end, if this step
+    // continued from there (no event in between)
+    const bool have_start_slopes = t_slopes_ == t_prev;
+    if (have_start_slopes) gd0_ = gd1_;
+    slopes_at(t_, x_, f1, g0_, eps, gd1_);
+    t_slopes_ = t_;
     int best = -1;
     double best_d = 0.0;
     for (int i = 0; i < nsw_; ++i) {
@@ -625,9 +640,11 @@ class Propagator {
       const double d = -g0_[i] / gd1_[i];
       if (d > 0.0 && (best < 0 || d < best_d)) best = i, best_d = d;
     }
-    if (best >= 0 && best_d <= d_fwd && !grid_point_in(t_, t_ + 2.0 * d_fwd)) {
+    // the hops stay before the next time event / t_end (handled first) and before grid points
+    const double t_hi = std::min(t_ + 2.0 * d_fwd, std::min(t_te_, opt_.t_end));
+    if (best >= 0 && best_d <= d_fwd && !grid_point_in(t_, t_hi)) {
       double te = 0.0;
-      const int r = newton_from(best, t_, x_, f1, h, t_, t_ + 2.0 * d_fwd, te, xe_);
+      const int r = newton_from(best, t_, x_, f1, h, t_, t_hi, te, xe_);
       if (r < 0) return -1;
       if (r > 0) {
         eval_g(te, xe_, ge_);
@@ -642,7 +659,7 @@ class Propagator {
     if (pred_clips_ >= 3) return 0;
     double horizon = std::min(std::min(t_te_, opt_.t_end) - t_, h_restart());
     if (!(horizon > 16.0 * tol)) return 0;
-    slopes_at(t_prev, xp0_, st_.last_start_slope(), eps, gd0_);
+    if (!have_start_slopes) slopes_at(t_prev, xp0_, st_.last_start_slope(), gp_, eps, gd0_);
     const double smax = 1.0 + horizon / h;
     double best_t = ode::never;
     for (int i = 0; i < nsw_; ++i) {
@@ -683,6 +700,7 @@ class Propagator {
   // stepper was reset; `fresh` = false: the k1 cache is still valid and is used as it is).
   void predict_after_event(bool fresh) {
     t_pred_ = ode::never;
+    t_slopes_ = std::nan("");
     if (!opt_.newton_event_location || nsw_ == 0) return;
     if (fresh) {
       sys_.rhs(t_, x_.data(), fe_.data(), mode_);
@@ -695,13 +713,35 @@ class Propagator {
     const double tol = opt_.event_time_tolerance;
     const double horizon = std::min(std::min(t_te_, opt_.t_end) - t_, h_restart());
     if (!(horizon > 16.0 * tol)) return;
-    slopes_at(t_, x_, fe_, 1e-5 * horizon, gd1_);
+    const double eps = 1e-5 * horizon, dq = 1e-3 * horizon;
+    slopes_at(t_, x_, fe_, g0_, eps, gd1_);
+    t_slopes_ = t_;  // the next step starts here with k1 = fe_: its start slopes
+    // curvature of each g along the trajectory: slopes again at an Euler point dq ahead (one RHS
+    // call). A linear prediction overshot the accelerating Mach/altitude crossings of V2 by
+    // 10–15% of the step (each overshoot beyond the Newton hop range costs a re-step).
+    xq_ = x_ + dq * fe_;
+    sys_.rhs(t_ + dq, xq_.data(), fm_.data(), mode_);
+    ++driver_rhs_;
+    if (!fm_.allFinite()) return;
+    eval_g(t_ + dq, xq_, gq_);
+    slopes_at(t_ + dq, xq_, fm_, gq_, eps, gd0_);
     double best_t = ode::never;
     for (int i = 0; i < nsw_; ++i) {
       // A switch just handled has no reference sign yet (s0_ = 0), but after a mode change its
       // g may measure the next boundary: predicted as well when its root is not the event's.
-      if (!(gd1_[i] != 0.0) || !std::isfinite(g0_[i])) continue;
-      const double d = -g0_[i] / gd1_[i];
+      const double g = g0_[i], g1 = gd1_[i], g2 = (gd0_[i] - gd1_[i]) / dq;
+      if (!std::isfinite(g + g1 + g2) || g == 0.0) continue;
+      // first d > 0 with g + g1·d + g2·d²/2 = 0 (the quadratic along the trajectory)
+      double d = ode::never;
+      const double a = 0.5 * g2, disc = g1 * g1 - 4.0 * a * g;
+      if (std::abs(a) * horizon <= 1e-12 * std::abs(g1)) {
+        if (g1 != 0.0) d = -g / g1;
+      } else if (disc >= 0.0) {
+        const double q = -0.5 * (g1 + std::copysign(std::sqrt(disc), g1));
+        const double r1 = q / a, r2 = q != 0.0 ? g / q : ode::never;
+        for (double r : {r1, r2})
+          if (r > 0.0 && r < d) d = r;
+      }
       if (d > 16.0 * tol && d < horizon) best_t = std::min(best_t, t_ + d);
     }
     t_pred_ = best_t;
@@ -713,8 +753,15 @@ class Propagator {
     return t0_ + k * opt_.sample_step_s <= b;
   }
 
-  // x(τ1 + d) from (τ1, x1, f1) by the explicit midpoint rule (one RHS call).
+  // x(τ1 + d) from (τ1, x1, f1) by the explicit midpoint rule (one RHS call) — or, for
+  // |d| ≤ 1e-7·h (h: the step the base lies in; typically the tol/4 bracket hops after Newton
+  // has converged), by the Euler step x1 + d·f1 (no RHS call): its local error d²|ẍ|/2 is
+  // ~1e-14·(h/T)²·|x| for a solution with time scale T, below any step's own error.
   void mini_step(double tau1, double d, State& out) {
+    if (std::abs(d) <= 1e-7 * h_newton_) {
+      out = x1_ + d * f1_;
+      return;
+    }
     xm_ = x1_ + (0.5 * d) * f1_;
     sys_.rhs(tau1 + 0.5 * d, xm_.data(), fm_.data(), mode_);
     ++driver_rhs_;
@@ -785,6 +832,7 @@ class Propagator {
   // Newton on the trajectory from the base (τ1, x1_, f1_ = f(τ1, x1_)), hops ≤ hop_fraction·h inside
   // (ta, tb).
   int newton(int i, double tau1, double h, double ta, double tb, double& te, State& xe) {
+    h_newton_ = h;
     {
       const double tol = opt_.event_time_tolerance;
       double g1 = 0.0, slope = 0.0;
@@ -881,8 +929,10 @@ class Propagator {
   std::int64_t driver_rhs_ = 0;    // RHS calls made by the driver itself (fast event location)
   // crossing prediction (crossing_after_step())
   State xp0_ = State::Zero(), fe_ = State::Zero();
-  G gp_{}, gm_{}, gd0_{}, gd1_{};
+  G gp_{}, gq_{}, gd0_{}, gd1_{};
   double t_pred_ = ode::never, t_ev_ = 0.0;
+  double t_slopes_ = std::nan("");  // time of the slopes in gd1_ (NaN: none valid)
+  double h_newton_ = 0.0;           // step size of the current Newton location (mini_step)
   bool pred_clip_ = false;
   int pred_clips_ = 0, fwd_switch_ = -1;
   Mode mode_{};

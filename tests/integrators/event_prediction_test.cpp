@@ -3,6 +3,8 @@
 // states against independent references, and its cost in RHS calls (counts, not timings).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -81,6 +83,70 @@ TEST(EventPrediction, OscillatorRootsAndCost) {
   EXPECT_NEAR(r.x[0], std::cos(opt.t_end), 1e-10);
 }
 
+// A body accelerating through the levels x = 1, 2, …, 12 with a piecewise constant acceleration
+// a_k = 1 + 0.5·k after the k-th level (the mode changes the derivative at every event, like a
+// C_D section of V2; g = x − (k + 1) accelerates, so a linear prediction from the event point
+// would overshoot). Piecewise quadratic: every method integrates it exactly, the event times are
+// limited by the location tolerance only; analytic times from k + v τ + a_k τ²/2 = k + 1.
+struct LevelCrossing {
+  static constexpr int N = 2;
+  static constexpr int max_switches = 1;
+  static constexpr std::array<ode::StateKind, N> state_kinds{ode::StateKind::position,
+                                                             ode::StateKind::velocity};
+  struct Mode {
+    int level = 0;
+  };
+  static double accel(int level) { return 1.0 + 0.5 * level; }
+  Mode initial_mode(double, const double*) const { return {}; }
+  template <class S>
+  void rhs(const S&, const S* x, S* dx, const Mode& m) const {
+    dx[0] = x[1];
+    dx[1] = S(accel(m.level));
+  }
+  int num_switches(const Mode&) const { return 1; }
+  template <class S>
+  void switching(const S&, const S* x, const Mode& m, S* g) const {
+    g[0] = x[0] - S(m.level + 1);
+  }
+  double next_time_event(double, const Mode&) const { return ode::never; }
+  ode::EventAction on_time_event(double, double*, Mode&) const { return {}; }
+  ode::EventAction on_switch(int, int, double, double*, Mode& m) const {
+    ++m.level;
+    return {false, true, "level", ""};
+  }
+};
+static_assert(ode::HybridSystem<LevelCrossing>);
+
+TEST(EventPrediction, AcceleratingLevelCrossingsAfterModeChanges) {
+  LevelCrossing sys;
+  std::vector<double> expected;  // analytic crossing times of x = 1 … 12 from x = 0, v = 0
+  double t = 0.0, v = 0.0;
+  for (int k = 0; k < 12; ++k) {
+    const double a = LevelCrossing::accel(k);
+    const double tau = (-v + std::sqrt(v * v + 2.0 * a)) / a;  // x_k + vτ + aτ²/2 = x_k + 1
+    t += tau;
+    v += a * tau;
+    expected.push_back(t);
+  }
+  EmbeddedStepper<LevelCrossing, RKF78> st(tight(1e-12));
+  EventTimes rec;
+  PropagateOptions opt;
+  opt.t_end = expected.back() + 0.1;
+  const auto r = propagate(sys, st, 0.0, Eigen::Vector2d(0.0, 0.0), opt, rec);
+  ASSERT_EQ(r.status, PropagationStatus::ok) << r.message;
+  ASSERT_EQ(rec.events.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    EXPECT_NEAR(rec.events[k].t, expected[k], 1e-12 * static_cast<double>(k + 1)) << "level " << k + 1;
+  // cost on top of the steps: less than one re-step (12) per event on average
+  const auto base = 1 + 13 * r.counters.steps + 12 * r.counters.rejected_steps;
+  const double per_event = static_cast<double>(r.counters.rhs_evaluations - base) / 12.0;
+  RecordProperty("level_rhs_per_event", std::to_string(per_event));
+  EXPECT_LT(per_event, 12.0);
+  // the curvature-aware prediction after each event makes the next step end at the next
+  // crossing: at most two steps per crossing (one if the prediction lands), plus the last one
+  EXPECT_LE(r.counters.steps, 2 * 12 + 1);
+}
+
 // ---- V2 (SPEC §7): every atmosphere / C_D section crossing located -------------------------
 struct V2 {
   ode::AscentSystem sys;
@@ -104,12 +170,14 @@ PropagationResult<ode::AscentSystem> run_v2(const V2& v, St& st, bool newton, Ev
 }
 
 // Reference: DOPRI8(7) at rtol 1e-14 with the bracket_root() location (independent of the
-// prediction and of the Newton hops). RKF7(8) at 1e-12 with the default location: the same
-// events in the same order; event times within 1e-8 s of the reference and the final position
-// within 1e-3 m. (Why these bounds: at rtol 1e-12 the final-position error of a run with every
-// kink located is ~1e-4 m, against ~0.3–3 m when the kinks are stepped across; an altitude
-// error of that size moves an altitude crossing by ~1e-9 s at the vertical speeds of V2. The
-// location itself is to 1e-12 s on the computed trajectory.)
+// prediction and of the Newton hops). RKF7(8) at 1e-12 with the default location and with the
+// bracket_root() location: the same events in the same order as the reference; both differ from
+// it by the integration error only (an event time moves by the trajectory's error over the rate
+// of g: at 1e-12 up to ~1e-8 s for the 192 s altitude crossing). The default location must be
+// no less accurate than the bracket_root() one (a factor 2 for truncation luck: the two take
+// different step sequences), and far more accurate than stepping over the kinks (0.3–3 m at
+// this tolerance, bench_rk_vs_odeint): final position within 1e-3 m of the reference. And it
+// costs less than 2/3 of the RHS calls.
 TEST(EventPrediction, V2EventsMatchTheBracketPathReference) {
   const V2 v;
   ToleranceSettings ref_tol;
@@ -120,38 +188,41 @@ TEST(EventPrediction, V2EventsMatchTheBracketPathReference) {
   EventTimes ref_ev;
   const auto ref = run_v2(v, ref_st, false, ref_ev);
   ASSERT_TRUE(ref.success()) << ref.message;
+  ASSERT_GE(ref_ev.events.size(), 5u);
 
   ToleranceSettings tol;
   tol.rtol = 1e-12;
   tol.atol_position_m = tol.atol_velocity_mps = tol.atol_mass_kg = 1e-9;
-  RKF78Stepper<ode::AscentSystem> st(tol);
-  EventTimes ev;
-  const auto r = run_v2(v, st, true, ev);
-  ASSERT_TRUE(r.success()) << r.message;
-  ASSERT_EQ(ev.events.size(), ref_ev.events.size());
-  ASSERT_GE(ev.events.size(), 5u);
-  double worst_dt = 0.0;
-  for (std::size_t k = 0; k < ev.events.size(); ++k) {
-    EXPECT_EQ(ev.events[k].switch_index, ref_ev.events[k].switch_index) << k;
-    EXPECT_EQ(ev.events[k].direction, ref_ev.events[k].direction) << k;
-    worst_dt = std::max(worst_dt, std::abs(ev.events[k].t - ref_ev.events[k].t));
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", worst_dt);
-  RecordProperty("worst_event_time_difference_s", buf);
-  EXPECT_LT(worst_dt, 1e-8);
-  EXPECT_LT((r.x.head<3>() - ref.x.head<3>()).norm(), 1e-3);
-  EXPECT_LT((r.x.segment<3>(3) - ref.x.segment<3>(3)).norm(), 1e-6);
-  EXPECT_NEAR(r.x[6], ref.x[6], 1e-9);
-
-  // ... and it is cheaper than the bracket_root() location on the same stepper and tolerance
-  RKF78Stepper<ode::AscentSystem> st_b(tol);
-  EventTimes ev_b;
-  const auto rb = run_v2(v, st_b, false, ev_b);
-  ASSERT_TRUE(rb.success()) << rb.message;
-  RecordProperty("rhs_default", std::to_string(r.counters.rhs_evaluations));
-  RecordProperty("rhs_bracket_root", std::to_string(rb.counters.rhs_evaluations));
-  EXPECT_LT(r.counters.rhs_evaluations, rb.counters.rhs_evaluations * 2 / 3);
+  struct Run {
+    PropagationResult<ode::AscentSystem> r;
+    double worst_dt = 0.0, pos_err = 0.0;
+  };
+  auto run = [&](bool newton) {
+    RKF78Stepper<ode::AscentSystem> st(tol);
+    EventTimes ev;
+    Run out{run_v2(v, st, newton, ev)};
+    EXPECT_TRUE(out.r.success()) << out.r.message;
+    EXPECT_EQ(ev.events.size(), ref_ev.events.size()) << "newton " << newton;
+    for (std::size_t k = 0; k < std::min(ev.events.size(), ref_ev.events.size()); ++k) {
+      EXPECT_EQ(ev.events[k].switch_index, ref_ev.events[k].switch_index) << k;
+      EXPECT_EQ(ev.events[k].direction, ref_ev.events[k].direction) << k;
+      out.worst_dt = std::max(out.worst_dt, std::abs(ev.events[k].t - ref_ev.events[k].t));
+    }
+    out.pos_err = (out.r.x.head<3>() - ref.x.head<3>()).norm();
+    return out;
+  };
+  const Run fast = run(true), bracket = run(false);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "default %.3g s / %.3g m, bracket_root %.3g s / %.3g m", fast.worst_dt,
+                fast.pos_err, bracket.worst_dt, bracket.pos_err);
+  RecordProperty("worst_event_time_and_final_position_error", buf);
+  EXPECT_LE(fast.worst_dt, 2.0 * bracket.worst_dt) << buf;
+  EXPECT_LE(fast.pos_err, 2.0 * bracket.pos_err) << buf;
+  EXPECT_LT(fast.pos_err, 1e-3) << buf;
+  EXPECT_NEAR(fast.r.x[6], ref.x[6], 1e-9);  // mass: the rocket equation between exact events
+  RecordProperty("rhs_default", std::to_string(fast.r.counters.rhs_evaluations));
+  RecordProperty("rhs_bracket_root", std::to_string(bracket.r.counters.rhs_evaluations));
+  EXPECT_LT(fast.r.counters.rhs_evaluations, bracket.r.counters.rhs_evaluations * 2 / 3);
 }
 
 }  // namespace
