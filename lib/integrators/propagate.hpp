@@ -716,6 +716,13 @@ class Propagator {
     const double eps = 1e-5 * horizon, dq = 1e-3 * horizon;
     slopes_at(t_, x_, fe_, g0_, eps, gd1_);
     t_slopes_ = t_;  // the next step starts here with k1 = fe_: its start slopes
+    // no g heading for 0 within two proposals (linear estimate): no prediction, no RHS call
+    bool near = false;
+    for (int i = 0; i < nsw_; ++i) {
+      const double d = -g0_[i] / gd1_[i];
+      near = near || (d > 0.0 && d < 2.0 * horizon);
+    }
+    if (!near) return;
     // curvature of each g along the trajectory: slopes again at an Euler point dq ahead (one RHS
     // call). A linear prediction overshot the accelerating Mach/altitude crossings of V2 by
     // 10–15% of the step (each overshoot beyond the Newton hop range costs a re-step).
