@@ -280,6 +280,28 @@ TEST(Plot, TableListsEveryAdaptiveMethodPerTolerance) {
     EXPECT_NE(text.find(row), std::string::npos) << row << "\n" << text;
 }
 
+TEST(Plot, EqualAccuracyPicksTheCheapestAsAccurateTsiSetting) {  // no matplotlib needed
+  // Hand-made table: RKF4(5) at 1e-10 has error 1e-4 m in 0.1 ms. TSI order 10 is cheaper but
+  // not accurate enough (2e-4 m); order 20 at 1e-8 (5e-5 m, 0.08 ms) is the cheapest as
+  // accurate one: speed-up 0.1/0.08 = 1.25. Nothing TSI reaches RKF7(8)'s 1e-9 m.
+  const fs::path csv = temp_dir() / "eq.csv";
+  std::ofstream(csv) << "integrator,order,tolerance,step_s,repeats,cpu_s_median,cpu_s_min,steps,rhs_evaluations,"
+                        "position_error_m,velocity_error_mps,mass_error_kg\n"
+                        "rkf45,,1e-10,1,3,1e-4,1e-4,90,600,1e-4,0,0\n"
+                        "rkf78,,1e-10,1,3,2e-4,2e-4,20,400,1e-9,0,0\n"
+                        "tsi,10,1e-8,1,3,5e-5,5e-5,30,30,2e-4,0,0\n"
+                        "tsi,20,1e-8,1,3,8e-5,8e-5,20,20,5e-5,0,0\n"
+                        "tsi,20,1e-10,1,3,9e-5,9e-5,22,22,1e-6,0,0\n";
+  const fs::path md = temp_dir() / "eq.md";
+  const int st = std::system(("cd '" + kSrc + "' && scripts/plot equal-accuracy " + csv.string() +
+                              " --tolerances 1e-10 > " + md.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  const std::string text = slurp(md);
+  EXPECT_NE(text.find("| RKF4(5) | 1e-10 | 0.100 | 1.0e-04 | order 20, 1e-08 | 0.080 | 5.0e-05 | 1.25 |"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| RKF7(8) | 1e-10 | 0.200 | 1.0e-09 | none |"), std::string::npos) << text;
+}
+
 TEST(Plot, BadArgumentsExit2AndUnplottableInputExit1) {
   if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
   const fs::path out = temp_dir() / "bad.png";
