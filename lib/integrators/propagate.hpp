@@ -220,7 +220,9 @@ class Propagator {
 
  private:
   // ---- helpers ----
-  std::string msg(std::string_view what) const { return fmt::format("{} at t = {:.17g} s", what, t_); }
+  // "{}" is the shortest round-trip form (as exact as %.17g, a fraction of its formatting cost:
+  // %.17g was ~2% of a V2 propagation)
+  std::string msg(std::string_view what) const { return fmt::format("{} at t = {} s", what, t_); }
 
   static PropagationStatus map(StepStatus s) {
     switch (s) {
@@ -672,6 +674,10 @@ class Propagator {
         return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + th) * m0 + (-2 * t3 + 3 * t2) * p1 +
                (t3 - t2) * m1;
       };
+      // far from a crossing (linear estimate from the step end beyond two proposals, and the
+      // cubic keeps its sign at the horizon): no scan
+      const double d_lin = -p1 / gd1_[i];
+      if (!(d_lin > 0.0 && d_lin < 2.0 * horizon) && events::sign_of(p(smax)) == s0_[i]) continue;
       constexpr int pieces = 8;
       double lo = 1.0;
       for (int k = 1; k <= pieces; ++k) {
@@ -680,8 +686,10 @@ class Propagator {
           lo = hi;
           continue;
         }
-        double a = lo, b = hi;  // p(a) pre-crossing sign, p(b) not
-        for (int it = 0; it < 60 && (b - a) * h > tol; ++it) {
+        // p(a) pre-crossing sign, p(b) not; bisection to 1e-6·h only: the extrapolation itself
+        // is good to ~1e-3·h, the Newton location from the step end does the rest
+        double a = lo, b = hi;
+        for (int it = 0; it < 60 && (b - a) > 1e-6; ++it) {
           const double c = 0.5 * (a + b);
           (events::sign_of(p(c)) == s0_[i] ? a : b) = c;
         }
