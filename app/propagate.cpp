@@ -49,7 +49,7 @@ int run_propagate(const PropagateOptions& o) {
       param_rows = mission::parameter_rows(sc, values, ev.insertion_reserve_kg);
     } else {
       mission::visit_system(sc, [&](const auto& sys, const auto& x0, double t_end) {
-        rep = mission::run_propagation(sys, sc.integrator, 0.0, x0, t_end, sc.output.sample_step_s);
+        rep = mission::run_propagation(sys, sc.integrator, 0.0, x0, t_end, sc.output.sample_step_s, true, sc.output.times_s);
         if constexpr (std::is_same_v<std::decay_t<decltype(sys)>, ode::AscentSystem>)
           summary.set("GLOM_kg", sys.config().initial_mass_kg);
       });

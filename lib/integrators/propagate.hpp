@@ -55,6 +55,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <span>
 #include <array>
 #include <cmath>
 #include <concepts>
@@ -92,6 +93,9 @@ constexpr std::string_view to_string(PropagationStatus s) {
 struct PropagateOptions {
   double t_end = ode::never;           // hard stop; the last step lands exactly on it
   double sample_step_s = 0.0;          // output grid t0 + k·sample_step_s; 0 = events and ends only
+  // Extra sample instants (increasing; those in (t0, t_end] are emitted with the grid, an instant
+  // on the grid once). The caller keeps the values alive during propagate().
+  std::span<const double> sample_times{};
   std::int64_t max_steps = 10'000'000; // accepted steps in this propagation
   double event_time_tolerance = 1e-12; // final bracket width of a located state event [s]
   double initial_step_s = 0.0;         // passed to Stepper::reset; ≤ 0 = stepper default
@@ -279,19 +283,25 @@ class Propagator {
     st_.dense(tk, xs);
   }
 
-  // Grid samples in (t_, t_hi) or (t_, t_hi], from the last step.
+  // Grid samples (the arithmetic grid merged with PropagateOptions::sample_times) in (t_, t_hi)
+  // or (t_, t_hi], from the last step.
   void emit_grid(double t_hi, bool inclusive) {
-    if (!(opt_.sample_step_s > 0.0)) return;
+    const double h = opt_.sample_step_s;
+    const auto& ts = opt_.sample_times;
     for (;;) {
-      const double tk = t0_ + static_cast<double>(k_grid_) * opt_.sample_step_s;
-      if (tk <= t_) {
-        ++k_grid_;
-        continue;
+      double tg = ode::never;
+      if (h > 0.0) {
+        tg = t0_ + static_cast<double>(k_grid_) * h;
+        while (tg <= t_) tg = t0_ + static_cast<double>(++k_grid_) * h;
       }
-      if (tk > t_hi || (!inclusive && tk == t_hi)) return;
+      while (i_times_ < ts.size() && ts[i_times_] <= t_) ++i_times_;
+      const double tx = i_times_ < ts.size() ? ts[i_times_] : ode::never;
+      const double tk = std::min(tg, tx);
+      if (!(tk < ode::never) || tk > t_hi || (!inclusive && tk == t_hi)) return;
       sample_state(tk, xs_);
       obs_.sample(tk, xs_, mode_, SampleKind::grid);
-      ++k_grid_;
+      if (tg == tk) ++k_grid_;
+      if (tx == tk) ++i_times_;
     }
   }
 
@@ -763,6 +773,8 @@ class Propagator {
   }
 
   bool grid_point_in(double a, double b) const {
+    const auto& ts = opt_.sample_times;
+    if (const auto it = std::lower_bound(ts.begin(), ts.end(), a); it != ts.end() && *it <= b) return true;
     if (!(opt_.sample_step_s > 0.0)) return false;
     const double k = std::ceil((a - t0_) / opt_.sample_step_s);
     return t0_ + k * opt_.sample_step_s <= b;
@@ -938,6 +950,7 @@ class Propagator {
 
   double t0_ = 0.0, t_ = 0.0, t_te_ = ode::never, h_ref_ = 0.0;
   std::int64_t k_grid_ = 1;
+  std::size_t i_times_ = 0;  // next of PropagateOptions::sample_times
   State x_ = State::Zero(), x_new_ = State::Zero(), xs_ = State::Zero(), xr_ = State::Zero(),
         xe_ = State::Zero(), xj_ = State::Zero(), x1_ = State::Zero(), f1_ = State::Zero(),
         xm_ = State::Zero(), fm_ = State::Zero(), xp_ = State::Zero(), xq_ = State::Zero();

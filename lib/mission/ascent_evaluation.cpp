@@ -36,7 +36,7 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
   Eigen::Matrix<double, 7, 1> x0;
   for (int i = 0; i < 7; ++i) x0[i] = x0a[static_cast<std::size_t>(i)];
   ev.propagation = run_propagation(sys, s.integrator, 0.0, x0, sys.config().end.end_time_s,
-                                   s.output.sample_step_s, record);
+                                   s.output.sample_step_s, record, s.output.times_s);
   const auto& rep = ev.propagation;
   for (const auto& row : rep.trajectory) ev.max_dynamic_pressure_pa = std::max(ev.max_dynamic_pressure_pa, row.dynamic_pressure_pa);
   ev.propagated = rep.success();

@@ -4,6 +4,7 @@
 // counters and CPU time. Numerical trouble is reported in `status`/`message`, never thrown.
 #include <Eigen/Core>
 #include <ctime>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -104,15 +105,18 @@ class Recorder {
 
 // Propagates `sys` from (t0, x0) to `t_end` (or a terminal event). record_rows = false skips the
 // trajectory table (optimiser evaluations): only the final state and the events are kept.
+// sample_times: extra trajectory rows (output.times_s) beside the sample_step_s grid.
 template <ode::HybridSystem Sys>
 PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& integrator,
                                   double t0, const Eigen::Matrix<double, Sys::N, 1>& x0,
-                                  double t_end, double sample_step_s, bool record_rows = true) {
+                                  double t_end, double sample_step_s, bool record_rows = true,
+                                  std::span<const double> sample_times = {}) {
   PropagationReport rep;
   detail::Recorder<Sys> rec(sys, rep, record_rows);
   integrators::PropagateOptions opt;
   opt.t_end = t_end;
   opt.sample_step_s = record_rows ? sample_step_s : 0.0;
+  if (record_rows) opt.sample_times = sample_times;
   opt.max_steps = integrator.max_steps;
   opt.initial_step_s = integrator.step_s;
   const double c0 = thread_cpu_seconds();

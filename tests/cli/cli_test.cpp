@@ -189,6 +189,33 @@ TEST(Cli, FallingBodyReproducesSeedTable81) {
   }
 }
 
+TEST(Cli, OutputTimesAreSampledBesideTheGrid) {
+  // output.times_s (1, 5, 15, 25 s in falling_body.yaml) gives trajectory rows at exactly those
+  // instants, without grid instants or between those of another step, each once, in time order.
+  const std::string src = TRAJOPT_SOURCE_DIR;
+  Sandbox sb;
+  const fs::path out = sb.path("fb_times");
+  for (const char* grid : {"100", "7"}) {  // 100 s: no grid instant before the end (25 s)
+    const auto r = sb.run("propagate " + src + "/scenarios/verification/falling_body.yaml --quiet --out " + out.string() +
+                          " --set output.sample_step_s=" + grid + " --set integrator.method=rkf78");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto traj = trajopt::output::parse_csv(Sandbox::slurp(out / "trajectory.csv"));
+    std::vector<double> t;
+    for (const auto& row : traj.rows) t.push_back(std::stod(row[0]));
+    for (std::size_t i = 1; i < t.size(); ++i) EXPECT_LT(t[i - 1], t[i]) << "grid " << grid;
+    std::vector<double> expected{0, 1, 5, 15, 25};
+    if (std::string(grid) == "7") expected = {0, 1, 5, 7, 14, 15, 21, 25};
+    EXPECT_EQ(t, expected) << "grid " << grid;
+    // seed-000 Table 8.1 velocities at the requested instants
+    const std::vector<std::pair<double, double>> table{{1, -9.81}, {5, -49.05}, {15, -147.15}, {25, -245.25}};
+    for (const auto& [tt, v] : table)
+      for (const auto& row : traj.rows)
+        if (std::stod(row[0]) == tt) {
+          EXPECT_NEAR(std::stod(row[6]), v, 1e-9) << "grid " << grid << " t = " << tt;
+        }
+  }
+}
+
 TEST(Cli, DiffExitCodes) {
   Sandbox sb;
   const std::string a = sb.write("a.csv", "t_s,x_m\n0,1\n1,2\n");
