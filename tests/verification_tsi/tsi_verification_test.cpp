@@ -109,8 +109,15 @@ TEST(TsiKepler, OnePeriodAndHundredPeriodsToOneInTenToTheTwelve) {
 TEST(TsiKepler, OrderTwentyFiveHasAFloorNearFiveInTenToTheTwelveAfterHundredPeriods) {
   // NOT the bound: at order 25 the 100-period position error is 5.0e-12, 4.4e-12,
   // 4.5e-12 at rtol 1e-15, 3e-16, 1e-16 (energy 1.2e-14 → 7.7e-15): it does not fall with the
-  // tolerance, so it is not truncation; one period is at 1e-15. Cause not found yet (suspect:
-  // a systematic rounding bias of ~1e-17 relative per step in the high-order coefficients).
+  // tolerance, so it is not truncation; one period is at 1e-15. Diagnosis (2026-12-13): the
+  // driver is not involved (the same 818 steps taken by hand give the same 7.8e-15 / 4.5e-12),
+  // and the energy error grows with the number of periods much faster than a random walk (order
+  // 25: 1.5e-15, 3.8e-15, 5.5e-15, 7.8e-15, 1.4e-14 after 12.5, 25, 50, 100, 200 periods; order 20
+  // stays at 2e-16 … 1e-15): a rounding error that repeats from orbit to orbit. At order 25 the
+  // steps are an eighth of the orbit, so the low-order terms X(2)h² = a h²/2 and X(3)h³ are 0.3 and
+  // 0.08 of |x|, and the rounding of those coefficients (a deterministic function of the state,
+  // ~1e-17 of |x| per step) is sampled at nearly the same orbital phases every period. The cure
+  // would be the lowest orders of the expansion in extended precision (not done).
   // This test pins the measured floor so a regression or a fix shows.
   const KeplerErrors one = kepler_errors("kepler", 25, 1e-16);
   EXPECT_LT(one.position_rel, 1e-14);
