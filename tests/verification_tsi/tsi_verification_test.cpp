@@ -116,8 +116,11 @@ TEST(TsiKepler, OrderTwentyFiveHasAFloorNearFiveInTenToTheTwelveAfterHundredPeri
   // stays at 2e-16 … 1e-15): a rounding error that repeats from orbit to orbit. At order 25 the
   // steps are an eighth of the orbit, so the low-order terms X(2)h² = a h²/2 and X(3)h³ are 0.3 and
   // 0.08 of |x|, and the rounding of those coefficients (a deterministic function of the state,
-  // ~1e-17 of |x| per step) is sampled at nearly the same orbital phases every period. The cure
-  // would be the lowest orders of the expansion in extended precision (not done).
+  // ~1e-17 of |x| per step) is sampled at nearly the same orbital phases every period. Shorter
+  // steps shrink it about as h³ (step safety 0.9 → 0.7 → 0.5: energy 7.8e-15 → 3.1e-15 → 6.8e-16),
+  // far slower than the truncation error (h^26); the order-0 acceleration alone in long double
+  // leaves the energy drift at 7.3e-15, so it is the next orders. The cure would be the lowest
+  // three or four orders of the expansion in extended precision (not done).
   // This test pins the measured floor so a regression or a fix shows.
   const KeplerErrors one = kepler_errors("kepler", 25, 1e-16);
   EXPECT_LT(one.position_rel, 1e-14);
