@@ -18,21 +18,7 @@ namespace {
 using testsys::BouncingBall;
 using testsys::TimeJump;
 
-// Oscillator x = cos t, v = −sin t with switches g0 = x (zero at π/2 + kπ) and g1 = v (zero at
-// kπ), recorded only.
-struct SwitchedOscillator : testsys::Oscillator {
-  static constexpr int max_switches = 2;
-  int num_switches(const Mode&) const { return 2; }
-  template <class S>
-  void switching(const S&, const S* x, const Mode&, S* g) const {
-    g[0] = x[0];
-    g[1] = x[1];
-  }
-  ode::EventAction on_switch(int i, int, double, double*, Mode&) const {
-    return {false, true, i == 0 ? "x_zero" : "v_zero", ""};
-  }
-};
-static_assert(ode::HybridSystem<SwitchedOscillator>);
+using testsys::SwitchedOscillator;
 
 template <class Sys>
 struct Recorder {

@@ -37,6 +37,22 @@ struct Oscillator {
   EventAction on_switch(int, int, double, double*, Mode&) const { return {}; }
 };
 
+// Oscillator x = cos t, v = −sin t with switches g0 = x (zero at π/2 + kπ) and g1 = v (zero at
+// kπ), recorded only.
+struct SwitchedOscillator : Oscillator {
+  static constexpr int max_switches = 2;
+  int num_switches(const Mode&) const { return 2; }
+  template <class S>
+  void switching(const S&, const S* x, const Mode&, S* g) const {
+    g[0] = x[0];
+    g[1] = x[1];
+  }
+  EventAction on_switch(int i, int, double, double*, Mode&) const {
+    return {false, true, i == 0 ? "x_zero" : "v_zero", ""};
+  }
+};
+static_assert(ode::HybridSystem<SwitchedOscillator>);
+
 // Non-autonomous scalar ODE x' = −λ x + cos t (exercises the c_i of the stages):
 //   x(t) = (x0 − λ/(1+λ²)) e^{−λt} + (λ cos t + sin t)/(1+λ²)
 struct ForcedDecay {
