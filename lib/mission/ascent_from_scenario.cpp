@@ -137,11 +137,7 @@ ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s) {
   if (s.parameter_mode()) throw std::invalid_argument("scenario is in parameter mode");
   ode::AscentConfig c;
   apply_environment(s, c);
-  for (const auto& b : s.burns) {
-    if (b.throttle != 1.0)
-      throw std::invalid_argument("burns: throttle other than 1 is not supported by the ascent model yet");
-    c.burns.push_back({b.stage - 1, b.start_s, b.duration_s});
-  }
+  for (const auto& b : s.burns) c.burns.push_back({b.stage - 1, b.start_s, b.duration_s, b.throttle});
   // Separation: explicit time, else the end of the stage's last burn; never the last stage.
   for (std::size_t i = 0; i + 1 < s.vehicle.stages.size(); ++i) {
     const auto& st = s.vehicle.stages[i];

@@ -35,6 +35,7 @@ struct Burn {
   int stage = 0;          // index into the stage list
   double start_s = 0;     // ignition time (time since lift-off)
   double duration_s = 0;  // burnout at start_s + duration_s
+  double throttle = 1.0;  // fraction of the stage thrust, in (0, 1]; Isp unchanged, so ṁ scales too
 };
 
 struct Separation {

@@ -365,7 +365,8 @@ class AscentSystem {
   double thrust_magnitude(double t, const Mode& m) const {
     const auto& ph = cfg_.phases[m.phase];
     if (ph.thrust_n) return *ph.thrust_n;
-    return models::stage_thrust(cfg_.stages[m.stage], t - cfg_.burns[m.burn].start_s, m.thrust_interval);
+    const auto& b = cfg_.burns[m.burn];
+    return b.throttle * models::stage_thrust(cfg_.stages[m.stage], t - b.start_s, m.thrust_interval);
   }
 
   template <class S>
@@ -373,8 +374,10 @@ class AscentSystem {
                   S& mdot) const {
     const auto& ph = cfg_.phases[m.phase];
     const auto& st = cfg_.stages[m.stage];
-    const S tau = t - cfg_.burns[m.burn].start_s;
-    const S thrust = ph.thrust_n ? S(*ph.thrust_n) : models::stage_thrust(st, tau, m.thrust_interval);
+    const auto& b = cfg_.burns[m.burn];
+    const S tau = t - b.start_s;
+    // a phase's own thrust is absolute; the burn's throttle scales the stage's (×1 folds away)
+    const S thrust = ph.thrust_n ? S(*ph.thrust_n) : b.throttle * models::stage_thrust(st, tau, m.thrust_interval);
     const S isp = models::stage_isp(st, tau, m.thrust_interval);
     Vec3<S> u;
     switch (ph.law) {
@@ -471,6 +474,7 @@ class AscentSystem {
       const auto& b = sorted[i];
       if (b.stage < 0 || b.stage >= ns) fail("burns: stage index out of range");
       if (!(b.start_s >= 0) || !(b.duration_s >= 0)) fail("burns: start_s and duration_s must be ≥ 0");
+      if (!(b.throttle > 0 && b.throttle <= 1)) fail("burns: throttle must be in (0, 1]");
       if (i > 0 && b.start_s < sorted[i - 1].start_s + sorted[i - 1].duration_s) fail("burns: burns overlap");
       for (const auto& sep : cfg_.separations)
         if (sep.stage == b.stage && sep.time_s < b.start_s + b.duration_s) fail("separations: stage separated before its burn ends");

@@ -216,6 +216,42 @@ TEST(Cli, OutputTimesAreSampledBesideTheGrid) {
   }
 }
 
+TEST(Cli, BurnThrottleScalesThrustAndMassFlow) {
+  // V1 with burns.1.throttle = 0.5: the mass falls at half the rate (m = m0 − 0.5·T·t/(g0·Isp),
+  // the rocket equation for a constant thrust) and the run equals, bit for bit, one with a stage
+  // of half the thrust (0.5·5300 N = 2650 N exactly), for an RK method and for TSI.
+  const std::string src = TRAJOPT_SOURCE_DIR;
+  Sandbox sb;
+  for (const char* method : {"rkf78", "tsi"}) {
+    const std::string base = "propagate " + src + "/scenarios/verification/mav_open_loop.yaml --quiet --set integrator.method=" +
+                             method + " --out ";
+    const auto a = sb.run(base + sb.path("thr_a").string() + " --set burns.1.throttle=0.5");
+    ASSERT_EQ(a.code, 0) << a.err;
+    const auto b = sb.run(base + sb.path("thr_b").string() + " --set vehicle.stages.1.thrust_n=2650");
+    ASSERT_EQ(b.code, 0) << b.err;
+    const std::string fa = Sandbox::slurp(sb.path("thr_a") / "final_state.csv");
+    EXPECT_EQ(fa, Sandbox::slurp(sb.path("thr_b") / "final_state.csv")) << method;
+    const auto f = trajopt::output::parse_csv(fa);
+    ASSERT_EQ(f.rows.size(), 1u);
+    const double g0 = 9.80665, expected = 227.0 - 0.5 * 5300.0 * 60.0 / (g0 * 328.6);
+    EXPECT_NEAR(std::stod(f.rows[0][7]), expected, 1e-9) << method;  // mass_kg
+    // thrust_n during the burn (the final row is at burnout, 60 s, with the engine off)
+    const auto tr = trajopt::output::parse_csv(Sandbox::slurp(sb.path("thr_a") / "trajectory.csv"));
+    int checked = 0;
+    for (const auto& row : tr.rows)
+      if (std::stod(row[0]) == 45.0) {
+        EXPECT_NEAR(std::stod(row[17]), 2650.0, 1e-9) << method;
+        ++checked;
+      }
+    EXPECT_EQ(checked, 1) << method;
+  }
+  // out of (0, 1]: exit 2 naming the key
+  const auto bad = sb.run("propagate " + src + "/scenarios/verification/mav_open_loop.yaml --quiet --out " +
+                          sb.path("thr_bad").string() + " --set burns.1.throttle=1.5");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "burns.1.throttle")) << bad.err;
+}
+
 TEST(Cli, DiffExitCodes) {
   Sandbox sb;
   const std::string a = sb.write("a.csv", "t_s,x_m\n0,1\n1,2\n");
