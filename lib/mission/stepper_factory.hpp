@@ -20,6 +20,7 @@ inline integrators::ToleranceSettings tolerance_settings(const scenario::Integra
   t.atol_position_m = c.atol_position_m;
   t.atol_velocity_mps = c.atol_velocity_mps;
   t.atol_mass_kg = c.atol_mass_kg;
+  t.atol_other = c.atol_other;
   return t;
 }
 

@@ -236,6 +236,7 @@ std::string to_yaml(const Scenario& s) {
   o.kv(1, "atol_position_m", num(i.atol_position_m));
   o.kv(1, "atol_velocity_mps", num(i.atol_velocity_mps));
   o.kv(1, "atol_mass_kg", num(i.atol_mass_kg));
+  o.kv(1, "atol_other", num(i.atol_other));
   o.kv(1, "min_step_s", num(i.min_step_s));
   o.kv(1, "max_step_s", num(i.max_step_s));
   o.kv(1, "safety", num(i.safety));

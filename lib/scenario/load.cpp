@@ -877,7 +877,7 @@ LowThrust read_lowthrust(const Section& s) {
 
 Integrator read_integrator(const Section& s) {
   s.allow({"method", "order", "tolerance", "step_s", "atol_position_m", "atol_velocity_mps",
-           "atol_mass_kg", "min_step_s", "max_step_s", "safety", "max_growth", "min_shrink",
+           "atol_mass_kg", "atol_other", "min_step_s", "max_step_s", "safety", "max_growth", "min_shrink",
            "max_steps", "tsi_step_rule"});
   Integrator x;
   if (const Node* n = s.get("method")) x.method = to_enum(*n, s.key("method"), method_names, "integrator method");
@@ -903,6 +903,7 @@ Integrator read_integrator(const Section& s) {
   x.atol_position_m = positive(s, "atol_position_m", s.num("atol_position_m", x.atol_position_m));
   x.atol_velocity_mps = positive(s, "atol_velocity_mps", s.num("atol_velocity_mps", x.atol_velocity_mps));
   x.atol_mass_kg = positive(s, "atol_mass_kg", s.num("atol_mass_kg", x.atol_mass_kg));
+  x.atol_other = positive(s, "atol_other", s.num("atol_other", x.atol_other));
   x.min_step_s = positive(s, "min_step_s", s.num("min_step_s", x.min_step_s));
   x.max_step_s = positive(s, "max_step_s", s.num("max_step_s", x.max_step_s));
   check(x.min_step_s <= x.max_step_s, s, s.has("max_step_s") ? "max_step_s" : "min_step_s",

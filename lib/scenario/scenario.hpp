@@ -263,6 +263,7 @@ struct Integrator {
   double atol_position_m = 1e-6;
   double atol_velocity_mps = 1e-9;
   double atol_mass_kg = 1e-9;
+  double atol_other = 1e-12;  // components outside the r/v/m blocks (USM7 quaternion: scale 1)
   double min_step_s = 1e-12;
   double max_step_s = 1e6;
   double safety = 0.9;

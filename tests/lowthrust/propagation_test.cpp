@@ -133,3 +133,23 @@ INSTANTIATE_TEST_SUITE_P(Seed002, Agreement,
                                            "lowthrust_varying_earth"));
 
 }  // namespace
+
+namespace {
+// integrator.atol_other reaches the steppers: at rtol 1e-14 the USM7 quaternion's tolerance
+// (scale 1) is its absolute one, so a looser atol_other takes fewer steps, for TSI and DOPRI8(7).
+TEST(LowThrustTolerances, AtolOtherGovernsTheUsmQuaternionBlock) {
+  for (const char* method : {"tsi", "dopri87"}) {
+    const std::vector<std::string> base{std::string("integrator.method=") + method, "integrator.tolerance=1e-14",
+                                        "propagation.lowthrust.state=usm7"};
+    auto with = [&](const char* atol) {
+      auto sets = base;
+      sets.push_back(std::string("integrator.atol_other=") + atol);
+      return run_final("lowthrust_tangential_asteroid", sets);
+    };
+    const Final tight = with("1e-12"), loose = with("1e-9");
+    ASSERT_TRUE(tight.ok) << tight.message;
+    ASSERT_TRUE(loose.ok) << loose.message;
+    EXPECT_LT(loose.counters.steps, tight.counters.steps) << method;
+  }
+}
+}  // namespace
