@@ -142,3 +142,35 @@ TEST(TaylorFusion, FusedChainsGiveTheClosedFormWithFewerInstructions) {
 
 }  // namespace
 }  // namespace trajopt::taylor
+
+namespace trajopt::taylor {
+namespace {
+
+// Extended low orders (TaylorTape::expand_extended): x' = x, x(0) = 1/3 has X(k) = (1/3)/k!;
+// in long double the coefficients are exact to a long double's rounding (≈ 5e-20 per order),
+// 2 000× below a double's, and they agree with the double expansion to the double's rounding.
+TEST(TaylorExtended, LowOrdersInLongDoubleMatchTheExactSeries) {
+  Tape tape;
+  {
+    Recording rec(tape);
+    (void)tape.input();
+    const Var x = tape.input();
+    tape.add_output(x);
+  }
+  TaylorTape tt(tape, 1, 12);
+  const double x0 = 1.0 / 3.0;
+  ASSERT_EQ(tt.expand(0.0, &x0), TaylorStatus::ok);
+  const long double xl = 1.0L / 3.0L;
+  ASSERT_EQ(tt.expand_extended(6, 0.0L, &xl), TaylorStatus::ok);
+  long double fact = 1.0L;
+  for (int k = 0; k <= 6; ++k) {
+    if (k > 0) fact *= k;
+    const long double ref = (1.0L / 3.0L) / fact;
+    const long double e = tt.extended_state_series(0)[k];
+    EXPECT_LE(std::fabs(e - ref), (k + 1) * 1.1e-19L * ref) << k;
+    EXPECT_LE(std::fabs(static_cast<long double>(tt.state_series(0)[k]) - e), (k + 1) * 2.3e-16L * ref) << k;
+  }
+}
+
+}  // namespace
+}  // namespace trajopt::taylor

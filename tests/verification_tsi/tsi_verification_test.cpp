@@ -94,41 +94,23 @@ KeplerErrors kepler_errors(const std::string& file, int order, double tol) {
 }
 
 TEST(TsiKepler, OnePeriodAndHundredPeriodsToOneInTenToTheTwelve) {
-  // Order 20 at rtol 1e-16: < 1e-12 relative after 1 and 100 periods (measured 4.8e-13 after 100;
-  // at rtol 1e-15 it is 1.4e-12 — the along-track drift 3π·100·δE/E of a 2e-15 energy error).
-  for (const char* file : {"kepler", "kepler_100"}) {
-    const KeplerErrors e = kepler_errors(file, 20, 1e-16);
-    std::printf("  %-10s order 20: energy %.2e, position %.2e, velocity %.2e (relative), %lld steps\n", file, e.energy_rel,
-                e.position_rel, e.velocity_rel, static_cast<long long>(e.steps));
-    EXPECT_LT(e.energy_rel, 1e-12) << file;
-    EXPECT_LT(e.position_rel, 1e-12) << file;
-    EXPECT_LT(e.velocity_rel, 1e-12) << file;
+  // issue 4 §4: energy and the analytic solution < 1e-12 relative after 1 and 100 periods at
+  // orders 20–25 (rtol 1e-16, so the step size is set by round-off, not by truncation).
+  // Measured 2026-12-13 with the extended low orders (TaylorOptions::extended_low_orders, auto at
+  // this tolerance): 100 periods, orders 20/22/25: position 3.4e-13 / 3.8e-13 / 1.5e-15.
+  // Without them the order-25 error was 4.5e-12 (energy 7.8e-15): the rounding of the lowest
+  // coefficients repeats from orbit to orbit (the same 818 steps taken by hand give the same
+  // error, so not the driver; shorter steps shrink it only as ~h³, so not truncation).
+  for (const int order : {20, 22, 25}) {
+    for (const char* file : {"kepler", "kepler_100"}) {
+      const KeplerErrors e = kepler_errors(file, order, 1e-16);
+      std::printf("  %-10s order %d: energy %.2e, position %.2e, velocity %.2e (relative), %lld steps\n", file, order,
+                  e.energy_rel, e.position_rel, e.velocity_rel, static_cast<long long>(e.steps));
+      EXPECT_LT(e.energy_rel, 1e-12) << file << " order " << order;
+      EXPECT_LT(e.position_rel, 1e-12) << file << " order " << order;
+      EXPECT_LT(e.velocity_rel, 1e-12) << file << " order " << order;
+    }
   }
-}
-
-TEST(TsiKepler, OrderTwentyFiveHasAFloorNearFiveInTenToTheTwelveAfterHundredPeriods) {
-  // NOT the issue's bound: at order 25 the 100-period position error is 5.0e-12, 4.4e-12,
-  // 4.5e-12 at rtol 1e-15, 3e-16, 1e-16 (energy 1.2e-14 → 7.7e-15): it does not fall with the
-  // tolerance, so it is not truncation; one period is at 1e-15. Diagnosis (2026-12-13): the
-  // driver is not involved (the same 818 steps taken by hand give the same 7.8e-15 / 4.5e-12),
-  // and the energy error grows with the number of periods much faster than a random walk (order
-  // 25: 1.5e-15, 3.8e-15, 5.5e-15, 7.8e-15, 1.4e-14 after 12.5, 25, 50, 100, 200 periods; order 20
-  // stays at 2e-16 … 1e-15): a rounding error that repeats from orbit to orbit. At order 25 the
-  // steps are an eighth of the orbit, so the low-order terms X(2)h² = a h²/2 and X(3)h³ are 0.3 and
-  // 0.08 of |x|, and the rounding of those coefficients (a deterministic function of the state,
-  // ~1e-17 of |x| per step) is sampled at nearly the same orbital phases every period. Shorter
-  // steps shrink it about as h³ (step safety 0.9 → 0.7 → 0.5: energy 7.8e-15 → 3.1e-15 → 6.8e-16),
-  // far slower than the truncation error (h^26); the order-0 acceleration alone in long double
-  // leaves the energy drift at 7.3e-15, so it is the next orders. The cure would be the lowest
-  // three or four orders of the expansion in extended precision (not done).
-  // This test pins the measured floor so a regression or a fix shows.
-  const KeplerErrors one = kepler_errors("kepler", 25, 1e-16);
-  EXPECT_LT(one.position_rel, 1e-14);
-  const KeplerErrors e = kepler_errors("kepler_100", 25, 1e-16);
-  std::printf("  kepler_100 order 25: energy %.2e, position %.2e (relative), %lld steps\n", e.energy_rel, e.position_rel,
-              static_cast<long long>(e.steps));
-  EXPECT_LT(e.energy_rel, 2e-14);
-  EXPECT_LT(e.position_rel, 6e-12);
 }
 
 // ---- V1, V2 against DOPRI8(7) -------------------------------------------------------------------

@@ -76,6 +76,13 @@ struct TaylorOptions {
   // accuracy of that step only O(h^{3/2}) for √t-type kinks). 0: report StepStatus::non_finite.
   // A start from rest with |V_G| = √(V_G·V_G), V_G = 0, does NOT need it (one-sided series).
   double startup_step_s = 1e-3;
+  // Orders 0..L of the polynomial also in long double (TaylorTape::expand_extended), their bits
+  // below a double's added in the compensated sum: the rounding of X(1)…X(L), repeated from step
+  // to step on a periodic orbit, otherwise limits tolerances near round-off. −1 = auto: 6 when
+  // rtol < 1e-14 (it costs ≈ ((L+1)/(K+1))² of an expansion, in long double), else 0 (off).
+  // Kepler, 100 periods at rtol 1e-15/1e-16, orders 18–26: position error 4.5e-12 at order 25
+  // without, ≤ 5.8e-13 with L = 6 (L = 3: 1.6e-12, L = 4: up to 1.9e-12).
+  int extended_low_orders = -1;
   static constexpr int max_order = 60;
 };
 
@@ -120,6 +127,8 @@ class TaylorStepper {
     }
     order_ = opt.order > 0 ? std::min(opt.order, TaylorOptions::max_order)
                            : auto_order(tol.rtol > 0.0 ? tol.rtol : min_atol);
+    ext_L_ = opt.extended_low_orders >= 0 ? opt.extended_low_orders : (tol.rtol < 1e-14 ? 6 : 0);
+    ext_L_ = std::min(ext_L_, order_);
     system_.set_order(order_);
   }
 
@@ -144,7 +153,7 @@ class TaylorStepper {
       if (t == t_end_ && x == x_end_) e_in = comp_;
       else if (t == t0_ && x == x0_ && restart_ok_) e_in = comp_start_;
     }
-    if (const StepStatus s = expand(sys, m, t, x); s != StepStatus::ok) {
+    if (const StepStatus s = expand(sys, m, t, x, e_in); s != StepStatus::ok) {
       if (opt_.startup_step_s > 0.0 && no_series_here(status_)) return startup_step(sys, m, t, x, h_max, h_taken, x_new);
       return s;
     }
@@ -181,6 +190,13 @@ class TaylorStepper {
         const double es = (p - (sn - bb)) + (c[k] - bb);
         r = r * h + (ep + es);
         sh = sn;
+      }
+      if (ext_ok_) {
+        // the bits of X(1)..X(L) below the double coefficients, from the extended expansion
+        const long double* cl = tape_->extended_state_series(i);
+        double lo = 0.0;
+        for (int k = ext_L_; k >= 1; --k) lo = (lo + static_cast<double>(cl[k] - static_cast<long double>(c[k]))) * h;
+        r += lo;
       }
       r += e_in[i];
       const double xs = sh + r;
@@ -321,17 +337,24 @@ class TaylorStepper {
     return StepStatus::ok;
   }
 
-  StepStatus expand(const Sys& sys, const Mode& m, double t, const State& x) {
+  StepStatus expand(const Sys& sys, const Mode& m, double t, const State& x, const State& e_in) {
     TaylorTape& tape = taylor_system().tape_for(sys, m);
     if (have_expansion_ && &tape == tape_ && t == t0_ && x == x0_) return StepStatus::ok;
     tape_ = &tape;
     have_expansion_ = false;
+    ext_ok_ = false;
     t0_ = t;
     x0_ = x;
     status_ = tape.expand(t, x.data());
     counters_.rhs_evaluations += 1 + tape.last_extra_expansions();
     if (status_ != TaylorStatus::ok) return StepStatus::non_finite;
     have_expansion_ = true;
+    if (ext_L_ > 0) {
+      // expanded about the compensated state x + e_in (the state the step continues)
+      std::array<long double, N> xl{};
+      for (int i = 0; i < N; ++i) xl[static_cast<std::size_t>(i)] = static_cast<long double>(x[i]) + static_cast<long double>(e_in[i]);
+      ext_ok_ = tape.expand_extended(ext_L_, t, xl.data()) == TaylorStatus::ok;
+    }
     return StepStatus::ok;
   }
 
@@ -388,6 +411,8 @@ class TaylorStepper {
   TaylorSystem<Sys> system_;
   TaylorSystem<Sys>* ext_ = nullptr;  // attach()
   int order_ = 20;
+  int ext_L_ = 0;        // extended low orders in use (TaylorOptions::extended_low_orders)
+  bool ext_ok_ = false;  // the last expansion has them
   // tolerance blocks: all position components form one block, all velocity components another
   // (norm-wise, so a component crossing zero does not force tiny steps); mass and other
   // components are blocks of their own.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 namespace trajopt::taylor {
@@ -64,6 +65,7 @@ TaylorTape& TaylorTape::operator=(const TaylorTape& o) {
 
 // Resolves the coefficient pointers of the program (after coef_ was (re)allocated or copied).
 void TaylorTape::link() {
+  ext_order_ = -1;  // the extended program refers to instr_ (expand_extended re-links it)
   instr_.clear();
   instr_.reserve(fused_.size());
   double* const C = coef_.data();
@@ -224,7 +226,7 @@ TaylorStatus TaylorTape::expand(double t0, const double* x0, bool all_nodes_to_o
   for (int i = 0; i < num_states_; ++i) coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride_] = x0[i];
 
   for (int k = 0; k < K; ++k) {
-    if (const TaylorStatus s = pass(k); s != TaylorStatus::ok) return s;
+    if (const TaylorStatus s = run_pass(k, instr_); s != TaylorStatus::ok) return s;
     close_states(k);
   }
   if (!lagged_.empty())
@@ -281,7 +283,7 @@ TaylorStatus TaylorTape::resolve_lagged() {
     for (int i = 0; i < num_states_; ++i)
       std::copy_n(state_series(i), stride_, prev_states_.data() + static_cast<std::size_t>(i) * stride_);
     for (int k = k_start; k < K; ++k) {
-      if (const TaylorStatus s = pass(k); s != TaylorStatus::ok) return s;
+      if (const TaylorStatus s = run_pass(k, instr_); s != TaylorStatus::ok) return s;
       close_states(k);
       ++extra_passes_;
     }
@@ -306,7 +308,7 @@ TaylorStatus TaylorTape::resolve_lagged() {
 
 TaylorStatus TaylorTape::complete() {
   if (complete_) return TaylorStatus::ok;
-  const TaylorStatus s = pass(order_);
+  const TaylorStatus s = run_pass(order_, instr_);
   if (s == TaylorStatus::ok) complete_ = true;
   return s;
 }
@@ -315,20 +317,23 @@ namespace {
 // Σ_{j=lo..hi} a[j]·b[k−j], summed in order of increasing j (a single running sum: the
 // rounding, and with it every result, stays that of the plain recurrences; splitting the sum
 // into partial sums was measured ≈ 8 % faster at order 20 but moves the results by round-off).
-inline double conv(const double* a, const double* b, int k, int lo, int hi) {
-  double s = 0.0;
+template <class T>
+inline T conv(const T* a, const T* b, int k, int lo, int hi) {
+  T s = 0;
   for (int j = lo; j <= hi; ++j) s += a[j] * b[k - j];
   return s;
 }
 // Σ_{j=lo..hi} j·a[j]·b[k−j], the same way.
-inline double wconv(const double* a, const double* b, int k, int lo, int hi) {
-  double s = 0.0;
-  for (int j = lo; j <= hi; ++j) s += static_cast<double>(j) * a[j] * b[k - j];
+template <class T>
+inline T wconv(const T* a, const T* b, int k, int lo, int hi) {
+  T s = 0;
+  for (int j = lo; j <= hi; ++j) s += static_cast<T>(j) * a[j] * b[k - j];
   return s;
 }
 // Coefficient k of a unary operation with the constant c applied to a value whose coefficient k
 // is v (the shifts act on order 0 only).
-inline double unary(Op op, double c, int k, double v) {
+template <class T>
+inline T unary(Op op, double c, int k, T v) {
   switch (op) {
     case Op::neg: return -v;
     case Op::scale: return v * c;
@@ -341,7 +346,8 @@ inline double unary(Op op, double c, int k, double v) {
 }  // namespace
 
 // The fused unary operations of n applied to its value (fuse()).
-inline double TaylorTape::post(const Instr& n, int k, double v) {
+template <class T>
+inline T TaylorTape::post(const InstrT<T>& n, int k, T v) {
   for (int i = 0; i < n.npost; ++i) v = unary(n.post_op[i], n.post_c[i], k, v);
   return v;
 }
@@ -349,15 +355,17 @@ inline double TaylorTape::post(const Instr& n, int k, double v) {
 // One order of every recurrence. Every node refers to earlier nodes only, except the partner of
 // sin/cos and the square of tan, of which only orders < k are read. Terms that are zero by the
 // degree bounds are skipped (header comment): j ≤ d(a) for a[j], k − j ≤ d(b) for b[k − j].
-TaylorStatus TaylorTape::pass(int k) {
-  const double dk = static_cast<double>(k);
-  for (const Instr& n : instr_) {
+template <class T>
+TaylorStatus TaylorTape::run_pass(int k, const std::vector<InstrT<T>>& program) {
+  constexpr bool extended = !std::is_same_v<T, double>;
+  const T dk = static_cast<T>(k);
+  for (const InstrT<T>& n : program) {
     if (k > n.dy) continue;  // an exact zero, never written (set_order zeroed the storage)
     const std::int32_t id = n.id;
-    double* const y = n.y;
-    const double* const a = n.a;
-    const double* const b = n.b;
-    const double* const w = n.w;
+    T* const y = n.y;
+    const T* const a = n.a;
+    const T* const b = n.b;
+    const T* const w = n.w;
     switch (n.op) {
       case Op::constant:
       case Op::input: break;
@@ -375,7 +383,7 @@ TaylorStatus TaylorTape::pass(int k) {
       }
       case Op::square: {
         // Symmetric Cauchy product: half the multiplications.
-        double s = 2.0 * conv(a, a, k, std::max(0, k - n.da), (k + 1) / 2 - 1);
+        T s = 2.0 * conv(a, a, k, std::max(0, k - n.da), (k + 1) / 2 - 1);
         if (k % 2 == 0) s += a[k / 2] * a[k / 2];
         y[k] = post(n, k, s);
         break;
@@ -386,7 +394,7 @@ TaylorStatus TaylorTape::pass(int k) {
           if (b[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
           y[0] = a[0] / b[0];
         } else {
-          double s = a[k];
+          T s = a[k];
           const int hi = std::min(k, n.db);
           for (int j = 1; j <= hi; ++j) s -= b[j] * y[k - j];
           y[k] = s / b[0];
@@ -406,7 +414,14 @@ TaylorStatus TaylorTape::pass(int k) {
       case Op::sqrt: {
         // s = √a: s[k] = (a[k] − Σ_{j=1..k−1} s[j] s[k−j]) / (2 s[0]); a[0] = 0: one-sided
         // series of an even-order zero (header comment)
-        if (k == 0) {
+        if constexpr (extended) {
+          // the extended pass (expand_extended) has no one-sided series: it is not used there
+          if (k == 0 && !(a[0] > 0)) return fail(TaylorStatus::zero_sqrt, id);
+          if (k == 0) {
+            y[0] = std::sqrt(a[0]);
+            break;
+          }
+        } else if (k == 0) {
           lag_[static_cast<std::size_t>(id)] = 0;
           if (a[0] < 0.0) return fail(TaylorStatus::domain, id);
           if (a[0] == 0.0) {
@@ -417,10 +432,13 @@ TaylorStatus TaylorTape::pass(int k) {
           } else {
             y[0] = std::sqrt(a[0]);
           }
+          break;
         } else if (lag_[static_cast<std::size_t>(id)] != 0) {
           y[k] = lagged_sqrt(id, a, y, k);
-        } else {
-          double s = 2.0 * conv(y, y, k, 1, (k + 1) / 2 - 1);
+          break;
+        }
+        {
+          T s = 2.0 * conv(y, y, k, 1, (k + 1) / 2 - 1);
           if (k % 2 == 0) s += y[k / 2] * y[k / 2];
           y[k] = (a[k] - s) / (2.0 * y[0]);
         }
@@ -432,9 +450,9 @@ TaylorStatus TaylorTape::pass(int k) {
           if (a[0] == 0.0) return fail(TaylorStatus::zero_pow_base, id);
           y[0] = std::pow(a[0], n.c);
         } else {
-          double s = 0.0;
+          T s = 0.0;
           for (int j = std::max(0, k - n.da); j < k; ++j)
-            s += (n.c * static_cast<double>(k - j) - static_cast<double>(j)) * a[k - j] * y[j];
+            s += (static_cast<T>(n.c) * static_cast<T>(k - j) - static_cast<T>(j)) * a[k - j] * y[j];
           y[k] = s / (dk * a[0]);
         }
         break;
@@ -455,8 +473,8 @@ TaylorStatus TaylorTape::pass(int k) {
           if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
           y[0] = std::log(a[0]);
         } else {
-          double s = 0.0;
-          for (int j = std::max(1, k - n.da); j < k; ++j) s += static_cast<double>(j) * y[j] * a[k - j];
+          T s = 0.0;
+          for (int j = std::max(1, k - n.da); j < k; ++j) s += static_cast<T>(j) * y[j] * a[k - j];
           y[k] = (a[k] - s / dk) / a[0];
         }
         break;
@@ -468,7 +486,7 @@ TaylorStatus TaylorTape::pass(int k) {
         if (k == 0) {
           y[0] = n.op == Op::sin ? std::sin(a[0]) : std::cos(a[0]);
         } else {
-          const double s = wconv(a, w, k, 1, std::min(k, n.da));
+          const T s = wconv(a, w, k, 1, std::min(k, n.da));
           y[k] = n.op == Op::sin ? s / dk : -s / dk;
         }
         break;
@@ -501,20 +519,70 @@ TaylorStatus TaylorTape::pass(int k) {
             y[0] = n.op == Op::asin ? std::asin(a[0]) : std::acos(a[0]);
           }
         } else {
-          double num = 0.0;
+          T num = 0;
           if (n.op == Op::atan2) {
-            for (int j = 0; j < k; ++j) num += static_cast<double>(k - j) * (b[j] * a[k - j] - a[j] * b[k - j]);
+            for (int j = 0; j < k; ++j) num += static_cast<T>(k - j) * (b[j] * a[k - j] - a[j] * b[k - j]);
           } else {
             num = n.op == Op::acos ? -dk * a[k] : dk * a[k];
           }
           const int hi = std::min(k - 1, n.dw);
-          for (int j = 1; j <= hi; ++j) num -= w[j] * static_cast<double>(k - j) * y[k - j];
+          for (int j = 1; j <= hi; ++j) num -= w[j] * static_cast<T>(k - j) * y[k - j];
           y[k] = num / (dk * w[0]);
         }
         break;
       }
     }
     if (k == 0 && !std::isfinite(y[0])) return fail(TaylorStatus::non_finite, id);
+  }
+  return TaylorStatus::ok;
+}
+
+// Storage and program of the extended low orders (orders 0..L of every node, long double).
+void TaylorTape::link_extended(int L) {
+  ext_order_ = L;
+  const auto stride = static_cast<std::size_t>(L) + 1;
+  ext_coef_.assign(tape_.size() * stride, 0.0L);
+  for (std::size_t i = 0; i < tape_.size(); ++i)
+    if (tape_.nodes()[i].op == Op::constant) ext_coef_[i * stride] = tape_.nodes()[i].c;
+  long double* const C = ext_coef_.data();
+  auto at = [&](std::int32_t j) -> long double* { return j >= 0 ? C + static_cast<std::size_t>(j) * stride : nullptr; };
+  ext_instr_.clear();
+  ext_instr_.reserve(instr_.size());
+  for (const Instr& d : instr_) {
+    const Node& n = tape_.nodes()[static_cast<std::size_t>(d.id)];
+    const std::int32_t store = static_cast<std::int32_t>((d.y - coef_.data()) / static_cast<std::ptrdiff_t>(stride_));
+    InstrT<long double> e{d.op, d.id, at(store), at(n.a), at(n.b), at(n.aux), d.c, d.dy, d.da, d.db, d.dw, d.npost, {}, {}};
+    for (int i = 0; i < d.npost; ++i) {
+      e.post_op[i] = d.post_op[i];
+      e.post_c[i] = d.post_c[i];
+    }
+    ext_instr_.push_back(e);
+  }
+}
+
+TaylorStatus TaylorTape::expand_extended(int L, long double t0, const long double* x0) {
+  if (L < 0 || L > order_) throw std::invalid_argument("TaylorTape::expand_extended: 0 <= L <= order");
+  if (!lagged_.empty()) return TaylorStatus::zero_sqrt;  // the double expansion needed a one-sided √
+  if (L != ext_order_ || ext_instr_.size() != instr_.size()) link_extended(L);
+  const auto stride = static_cast<std::size_t>(L) + 1;
+  const auto& in = tape_.inputs();
+  const auto& out = tape_.outputs();
+  long double* tc = ext_coef_.data() + static_cast<std::size_t>(in[0]) * stride;
+  tc[0] = t0;
+  if (L >= 1) tc[1] = 1.0L;
+  for (int k = 2; k <= L; ++k) tc[k] = 0.0L;
+  for (int i = 0; i < num_states_; ++i) ext_coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride] = x0[i];
+  const std::int32_t failed = failed_node_;
+  for (int k = 0; k < L; ++k) {
+    if (const TaylorStatus s = run_pass(k, ext_instr_); s != TaylorStatus::ok) {
+      failed_node_ = failed;  // the double expansion stands
+      return s;
+    }
+    const long double inv = 1.0L / static_cast<long double>(k + 1);
+    for (int i = 0; i < num_states_; ++i) {
+      const long double f = ext_coef_[static_cast<std::size_t>(out[static_cast<std::size_t>(i)]) * stride + static_cast<std::size_t>(k)];
+      ext_coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride + static_cast<std::size_t>(k) + 1] = f * inv;
+    }
   }
   return TaylorStatus::ok;
 }

@@ -105,6 +105,18 @@ class TaylorTape {
   TaylorStatus expand(double t0, const double* x0, bool all_nodes_to_order_K = false);
   // Evaluates all nodes at order K (observed functions then have degree-K polynomials).
   TaylorStatus complete();
+
+  // Orders 0..L (L ≤ K) of every node once more, in long double (64-bit significand on x86),
+  // at (t0, x0) — x0 may carry bits below a double's (a compensated state). The stepper uses
+  // them for the lowest orders of its polynomial when the tolerance is near double round-off:
+  // there the rounding of the lowest coefficients (the acceleration and its derivatives), which
+  // repeats from step to step on a periodic orbit, is what limits the accuracy
+  // (tests/verification_tsi, Kepler order 25).
+  // Fails (non-ok, nothing else changed) where the double expansion needed a one-sided √.
+  TaylorStatus expand_extended(int L, long double t0, const long double* x0);
+  const long double* extended_state_series(int i) const {
+    return ext_coef_.data() + static_cast<std::size_t>(tape_.inputs()[static_cast<std::size_t>(1 + i)]) * static_cast<std::size_t>(ext_order_ + 1);
+  }
   bool complete_to_order_K() const { return complete_; }
 
   double expansion_time() const { return t0_; }
@@ -133,7 +145,6 @@ class TaylorTape {
   }
 
  private:
-  TaylorStatus pass(int k);  // every operation node at order k
   void close_states(int k);  // x_i[k+1] = (dx_i/dt)[k] / (k+1)
   void link();
   void compute_degrees();
@@ -153,13 +164,14 @@ class TaylorTape {
   std::vector<int> deg_;                // degree bound of every node
   // The program with its coefficient pointers resolved (rebuilt by set_order): the per-node
   // overhead of a pass (index arithmetic, node lookup) dominated the cost at orders ≤ 30.
-  struct Instr {
+  template <class T>
+  struct InstrT {
     Op op;
     std::int32_t id;
-    double* y;
-    const double* a;
-    const double* b;
-    const double* w;
+    T* y;
+    const T* a;
+    const T* b;
+    const T* w;
     double c;
     int dy, da, db, dw;  // degree bounds of the node and of its arguments (unbounded() if none)
     // fused unary operations applied to the value, in order, before it is stored (header)
@@ -168,6 +180,7 @@ class TaylorTape {
     Op post_op[max_post];
     double post_c[max_post];
   };
+  using Instr = InstrT<double>;
   // The live operation nodes in evaluation order, after fusion; `store[i]` is the node whose
   // storage the i-th one writes (itself, or the last unary operation fused into it).
   struct Fused {
@@ -179,7 +192,15 @@ class TaylorTape {
   };
   std::vector<Fused> fused_;
   void fuse();
-  static double post(const Instr& n, int k, double v);
+  template <class T>
+  static T post(const InstrT<T>& n, int k, T v);
+  template <class T>
+  TaylorStatus run_pass(int k, const std::vector<InstrT<T>>& program);  // every instruction at order k
+  // extended-precision low orders (expand_extended)
+  int ext_order_ = -1;
+  std::vector<long double> ext_coef_;
+  std::vector<InstrT<long double>> ext_instr_;
+  void link_extended(int L);
   std::vector<Instr> instr_;
   double t0_ = 0.0;
   bool complete_ = false;
