@@ -80,8 +80,8 @@ struct TaylorOptions {
   // below a double's added in the compensated sum: the rounding of X(1)…X(L), repeated from step
   // to step on a periodic orbit, otherwise limits tolerances near round-off. −1 = auto: 6 when
   // rtol < 1e-14 (it costs ≈ ((L+1)/(K+1))² of an expansion, in long double), else 0 (off).
-  // Kepler, 100 periods at rtol 1e-15/1e-16, orders 18–26: position error 4.5e-12 at order 25
-  // without, ≤ 5.8e-13 with L = 6 (L = 3: 1.6e-12, L = 4: up to 1.9e-12).
+  // Kepler, 100 periods at rtol 1e-15/1e-16, orders 18, 20, 22–26: position error 4.5e-12 at order 25
+  // without, ≤ 5.2e-13 with L = 6 (L = 3: 1.6e-12, L = 4: up to 1.9e-12).
   int extended_low_orders = -1;
   static constexpr int max_order = 60;
 };
