@@ -1,11 +1,14 @@
 // Golden-output tests: run the real binary on each case of tests/golden/cases.csv and compare
 // every CSV stored in tests/golden/<case>/ with the fresh output (trajopt's own comparison,
-// with the tolerance of that case: it reflects the integrator accuracy, not looser).
+// with the tolerance of that case: it reflects the integrator accuracy, not looser), and the
+// expectations of summary_expect.csv where a case has one.
 // Regenerate with scripts/update-golden, then review the diff before committing.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -52,8 +55,29 @@ TEST_P(Golden, OutputsMatch) {
   ASSERT_TRUE(WIFEXITED(rc)) << cmd;
   ASSERT_EQ(WEXITSTATUS(rc), 0) << cmd << "\n" << slurp(out.string() + ".log");
   int compared = 0;
+  // summary_expect.csv (hand-written, for a run whose path may legitimately move, e.g. an MBH
+  // optimum along its flat valley): rows key,value[,rtol,atol] checked against summary.csv —
+  // numerically when a tolerance is given, as text otherwise.
+  if (fs::exists(golden / "summary_expect.csv")) {
+    const auto expect = trajopt::output::parse_csv(slurp(golden / "summary_expect.csv"));
+    std::map<std::string, std::string> summary;
+    for (const auto& r : trajopt::output::parse_csv(slurp(out / "summary.csv")).rows)
+      if (r.size() >= 2) summary[r[0]] = r[1];
+    for (const auto& r : expect.rows) {
+      ASSERT_GE(r.size(), 2u);
+      const auto it = summary.find(r[0]);
+      ASSERT_NE(it, summary.end()) << "summary.csv has no key " << r[0];
+      if (r.size() >= 4 && !r[2].empty()) {
+        const double v = std::stod(it->second), e = std::stod(r[1]);
+        EXPECT_LE(std::fabs(v - e), std::stod(r[3]) + std::stod(r[2]) * std::fabs(e)) << r[0] << " = " << it->second;
+      } else {
+        EXPECT_EQ(it->second, r[1]) << r[0];
+      }
+    }
+    ++compared;
+  }
   for (const auto& entry : fs::directory_iterator(golden)) {
-    if (entry.path().extension() != ".csv") continue;
+    if (entry.path().extension() != ".csv" || entry.path().filename() == "summary_expect.csv") continue;
     const fs::path actual = out / entry.path().filename();
     ASSERT_TRUE(fs::exists(actual)) << actual << " was not written";
     trajopt::output::CompareOptions opt;
