@@ -140,12 +140,6 @@ TEST(TaylorFusion, FusedChainsGiveTheClosedFormWithFewerInstructions) {
   }
 }
 
-}  // namespace
-}  // namespace trajopt::taylor
-
-namespace trajopt::taylor {
-namespace {
-
 // Extended low orders (TaylorTape::expand_extended): x' = x, x(0) = 1/3 has X(k) = (1/3)/k!;
 // in long double the coefficients are exact to a long double's rounding (≈ 5e-20 per order),
 // 2 000× below a double's, and they agree with the double expansion to the double's rounding.

@@ -63,23 +63,36 @@ TaylorTape& TaylorTape::operator=(const TaylorTape& o) {
   return *this;
 }
 
-// Resolves the coefficient pointers of the program (after coef_ was (re)allocated or copied).
-void TaylorTape::link() {
-  ext_order_ = -1;  // the extended program refers to instr_ (expand_extended re-links it)
-  instr_.clear();
-  instr_.reserve(fused_.size());
-  double* const C = coef_.data();
+// The fused program with its coefficient pointers resolved into storage `base` (node-major,
+// `stride` coefficients per node): instr_ over coef_, ext_instr_ over ext_coef_.
+template <class T>
+void TaylorTape::build_program(T* base, std::size_t stride, std::vector<InstrT<T>>& out) const {
+  out.clear();
+  out.reserve(fused_.size());  // keeps its capacity: no allocation on a re-link
   for (const Fused& f : fused_) {
     const Node& n = tape_.nodes()[static_cast<std::size_t>(f.id)];
-    auto at = [&](std::int32_t j) -> double* { return j >= 0 ? C + static_cast<std::size_t>(j) * stride_ : nullptr; };
+    auto at = [&](std::int32_t j) -> T* { return j >= 0 ? base + static_cast<std::size_t>(j) * stride : nullptr; };
     auto d = [&](std::int32_t j) { return j >= 0 ? deg_[static_cast<std::size_t>(j)] : 0; };
-    Instr in{n.op, f.id, at(f.store), at(n.a), at(n.b), at(n.aux), n.c, d(f.id), d(n.a), d(n.b), d(n.aux), f.npost, {}, {}};
+    InstrT<T> in{n.op, f.id, at(f.store), at(n.a), at(n.b), at(n.aux), n.c, d(f.id), d(n.a), d(n.b), d(n.aux), f.npost, {}, {}};
     for (int i = 0; i < f.npost; ++i) {
       in.post_op[i] = f.post_op[i];
       in.post_c[i] = f.post_c[i];
     }
-    instr_.push_back(in);
+    out.push_back(in);
   }
+}
+
+// Constants: their value at order 0 of `base` (zero above, written once).
+template <class T>
+void TaylorTape::write_constants(T* base, std::size_t stride) const {
+  for (std::size_t i = 0; i < tape_.size(); ++i)
+    if (tape_.nodes()[i].op == Op::constant) base[i * stride] = tape_.nodes()[i].c;
+}
+
+// Resolves the coefficient pointers of the program (after coef_ was (re)allocated or copied).
+void TaylorTape::link() {
+  ext_order_ = -1;  // stale with the constants and storage; expand_extended re-links it
+  build_program(coef_.data(), stride_, instr_);
 }
 
 namespace {
@@ -193,9 +206,7 @@ void TaylorTape::set_order(int order) {
   coef_.assign(tape_.size() * stride_, 0.0);
   prev_states_.assign(static_cast<std::size_t>(num_states_) * stride_, 0.0);
   link();
-  // Constants: value at order 0, zero above, written once.
-  for (std::size_t i = 0; i < tape_.size(); ++i)
-    if (tape_.nodes()[i].op == Op::constant) coef_[i * stride_] = tape_.nodes()[i].c;
+  write_constants(coef_.data(), stride_);
   complete_ = false;
 }
 
@@ -204,8 +215,7 @@ void TaylorTape::update_constants(const std::vector<double>& c) {
   for (Fused& f : fused_)
     for (int i = 0; i < f.npost; ++i) f.post_c[i] = c[static_cast<std::size_t>(f.post_id[i])];
   link();  // instr_ keeps its capacity
-  for (std::size_t i = 0; i < tape_.size(); ++i)
-    if (tape_.nodes()[i].op == Op::constant) coef_[i * stride_] = tape_.nodes()[i].c;
+  write_constants(coef_.data(), stride_);
   complete_ = false;
   failed_node_ = -1;
 }
@@ -542,22 +552,8 @@ void TaylorTape::link_extended(int L) {
   ext_order_ = L;
   const auto stride = static_cast<std::size_t>(L) + 1;
   ext_coef_.assign(tape_.size() * stride, 0.0L);
-  for (std::size_t i = 0; i < tape_.size(); ++i)
-    if (tape_.nodes()[i].op == Op::constant) ext_coef_[i * stride] = tape_.nodes()[i].c;
-  long double* const C = ext_coef_.data();
-  auto at = [&](std::int32_t j) -> long double* { return j >= 0 ? C + static_cast<std::size_t>(j) * stride : nullptr; };
-  ext_instr_.clear();
-  ext_instr_.reserve(instr_.size());
-  for (const Instr& d : instr_) {
-    const Node& n = tape_.nodes()[static_cast<std::size_t>(d.id)];
-    const std::int32_t store = static_cast<std::int32_t>((d.y - coef_.data()) / static_cast<std::ptrdiff_t>(stride_));
-    InstrT<long double> e{d.op, d.id, at(store), at(n.a), at(n.b), at(n.aux), d.c, d.dy, d.da, d.db, d.dw, d.npost, {}, {}};
-    for (int i = 0; i < d.npost; ++i) {
-      e.post_op[i] = d.post_op[i];
-      e.post_c[i] = d.post_c[i];
-    }
-    ext_instr_.push_back(e);
-  }
+  write_constants(ext_coef_.data(), stride);
+  build_program(ext_coef_.data(), stride, ext_instr_);
 }
 
 TaylorStatus TaylorTape::expand_extended(int L, long double t0, const long double* x0) {

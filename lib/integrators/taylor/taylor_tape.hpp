@@ -201,6 +201,10 @@ class TaylorTape {
   std::vector<long double> ext_coef_;
   std::vector<InstrT<long double>> ext_instr_;
   void link_extended(int L);
+  template <class T>
+  void build_program(T* base, std::size_t stride, std::vector<InstrT<T>>& out) const;
+  template <class T>
+  void write_constants(T* base, std::size_t stride) const;
   std::vector<Instr> instr_;
   double t0_ = 0.0;
   bool complete_ = false;
