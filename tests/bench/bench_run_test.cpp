@@ -10,17 +10,13 @@
 #include <sstream>
 
 #include "output/csv.hpp"
+#include "support/slurp.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using trajopt::testing::slurp;
 
 int run(const std::string& args, const fs::path& out) {
   const std::string cmd = std::string(TRAJOPT_EXE) + " bench " + args + " --quiet --out " + out.string() +

@@ -28,6 +28,7 @@
 #include "ode/two_body.hpp"
 #include "output/csv.hpp"
 #include "scenario/load.hpp"
+#include "support/slurp.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,12 +39,7 @@ std::string scenario_path(const std::string& name) {
   return std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/verification/" + name + ".yaml";
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using trajopt::testing::slurp;
 
 struct BenchRun {
   int rc = -1;

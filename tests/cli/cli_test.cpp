@@ -16,6 +16,7 @@
 
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
+#include "support/slurp.hpp"
 
 namespace fs = std::filesystem;
 
@@ -54,12 +55,7 @@ class Sandbox {
     r.err = slurp(err);
     return r;
   }
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  static std::string slurp(const fs::path& p) { return trajopt::testing::slurp(p); }
 
  private:
   fs::path dir_;

@@ -15,17 +15,13 @@
 
 #include "output/csv.hpp"
 #include "output/csv_compare.hpp"
+#include "support/slurp.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using trajopt::testing::slurp;
 
 struct GoldenCase {
   std::string name, command, scenario, args;

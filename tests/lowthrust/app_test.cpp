@@ -13,6 +13,7 @@
 
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
+#include "support/slurp.hpp"
 
 namespace {
 
@@ -38,12 +39,7 @@ Run run(const std::string& args, const fs::path& dir) {
   return r;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using trajopt::testing::slurp;
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("trajopt_lowthrust_" + name + "_" + std::to_string(::getpid()));

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "output/csv.hpp"
+#include "support/slurp.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,12 +29,7 @@ const std::string baseline = std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/mav_b
 const std::vector<std::string> small = {"--seed", "3", "--set", "optimiser.hops=12", "--set", "optimiser.chains=2",
                                         "--set", "optimiser.max_wall_s=600"};
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using trajopt::testing::slurp;
 
 class Dir {
  public:

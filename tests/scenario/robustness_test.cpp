@@ -8,18 +8,14 @@
 
 #include "scenario/load.hpp"
 #include "scenario_test_util.hpp"
+#include "support/slurp.hpp"
 
 using namespace trajopt::scenario;
 using trajopt::scenario::testing::TempDir;
 
 namespace {
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using trajopt::testing::slurp;
 
 // Returns true if loaded, false on ScenarioError; any other exception fails the test.
 bool try_load(const std::string& path) {

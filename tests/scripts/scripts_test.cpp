@@ -21,6 +21,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "support/slurp.hpp"
 
 namespace fs = std::filesystem;
 
@@ -34,12 +35,7 @@ const std::string kHeader =
 
 std::string scenario(const std::string& name) { return kSrc + "/scenarios/verification/" + name + ".yaml"; }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using trajopt::testing::slurp;
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
