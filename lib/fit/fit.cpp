@@ -645,13 +645,19 @@ std::vector<SectionStats> interval_stats(const std::string& q, const std::vector
   return out;
 }
 
-std::vector<double> refine(const std::vector<double>& breaks, const std::vector<bool>& split, double min_spacing) {
+// Halves the intervals marked in `split` (those at least twice the minimum spacing wide) after
+// refinement round `iteration`. false, breaks unchanged: nothing marked, the refinement budget
+// spent, or no marked interval wide enough — the refinement loop ends.
+bool refine(std::vector<double>& breaks, const std::vector<bool>& split, int iteration, const FitOptions& o) {
+  if (std::none_of(split.begin(), split.end(), [](bool b) { return b; }) || iteration >= o.max_refinements) return false;
   std::vector<double> nb{breaks.front()};
   for (std::size_t k = 0; k + 1 < breaks.size(); ++k) {
-    if (split[k] && breaks[k + 1] - breaks[k] >= 2 * min_spacing) nb.push_back(0.5 * (breaks[k] + breaks[k + 1]));
+    if (split[k] && breaks[k + 1] - breaks[k] >= 2 * o.min_knot_spacing_km) nb.push_back(0.5 * (breaks[k] + breaks[k + 1]));
     nb.push_back(breaks[k + 1]);
   }
-  return nb;
+  if (nb.size() == breaks.size()) return false;
+  breaks = std::move(nb);
+  return true;
 }
 
 void fit_bsplines(const FitData& d, const FitOptions& o, AtmosphereFit& out) {
@@ -671,12 +677,8 @@ void fit_bsplines(const FitData& d, const FitOptions& o, AtmosphereFit& out) {
     fT = fit_spline(h, d.temperature_k, br, o, out.solves);
     stT = interval_stats("temperature_k", h, br, fT.residual, sT, cr);
     std::vector<bool> split(stT.size());
-    bool any = false;
-    for (std::size_t k = 0; k < stT.size(); ++k) any |= (split[k] = stT[k].checked && !stT[k].pass);
-    if (!any || it >= o.max_refinements) break;
-    auto nb = refine(br, split, o.min_knot_spacing_km);
-    if (nb.size() == br.size()) break;
-    br = std::move(nb);
+    for (std::size_t k = 0; k < stT.size(); ++k) split[k] = stT[k].checked && !stT[k].pass;
+    if (!refine(br, split, it, o)) break;
   }
   fT.record.what = "temperature B-spline";
   out.final_solves.push_back(fT.record);
@@ -700,7 +702,6 @@ void fit_bsplines(const FitData& d, const FitOptions& o, AtmosphereFit& out) {
     ds = {};
     density_domain_stats(d, lnfit, ref, cr, ds, row);
     std::vector<bool> split(stL.size());
-    bool any = false;
     std::vector<double> ss(stL.size(), 0.0);
     std::size_t r = 0;
     for (std::size_t k = 0; k < stL.size(); ++k) {
@@ -721,11 +722,7 @@ void fit_bsplines(const FitData& d, const FitOptions& o, AtmosphereFit& out) {
         acc += ss[k];
       }
     }
-    for (bool s : split) any |= s;
-    if (!any || it >= o.max_refinements) break;
-    auto nb = refine(br, split, o.min_knot_spacing_km);
-    if (nb.size() == br.size()) break;
-    br = std::move(nb);
+    if (!refine(br, split, it, o)) break;
   }
   fL.record.what = "log density B-spline";
   out.final_solves.push_back(fL.record);
