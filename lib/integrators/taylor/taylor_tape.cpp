@@ -1,6 +1,7 @@
 #include "integrators/taylor/taylor_tape.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
@@ -324,21 +325,35 @@ TaylorStatus TaylorTape::complete() {
 }
 
 namespace {
-// Σ_{j=lo..hi} a[j]·b[k−j], summed in order of increasing j (a single running sum: the
-// rounding, and with it every result, stays that of the plain recurrences; splitting the sum
-// into partial sums was measured ≈ 8 % faster at order 20 but moves the results by round-off).
-template <class T>
-inline T conv(const T* a, const T* b, int k, int lo, int hi) {
-  T s = 0;
-  for (int j = lo; j <= hi; ++j) s += a[j] * b[k - j];
+// s + Σ_{j=lo..hi} term(j), term by term in increasing j (a single running sum: the rounding, and
+// with it every result, stays that of the plain recurrences; splitting the sum into partial
+// sums was measured ≈ 8 % faster at order 20 but moves the results by round-off).
+// With a compile-time order (KC ≥ 0, run_pass_at) and bounds equal to the full ones FLO..FHI
+// (no degree bound cuts the sum), the sum is unrolled at compile time: no loop and no loop-exit
+// branch, whose misprediction — once per recurrence per order, since the trip count changes
+// with k — costs about as much as the arithmetic at low orders. Same terms, same order.
+template <int KC, int FLO, int FHI, class T, class Term>
+inline T accumulate(T s, int lo, int hi, Term&& term) {
+  if constexpr (KC >= 0 && FHI >= FLO) {
+    if (lo == FLO && hi == FHI) {
+      [&]<int... J>(std::integer_sequence<int, J...>) {
+        ((s += term(FLO + J)), ...);
+      }(std::make_integer_sequence<int, FHI - FLO + 1>{});
+      return s;
+    }
+  }
+  for (int j = lo; j <= hi; ++j) s += term(j);
   return s;
 }
+// Σ_{j=lo..hi} a[j]·b[k−j] (full bounds FLO..FHI for a compile-time order KC, as above)
+template <int KC, int FLO, int FHI, class T>
+inline T conv(const T* a, const T* b, int k, int lo, int hi) {
+  return accumulate<KC, FLO, FHI>(T(0), lo, hi, [&](int j) { return a[j] * b[k - j]; });
+}
 // Σ_{j=lo..hi} j·a[j]·b[k−j], the same way.
-template <class T>
+template <int KC, int FLO, int FHI, class T>
 inline T wconv(const T* a, const T* b, int k, int lo, int hi) {
-  T s = 0;
-  for (int j = lo; j <= hi; ++j) s += static_cast<T>(j) * a[j] * b[k - j];
-  return s;
+  return accumulate<KC, FLO, FHI>(T(0), lo, hi, [&](int j) { return static_cast<T>(j) * a[j] * b[k - j]; });
 }
 // Coefficient k of a unary operation with the constant c applied to a value whose coefficient k
 // is v (the shifts act on order 0 only).
@@ -365,17 +380,125 @@ inline T TaylorTape::post(const InstrT<T>& n, int k, T v) {
 // One order of every recurrence. Every node refers to earlier nodes only, except the partner of
 // sin/cos and the square of tan, of which only orders < k are read. Terms that are zero by the
 // degree bounds are skipped (header comment): j ≤ d(a) for a[j], k − j ≤ d(b) for b[k − j].
+// The recurrences of pow, exp, log and the trigonometric functions at order k: out of line and
+// with run-time loops, so the unrolled passes stay small (they are rare in the models' tapes;
+// unrolling them too made the order-20/30 passes of the ascent slower, by instruction-cache
+// misses).
 template <class T>
-TaylorStatus TaylorTape::run_pass(int k, const std::vector<InstrT<T>>& program) {
-  constexpr bool extended = !std::is_same_v<T, double>;
+[[gnu::noinline]] TaylorStatus TaylorTape::transcendental(const InstrT<T>& n, int k) {
   const T dk = static_cast<T>(k);
+  const std::int32_t id = n.id;
+  T* const y = n.y;
+  const T* const a = n.a;
+  const T* const b = n.b;
+  const T* const w = n.w;
+  switch (n.op) {
+    case Op::pow: {
+      // p = a^α: p[k] = Σ_{j=0..k−1} (α(k−j) − j) a[k−j] p[j] / (k a[0])  (eq. 6.85)
+      if (k == 0) {
+        if (a[0] == 0.0) return fail(TaylorStatus::zero_pow_base, id);
+        y[0] = std::pow(a[0], n.c);
+      } else {
+        const T s = accumulate<-1, 0, 0>(T(0), std::max(0, k - n.da), k - 1, [&](int j) {
+          return (static_cast<T>(n.c) * static_cast<T>(k - j) - static_cast<T>(j)) * a[k - j] * y[j];
+        });
+        y[k] = s / (dk * a[0]);
+      }
+      break;
+    }
+    case Op::exp: {
+      // e[k] = (1/k) Σ_{j=1..k} j a[j] e[k−j]  (eq. 6.86)
+      if (k == 0) {
+        y[0] = std::exp(a[0]);
+      } else {
+        y[k] = wconv<-1, 0, 0>(a, y, k, 1, std::min(k, n.da)) / dk;
+      }
+      break;
+    }
+    case Op::log: {
+      // l[k] = (a[k] − (1/k) Σ_{j=1..k−1} j l[j] a[k−j]) / a[0]
+      if (k == 0) {
+        if (a[0] < 0.0) return fail(TaylorStatus::domain, id);
+        if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
+        y[0] = std::log(a[0]);
+      } else {
+        const T s = accumulate<-1, 0, 0>(T(0), std::max(1, k - n.da), k - 1,
+                                              [&](int j) { return static_cast<T>(j) * y[j] * a[k - j]; });
+        y[k] = (a[k] - s / dk) / a[0];
+      }
+      break;
+    }
+    case Op::sin:
+    case Op::cos: {
+      // s[k] = (1/k) Σ j a[j] c[k−j];  c[k] = −(1/k) Σ j a[j] s[k−j]  (eqs. 6.87–6.88); each
+      // reads its partner at orders < k only, so the pair can be evaluated in either order.
+      if (k == 0) {
+        y[0] = n.op == Op::sin ? std::sin(a[0]) : std::cos(a[0]);
+      } else {
+        const T s = wconv<-1, 0, 0>(a, w, k, 1, std::min(k, n.da));
+        y[k] = n.op == Op::sin ? s / dk : -s / dk;
+      }
+      break;
+    }
+    case Op::tan: {
+      // t' = a'(1 + t²), q = t²: t[k] = a[k] + (1/k) Σ_{j=1..k} j a[j] q[k−j]
+      if (k == 0) {
+        y[0] = std::tan(a[0]);
+      } else {
+        y[k] = a[k] + wconv<-1, 0, 0>(a, w, k, 1, std::min(k, n.da)) / dk;
+      }
+      break;
+    }
+    case Op::atan:
+    case Op::asin:
+    case Op::acos:
+    case Op::atan2: {
+      // y' · d = N, with d = aux and N = a' (atan, asin), −a' (acos), x y' − y x' (atan2).
+      // Coefficient k−1 of y'·d: Σ_{j=0..k−1} d[j] (k−j) y[k−j] = N[k−1], hence
+      // y[k] = (N[k−1] − Σ_{j=1..k−1} d[j] (k−j) y[k−j]) / (k d[0]).
+      if (k == 0) {
+        if (n.op == Op::atan2) {
+          if (a[0] == 0.0 && b[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
+          y[0] = std::atan2(a[0], b[0]);
+        } else if (n.op == Op::atan) {
+          y[0] = std::atan(a[0]);
+        } else {
+          if (std::fabs(a[0]) > 1.0) return fail(TaylorStatus::domain, id);
+          if (std::fabs(a[0]) == 1.0) return fail(TaylorStatus::zero_sqrt, id);  // √(1 − a²) = 0 divides
+          y[0] = n.op == Op::asin ? std::asin(a[0]) : std::acos(a[0]);
+        }
+      } else {
+        T num = 0;
+        if (n.op == Op::atan2) {
+          num = accumulate<-1, 0, 0>(T(0), 0, k - 1,
+                                         [&](int j) { return static_cast<T>(k - j) * (b[j] * a[k - j] - a[j] * b[k - j]); });
+        } else {
+          num = n.op == Op::acos ? -dk * a[k] : dk * a[k];
+        }
+        num = accumulate<-1, 0, 0>(num, 1, std::min(k - 1, n.dw), [&](int j) { return -(w[j] * static_cast<T>(k - j) * y[k - j]); });
+        y[k] = num / (dk * w[0]);
+      }
+      break;
+    }
+    default: break;
+  }
+  return TaylorStatus::ok;
+}
+
+// KC ≥ 0: the pass of order KC, with the sums unrolled at compile time (accumulate()); KC = −1:
+// any order k_arg.
+// flatten: the sums, their terms and post() inlined whatever the size of the function (GCC's
+// inliner gives up on the unrolled passes otherwise, and the calls cost more than the sums).
+template <class T, int KC>
+[[gnu::flatten]] TaylorStatus TaylorTape::run_pass_at(int k_arg, const std::vector<InstrT<T>>& program) {
+  constexpr bool extended = !std::is_same_v<T, double>;
+  const int k = KC >= 0 ? KC : k_arg;
   for (const InstrT<T>& n : program) {
     if (k > n.dy) continue;  // an exact zero, never written (set_order zeroed the storage)
     const std::int32_t id = n.id;
     T* const y = n.y;
     const T* const a = n.a;
     const T* const b = n.b;
-    const T* const w = n.w;
     switch (n.op) {
       case Op::constant:
       case Op::input: break;
@@ -388,12 +511,12 @@ TaylorStatus TaylorTape::run_pass(int k, const std::vector<InstrT<T>>& program) 
       case Op::rsub: y[k] = post(n, k, unary(n.op, n.c, k, a[k])); break;
       case Op::mul: {
         // Cauchy product (seed-000 digest eq. 6.83).
-        y[k] = post(n, k, conv(a, b, k, std::max(0, k - n.db), std::min(k, n.da)));
+        y[k] = post(n, k, conv<KC, 0, KC>(a, b, k, std::max(0, k - n.db), std::min(k, n.da)));
         break;
       }
       case Op::square: {
         // Symmetric Cauchy product: half the multiplications.
-        T s = 2.0 * conv(a, a, k, std::max(0, k - n.da), (k + 1) / 2 - 1);
+        T s = 2.0 * conv<KC, 0, (KC + 1) / 2 - 1>(a, a, k, std::max(0, k - n.da), (k + 1) / 2 - 1);
         if (k % 2 == 0) s += a[k / 2] * a[k / 2];
         y[k] = post(n, k, s);
         break;
@@ -404,9 +527,8 @@ TaylorStatus TaylorTape::run_pass(int k, const std::vector<InstrT<T>>& program) 
           if (b[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
           y[0] = a[0] / b[0];
         } else {
-          T s = a[k];
-          const int hi = std::min(k, n.db);
-          for (int j = 1; j <= hi; ++j) s -= b[j] * y[k - j];
+          // s − p is exactly s + (−p): the same rounding as subtracting term by term
+          const T s = accumulate<KC, 1, KC>(a[k], 1, std::min(k, n.db), [&](int j) { return -(b[j] * y[k - j]); });
           y[k] = s / b[0];
         }
         break;
@@ -417,7 +539,7 @@ TaylorStatus TaylorTape::run_pass(int k, const std::vector<InstrT<T>>& program) 
           if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
           y[0] = n.c / a[0];
         } else {
-          y[k] = -conv(a, y, k, 1, std::min(k, n.da)) / a[0];
+          y[k] = -conv<KC, 1, KC>(a, y, k, 1, std::min(k, n.da)) / a[0];
         }
         break;
       }
@@ -448,103 +570,37 @@ TaylorStatus TaylorTape::run_pass(int k, const std::vector<InstrT<T>>& program) 
           break;
         }
         {
-          T s = 2.0 * conv(y, y, k, 1, (k + 1) / 2 - 1);
+          T s = 2.0 * conv<KC, 1, (KC + 1) / 2 - 1>(y, y, k, 1, (k + 1) / 2 - 1);
           if (k % 2 == 0) s += y[k / 2] * y[k / 2];
           y[k] = (a[k] - s) / (2.0 * y[0]);
         }
         break;
       }
-      case Op::pow: {
-        // p = a^α: p[k] = Σ_{j=0..k−1} (α(k−j) − j) a[k−j] p[j] / (k a[0])  (eq. 6.85)
-        if (k == 0) {
-          if (a[0] == 0.0) return fail(TaylorStatus::zero_pow_base, id);
-          y[0] = std::pow(a[0], n.c);
-        } else {
-          T s = 0.0;
-          for (int j = std::max(0, k - n.da); j < k; ++j)
-            s += (static_cast<T>(n.c) * static_cast<T>(k - j) - static_cast<T>(j)) * a[k - j] * y[j];
-          y[k] = s / (dk * a[0]);
-        }
+      default:
+        if (const TaylorStatus st = transcendental(n, k); st != TaylorStatus::ok) return st;
         break;
-      }
-      case Op::exp: {
-        // e[k] = (1/k) Σ_{j=1..k} j a[j] e[k−j]  (eq. 6.86)
-        if (k == 0) {
-          y[0] = std::exp(a[0]);
-        } else {
-          y[k] = wconv(a, y, k, 1, std::min(k, n.da)) / dk;
-        }
-        break;
-      }
-      case Op::log: {
-        // l[k] = (a[k] − (1/k) Σ_{j=1..k−1} j l[j] a[k−j]) / a[0]
-        if (k == 0) {
-          if (a[0] < 0.0) return fail(TaylorStatus::domain, id);
-          if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
-          y[0] = std::log(a[0]);
-        } else {
-          T s = 0.0;
-          for (int j = std::max(1, k - n.da); j < k; ++j) s += static_cast<T>(j) * y[j] * a[k - j];
-          y[k] = (a[k] - s / dk) / a[0];
-        }
-        break;
-      }
-      case Op::sin:
-      case Op::cos: {
-        // s[k] = (1/k) Σ j a[j] c[k−j];  c[k] = −(1/k) Σ j a[j] s[k−j]  (eqs. 6.87–6.88); each
-        // reads its partner at orders < k only, so the pair can be evaluated in either order.
-        if (k == 0) {
-          y[0] = n.op == Op::sin ? std::sin(a[0]) : std::cos(a[0]);
-        } else {
-          const T s = wconv(a, w, k, 1, std::min(k, n.da));
-          y[k] = n.op == Op::sin ? s / dk : -s / dk;
-        }
-        break;
-      }
-      case Op::tan: {
-        // t' = a'(1 + t²), q = t²: t[k] = a[k] + (1/k) Σ_{j=1..k} j a[j] q[k−j]
-        if (k == 0) {
-          y[0] = std::tan(a[0]);
-        } else {
-          y[k] = a[k] + wconv(a, w, k, 1, std::min(k, n.da)) / dk;
-        }
-        break;
-      }
-      case Op::atan:
-      case Op::asin:
-      case Op::acos:
-      case Op::atan2: {
-        // y' · d = N, with d = aux and N = a' (atan, asin), −a' (acos), x y' − y x' (atan2).
-        // Coefficient k−1 of y'·d: Σ_{j=0..k−1} d[j] (k−j) y[k−j] = N[k−1], hence
-        // y[k] = (N[k−1] − Σ_{j=1..k−1} d[j] (k−j) y[k−j]) / (k d[0]).
-        if (k == 0) {
-          if (n.op == Op::atan2) {
-            if (a[0] == 0.0 && b[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
-            y[0] = std::atan2(a[0], b[0]);
-          } else if (n.op == Op::atan) {
-            y[0] = std::atan(a[0]);
-          } else {
-            if (std::fabs(a[0]) > 1.0) return fail(TaylorStatus::domain, id);
-            if (std::fabs(a[0]) == 1.0) return fail(TaylorStatus::zero_sqrt, id);  // √(1 − a²) = 0 divides
-            y[0] = n.op == Op::asin ? std::asin(a[0]) : std::acos(a[0]);
-          }
-        } else {
-          T num = 0;
-          if (n.op == Op::atan2) {
-            for (int j = 0; j < k; ++j) num += static_cast<T>(k - j) * (b[j] * a[k - j] - a[j] * b[k - j]);
-          } else {
-            num = n.op == Op::acos ? -dk * a[k] : dk * a[k];
-          }
-          const int hi = std::min(k - 1, n.dw);
-          for (int j = 1; j <= hi; ++j) num -= w[j] * static_cast<T>(k - j) * y[k - j];
-          y[k] = num / (dk * w[0]);
-        }
-        break;
-      }
     }
     if (k == 0 && !std::isfinite(y[0])) return fail(TaylorStatus::non_finite, id);
   }
   return TaylorStatus::ok;
+}
+
+// Orders 0..kMaxUnrolledOrder of the double pass run with a compile-time order (run_pass_at<double, k>),
+// higher ones and the long-double pass with the order as a run-time value. Measured on the
+// ascent's 12 modes (bench_tsi_expand, one expansion of every mode; caps 8…40 tried): the cap 12
+// takes 20–25 % off an order-10 expansion and 10–15 % off order 20, and leaves order 30 as it
+// was; unrolled passes above order ~12 were slower than the loops (more code per expansion than
+// the instruction caches hold), so they are not instantiated.
+template <class T>
+TaylorStatus TaylorTape::run_pass(int k, const std::vector<InstrT<T>>& program) {
+  if constexpr (std::is_same_v<T, double>) {
+    using Pass = TaylorStatus (TaylorTape::*)(int, const std::vector<Instr>&);
+    static constexpr auto passes = []<std::size_t... K>(std::index_sequence<K...>) {
+      return std::array<Pass, sizeof...(K)>{&TaylorTape::run_pass_at<double, static_cast<int>(K)>...};
+    }(std::make_index_sequence<kMaxUnrolledOrder + 1>{});
+    if (k >= 0 && k <= kMaxUnrolledOrder) return (this->*passes[static_cast<std::size_t>(k)])(k, program);
+  }
+  return run_pass_at<T, -1>(k, program);
 }
 
 // Storage and program of the extended low orders (orders 0..L of every node, long double).

@@ -196,6 +196,12 @@ class TaylorTape {
   static T post(const InstrT<T>& n, int k, T v);
   template <class T>
   TaylorStatus run_pass(int k, const std::vector<InstrT<T>>& program);  // every instruction at order k
+  template <class T, int KC>
+  TaylorStatus run_pass_at(int k, const std::vector<InstrT<T>>& program);
+  template <class T>
+  TaylorStatus transcendental(const InstrT<T>& n, int k);  // pow, exp, log, sin, …: one node at order k
+  // double passes up to this order have a compile-time order (taylor_tape.cpp, run_pass())
+  static constexpr int kMaxUnrolledOrder = 12;
   // extended-precision low orders (expand_extended)
   int ext_order_ = -1;
   std::vector<long double> ext_coef_;
