@@ -84,6 +84,7 @@ void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario&
     kv.set("order", static_cast<long long>(mission::effective_tsi_order(in)));
     kv.set("order_setting", in.order > 0 ? std::to_string(in.order) : std::string("auto"));
     kv.set("tsi_step_rule", scenario::to_string(in.tsi_step_rule));
+    kv.set("tsi_step_check", scenario::to_string(in.tsi_step_check));
   } else {
     kv.set("order", "");
   }

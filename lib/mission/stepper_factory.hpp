@@ -41,6 +41,7 @@ inline taylor::TaylorOptions taylor_options(const scenario::Integrator& c) {
   o.order = c.order;  // 0 = auto
   o.rule = c.tsi_step_rule == scenario::TsiStepRule::scott_martini ? taylor::StepSizeRule::scott_martini
                                                                     : taylor::StepSizeRule::jorba_zou;
+  o.step_check = c.tsi_step_check == scenario::TsiStepCheck::defect ? taylor::StepCheck::defect : taylor::StepCheck::none;
   return o;
 }
 

@@ -50,6 +50,7 @@ constexpr EnumName<Method> method_names[] = {{"rk4", Method::rk4},
                                              {"tsi", Method::tsi}};
 constexpr EnumName<TsiStepRule> step_rule_names[] = {
     {"jorba_zou", TsiStepRule::jorba_zou}, {"scott_martini", TsiStepRule::scott_martini}};
+constexpr EnumName<TsiStepCheck> step_check_names[] = {{"none", TsiStepCheck::none}, {"defect", TsiStepCheck::defect}};
 constexpr EnumName<LocalSolver> local_names[] = {{"slsqp", LocalSolver::slsqp},
                                                  {"ipopt", LocalSolver::ipopt}};
 constexpr EnumName<Perturbation> perturbation_names[] = {{"uniform", Perturbation::uniform},
@@ -73,6 +74,7 @@ std::string_view to_string(Steering v) { return name_of(steering_names, v); }
 std::string_view to_string(StopAt v) { return name_of(stop_names, v); }
 std::string_view to_string(Method v) { return name_of(method_names, v); }
 std::string_view to_string(TsiStepRule v) { return name_of(step_rule_names, v); }
+std::string_view to_string(TsiStepCheck v) { return name_of(step_check_names, v); }
 std::string_view to_string(LocalSolver v) { return name_of(local_names, v); }
 std::string_view to_string(Perturbation v) { return name_of(perturbation_names, v); }
 std::string_view to_string(Gradient v) { return name_of(gradient_names, v); }
@@ -878,7 +880,7 @@ LowThrust read_lowthrust(const Section& s) {
 Integrator read_integrator(const Section& s) {
   s.allow({"method", "order", "tolerance", "step_s", "atol_position_m", "atol_velocity_mps",
            "atol_mass_kg", "atol_other", "min_step_s", "max_step_s", "safety", "max_growth", "min_shrink",
-           "max_steps", "tsi_step_rule"});
+           "max_steps", "tsi_step_rule", "tsi_step_check"});
   Integrator x;
   if (const Node* n = s.get("method")) x.method = to_enum(*n, s.key("method"), method_names, "integrator method");
   if (const Node* n = s.get("order")) {
@@ -921,6 +923,8 @@ Integrator read_integrator(const Section& s) {
   }
   if (const Node* n = s.get("tsi_step_rule"))
     x.tsi_step_rule = to_enum(*n, s.key("tsi_step_rule"), step_rule_names, "TSI step rule");
+  if (const Node* n = s.get("tsi_step_check"))
+    x.tsi_step_check = to_enum(*n, s.key("tsi_step_check"), step_check_names, "TSI step check");
   return x;
 }
 

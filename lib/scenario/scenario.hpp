@@ -254,6 +254,7 @@ struct Propagation {
 
 enum class Method { rk4, rkf45, rkf78, dopri87, tsi };
 enum class TsiStepRule { jorba_zou, scott_martini };
+enum class TsiStepCheck { none, defect };
 
 struct Integrator {
   Method method = Method::rkf78;
@@ -271,6 +272,7 @@ struct Integrator {
   double min_shrink = 0.2;
   std::int64_t max_steps = 10'000'000;
   TsiStepRule tsi_step_rule = TsiStepRule::jorba_zou;
+  TsiStepCheck tsi_step_check = TsiStepCheck::none;  // a-posteriori check of each TSI step
   friend bool operator==(const Integrator&, const Integrator&) = default;
 };
 
@@ -336,6 +338,7 @@ std::string_view to_string(Steering);
 std::string_view to_string(StopAt);
 std::string_view to_string(Method);
 std::string_view to_string(TsiStepRule);
+std::string_view to_string(TsiStepCheck);
 std::string_view to_string(LocalSolver);
 std::string_view to_string(Perturbation);
 std::string_view to_string(Gradient);

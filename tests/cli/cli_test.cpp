@@ -248,6 +248,32 @@ TEST(Cli, BurnThrottleScalesThrustAndMassFlow) {
   EXPECT_TRUE(contains(bad.err, "burns.1.throttle")) << bad.err;
 }
 
+TEST(Cli, TsiStepCheckIsAScenarioKey) {
+  // integrator.tsi_step_check = defect reaches the stepper and summary.csv; on V2 at order 20 the
+  // a-priori steps all pass the check (0 rejected), so the result is the unchecked one bit for
+  // bit, at one double RHS call more per step.
+  Sandbox sb;
+  const std::string base = "propagate " + src + "/scenarios/verification/mav_two_stage_gravity_turn.yaml --quiet "
+                           "--set integrator.method=tsi --set integrator.order=20 --out ";
+  const auto a = sb.run(base + sb.path("chk_none").string());
+  ASSERT_EQ(a.code, 0) << a.err;
+  const auto b = sb.run(base + sb.path("chk_defect").string() + " --set integrator.tsi_step_check=defect");
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto sum = trajopt::output::parse_csv(Sandbox::slurp(sb.path("chk_defect") / "summary.csv"));
+  auto value = [&](const std::string& key) {
+    for (const auto& row : sum.rows)
+      if (row.size() == 2 && row[0] == key) return row[1];
+    return std::string("(missing)");
+  };
+  EXPECT_EQ(value("tsi_step_check"), "defect");
+  EXPECT_EQ(value("rejected_steps"), "0");
+  EXPECT_EQ(Sandbox::slurp(sb.path("chk_none") / "final_state.csv"), Sandbox::slurp(sb.path("chk_defect") / "final_state.csv"));
+  const auto bad = sb.run(base + sb.path("chk_bad").string() + " --set integrator.tsi_step_check=maybe");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "integrator.tsi_step_check")) << bad.err;
+  EXPECT_FALSE(fs::exists(sb.path("chk_bad")));
+}
+
 TEST(Cli, DiffExitCodes) {
   Sandbox sb;
   const std::string a = sb.write("a.csv", "t_s,x_m\n0,1\n1,2\n");

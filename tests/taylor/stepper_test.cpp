@@ -135,7 +135,8 @@ TEST(TaylorStepper, KeplerWrittenWithSqrtGivesTheSameOrbit) {
 }
 
 TEST(TaylorStepper, KeplerOrderSweepIsAccurateAtEveryOrder) {
-  for (const int order : {10, 15, 20, 25, 30, 40}) {
+  // up to the largest order a scenario accepts (100; TaylorOptions::max_order)
+  for (const int order : {10, 15, 20, 25, 30, 40, 60, 80, 100}) {
     const KeplerResult r = kepler_run(order, 1e-14, 10);
     EXPECT_LT(r.pos_err, 1e-11) << "order " << order;
     EXPECT_LT(r.energy_err, 1e-12) << "order " << order;
@@ -165,6 +166,60 @@ TEST(TaylorStepper, ErrorDecreasesMonotonicallyWithTolerance) {
       prev = r.pos_err;
       prev_steps = r.steps;
     }
+  }
+}
+
+// The a-posteriori defect check (TaylorOptions::step_check): about t = 0, sin(t²) has X(11) =
+// X(12) = 0, so at order 12 the a-priori rule takes [0, 2] in one step whose true error is the
+// dropped t¹⁴/7! ≈ 3.3 (and more). The defect p'(h) − f(h, p(h)) sees it, the step is retaken
+// shorter from the same expansion, and the result meets the tolerance.
+TEST(TaylorStepper, DefectCheckRejectsAStepTheCoefficientsCannotSee) {
+  const SineOfSquare sys;
+  const double t1 = 2.0, exact = std::sin(t1 * t1);
+  TaylorStepper<SineOfSquare>::State x;
+  {
+    TaylorStepper<SineOfSquare> st(tolerances(1e-12, 1e-12), {}, {.order = 12});
+    x << 0.0;
+    ASSERT_EQ(integrate(st, sys, 0.0, t1, x), StepStatus::ok);
+    EXPECT_EQ(st.counters().steps, 1);
+    EXPECT_GT(std::abs(x[0] - exact), 0.1);  // the blind step
+    std::printf("a-priori only: 1 step, error %.2e\n", std::abs(x[0] - exact));
+  }
+  TaylorStepper<SineOfSquare> st(tolerances(1e-12, 1e-12), {}, {.order = 12, .step_check = StepCheck::defect});
+  x << 0.0;
+  ASSERT_EQ(integrate(st, sys, 0.0, t1, x), StepStatus::ok);
+  EXPECT_GE(st.counters().rejected_steps, 1);
+  EXPECT_GT(st.counters().steps, 1);
+  // local errors ≤ tol ≈ 1e-12 per step (|x| ≤ 1), a few dozen steps
+  EXPECT_NEAR(x[0], exact, 1e-12 * static_cast<double>(st.counters().steps)) << st.counters().steps << " steps";
+  // one expansion and one double RHS call (the defect) per attempt
+  EXPECT_EQ(st.counters().rhs_evaluations, 2 * st.counters().steps + st.counters().rejected_steps);
+  std::printf("defect check: %lld steps, %lld rejected, error %.2e\n", static_cast<long long>(st.counters().steps),
+              static_cast<long long>(st.counters().rejected_steps), std::abs(x[0] - exact));
+}
+
+// Where the coefficients do show the limit, the check accepts every step and changes nothing.
+TEST(TaylorStepper, DefectCheckAcceptsTheStepsOfASmoothOrbit) {
+  const Kepler sys;
+  const KeplerOrbit orbit;  // e = 0.2, inclined
+  auto run = [&](StepCheck check, TaylorStepper<Kepler>::State& x) {
+    TaylorStepper<Kepler> st(tolerances(1e-12, 0.0), {}, {.order = 20, .step_check = check});
+    const auto s0 = orbit.state(0);
+    for (int i = 0; i < 6; ++i) x[i] = static_cast<double>(s0[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(integrate(st, sys, 0.0, static_cast<double>(10 * orbit.period()), x), StepStatus::ok);
+    return st.counters();
+  };
+  TaylorStepper<Kepler>::State a, b;
+  const auto ca = run(StepCheck::none, a), cb = run(StepCheck::defect, b);
+  EXPECT_EQ(cb.rejected_steps, 0);
+  EXPECT_EQ(cb.steps, ca.steps);
+  EXPECT_EQ(a, b);  // bit for bit: the check only reads
+}
+
+TEST(TaylorStepper, TheOrderAskedForIsTheOrderUsed) {
+  for (const int order : {1, 40, 60, 61, 100}) {
+    const TaylorStepper<Kepler> st(tolerances(1e-12, 0.0), {}, {.order = order});
+    EXPECT_EQ(st.order(), order);
   }
 }
 

@@ -55,6 +55,16 @@ struct Oscillator : SmoothSystem<Oscillator> {
   }
 };
 
+// x' = 2t cos(t²), exact x = sin(t²) from x(0) = 0. Its series about t = 0 has non-zero
+// coefficients only at orders 2, 6, 10, … (≡ 2 mod 4): at an order K ≡ 0 or 1 (mod 4), e.g.
+// K = 12, the last two coefficients X(K−1), X(K) are exact zeros and the a-priori step-size rule
+// sees no limit at all there — the case an a-posteriori check exists for.
+struct SineOfSquare : SmoothSystem<SineOfSquare> {
+  static constexpr int N = 1;
+  static constexpr std::array<ode::StateKind, 1> state_kinds{ode::StateKind::other};
+  template <class S> void rhs(const S& t, const S*, S* dx, const Mode&) const { dx[0] = 2.0 * t * sm::cos(t * t); }
+};
+
 // Two-body problem in Cartesian coordinates, r'' = −μ r/|r|³, written with Vec3<S> and
 // sm::pow so that the same template is the double RHS and the traced tape.
 struct Kepler : SmoothSystem<Kepler> {

@@ -19,8 +19,19 @@
 //   * scott_martini (the seeds' rule; seed-000 digest §10.4 method B, seed-002 digest §3.5
 //     eq. 6.1): per block, the fixed point h = (tol_b / (|X_b(K−1)| + h|X_b(K)|))^{1/(K−1)}
 //     (relative change < 1e-6), then h = safety · min_b h_b.
-//   There is no accept/reject test (as in the seeds): the estimate is a-priori. safety =
-//   StepControl::safety; h is capped by h_max and StepControl::max_step_s.
+//   The estimate is a-priori (as in the seeds); safety = StepControl::safety; h is capped by
+//   h_max and StepControl::max_step_s.
+// Optional a-posteriori check (TaylorOptions::step_check = defect): the defect of the step's
+// polynomial p at its end, δ = p'(h) − f(t + h, p(h)) (one double RHS call), estimates the local
+// error: the remainder of a degree-K Taylor polynomial is R(τ) ≈ X(K+1) τ^{K+1}, so
+// δ ≈ −(K+1) X(K+1) h^K and |x(t+h) − p(h)| ≈ h|δ|/(K+1) =: e, per tolerance block as above. A
+// step with e_b > tol_b for some block is rejected (counted) and retaken from the same
+// expansion — no new Taylor evaluation — with h ← h·max(min_shrink, safety·(tol/e)^{1/(K+1)}).
+// It catches what the last two coefficients do not show, e.g. coefficients that vanish or happen
+// to be small at the expansion point (sin(t²) about t = 0: tests/taylor/stepper_test.cpp). On the
+// bundled scenarios it accepts every a-priori step (V2 at order 20; the 10-year low-thrust case
+// at orders 10–25, tolerances 1e-8…1e-12: 0 rejections), at one RHS call per step.
+// Defect terms within 64 ulp of |p'| + |f| count as 0 (round-off).
 // Start from rest (V_G = 0 exactly on the pad, |V_G| = √(V_G·V_G) with a double zero): the
 // expansion is exact — the one-sided series τ^m √u of a square root of an even-order zero
 // (taylor_tape.hpp), computed by a few extra sweeps at that one expansion point (counted in
@@ -62,6 +73,7 @@ using integrators::ToleranceSettings;
 
 
 enum class StepSizeRule { jorba_zou, scott_martini };
+enum class StepCheck { none, defect };
 
 struct TaylorOptions {
   int order = 20;        // 1…max_order; 0 = auto from the tolerance
@@ -83,7 +95,9 @@ struct TaylorOptions {
   // Kepler, 100 periods at rtol 1e-15/1e-16, orders 18, 20, 22–26: position error 4.5e-12 at order 25
   // without, ≤ 5.2e-13 with L = 6 (L = 3: 1.6e-12, L = 4: up to 1.9e-12).
   int extended_low_orders = -1;
-  static constexpr int max_order = 60;
+  // A-posteriori check of every step (header comment): none, or the defect at the step end.
+  StepCheck step_check = StepCheck::none;
+  static constexpr int max_order = 100;  // the scenario accepts 1..100
 };
 
 // K = ceil(−½ ln ε) + 1 (Jorba & Zou 2005), at least 2.
@@ -168,43 +182,18 @@ class TaylorStepper {
 
     const int K = order_;
     State e_out;
-    for (int i = 0; i < N; ++i) {
-      const double* c = tape_->state_series(i);
-      if (!opt_.compensated_summation) {
-        x_new[i] = TaylorTape::horner(c, K, h);
-        e_out[i] = 0.0;
-        continue;
-      }
-      // Plain Horner for the small high-order terms, then compensated Horner steps (exact
-      // TwoProduct by fma, TwoSum) for the terms k ≤ 2 and the start value, whose rounding
-      // errors are of the size of an ulp of x; the carried error of x is added last.
-      const int kc = std::min(K, 2);
-      double sh = c[K];
-      for (int k = K - 1; k >= kc; --k) sh = sh * h + c[k];
-      double r = 0.0;
-      for (int k = kc - 1; k >= 0; --k) {
-        const double p = sh * h;
-        const double ep = std::fma(sh, h, -p);
-        const double sn = p + c[k];
-        const double bb = sn - p;
-        const double es = (p - (sn - bb)) + (c[k] - bb);
-        r = r * h + (ep + es);
-        sh = sn;
-      }
-      if (ext_ok_) {
-        // the bits of X(1)..X(L) below the double coefficients, from the extended expansion
-        const long double* cl = tape_->extended_state_series(i);
-        double lo = 0.0;
-        for (int k = ext_L_; k >= 1; --k) lo = (lo + static_cast<double>(cl[k] - static_cast<long double>(c[k]))) * h;
-        r += lo;
-      }
-      r += e_in[i];
-      const double xs = sh + r;
-      const double bb = xs - sh;
-      e_out[i] = (sh - (xs - bb)) + (r - bb);
-      x_new[i] = xs;
+    for (int attempt = 0;; ++attempt) {
+      evaluate(h, e_in, x_new, e_out);
+      if (!x_new.allFinite()) return StepStatus::non_finite;
+      if (opt_.step_check == StepCheck::none) break;
+      const double ratio = defect_ratio(sys, m, t, h, x, x_new);
+      if (!(ratio > 1.0)) break;  // accepted (a NaN defect is left to the state check above)
+      ++counters_.rejected_steps;
+      if (attempt >= 50) return StepStatus::step_underflow;
+      h *= std::max(ctl_.min_shrink, ctl_.safety * std::pow(ratio, -1.0 / (K + 1)));
+      if (const double hr = (t + h) - t; hr > 0.0) h = hr;
+      if (h < ctl_.min_step_s) return StepStatus::step_underflow;
     }
-    if (!x_new.allFinite()) return StepStatus::non_finite;
     comp_valid_ = opt_.compensated_summation;
     restart_ok_ = true;
     comp_start_ = e_in;
@@ -291,6 +280,73 @@ class TaylorStepper {
   const TaylorOptions& options() const { return opt_; }
 
  private:
+  // x_new = p(h) for every state (the step's polynomial), with the compensated summation's
+  // rounding error of the result in e_out (header comment).
+  void evaluate(double h, const State& e_in, State& x_new, State& e_out) const {
+    const int K = order_;
+    for (int i = 0; i < N; ++i) {
+      const double* c = tape_->state_series(i);
+      if (!opt_.compensated_summation) {
+        x_new[i] = TaylorTape::horner(c, K, h);
+        e_out[i] = 0.0;
+        continue;
+      }
+      // Plain Horner for the small high-order terms, then compensated Horner steps (exact
+      // TwoProduct by fma, TwoSum) for the terms k ≤ 2 and the start value, whose rounding
+      // errors are of the size of an ulp of x; the carried error of x is added last.
+      const int kc = std::min(K, 2);
+      double sh = c[K];
+      for (int k = K - 1; k >= kc; --k) sh = sh * h + c[k];
+      double r = 0.0;
+      for (int k = kc - 1; k >= 0; --k) {
+        const double p = sh * h;
+        const double ep = std::fma(sh, h, -p);
+        const double sn = p + c[k];
+        const double bb = sn - p;
+        const double es = (p - (sn - bb)) + (c[k] - bb);
+        r = r * h + (ep + es);
+        sh = sn;
+      }
+      if (ext_ok_) {
+        // the bits of X(1)..X(L) below the double coefficients, from the extended expansion
+        const long double* cl = tape_->extended_state_series(i);
+        double lo = 0.0;
+        for (int k = ext_L_; k >= 1; --k) lo = (lo + static_cast<double>(cl[k] - static_cast<long double>(c[k]))) * h;
+        r += lo;
+      }
+      r += e_in[i];
+      const double xs = sh + r;
+      const double bb = xs - sh;
+      e_out[i] = (sh - (xs - bb)) + (r - bb);
+      x_new[i] = xs;
+    }
+  }
+
+  // max over tolerance blocks of e_b / tol_b, e = h|p'(h) − f(t + h, p(h))|/(K+1) (header comment).
+  double defect_ratio(const Sys& sys, const Mode& m, double t, double h, const State& x, const State& x_new) {
+    const int K = order_;
+    State f;
+    sys.rhs(t + h, x_new.data(), f.data(), m);
+    ++counters_.rhs_evaluations;
+    std::array<double, N> scale{}, err{};
+    for (int i = 0; i < N; ++i) {
+      const double* c = tape_->state_series(i);
+      double d = K * c[K];  // p'(h) by Horner on k·X(k)
+      for (int k = K - 1; k >= 1; --k) d = d * h + k * c[k];
+      const auto b = static_cast<std::size_t>(block_[static_cast<std::size_t>(i)]);
+      scale[b] = std::max({scale[b], std::abs(x[i]), std::abs(x_new[i])});
+      double delta = std::abs(d - f[i]);
+      if (delta <= 64.0 * std::numeric_limits<double>::epsilon() * (std::abs(d) + std::abs(f[i]))) delta = 0.0;
+      err[b] = std::max(err[b], h * delta / (K + 1));
+    }
+    double ratio = 0.0;
+    for (int b = 0; b < num_blocks_; ++b) {
+      const auto bi = static_cast<std::size_t>(b);
+      ratio = std::max(ratio, err[bi] / (block_atol_[bi] + tol_.rtol * scale[bi]));
+    }
+    return ratio;
+  }
+
   static bool no_series_here(TaylorStatus s) {
     return s == TaylorStatus::zero_sqrt || s == TaylorStatus::zero_divisor || s == TaylorStatus::zero_pow_base;
   }
