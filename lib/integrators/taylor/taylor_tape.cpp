@@ -332,7 +332,7 @@ namespace {
 // (no degree bound cuts the sum), the sum is unrolled at compile time: no loop and no loop-exit
 // branch, whose misprediction — once per recurrence per order, since the trip count changes
 // with k — costs about as much as the arithmetic at low orders. Same terms, same order.
-template <int KC, int FLO, int FHI, class T, class Term>
+template <int KC = -1, int FLO = 0, int FHI = 0, class T, class Term>
 inline T accumulate(T s, int lo, int hi, Term&& term) {
   if constexpr (KC >= 0 && FHI >= FLO) {
     if (lo == FLO && hi == FHI) {
@@ -346,12 +346,12 @@ inline T accumulate(T s, int lo, int hi, Term&& term) {
   return s;
 }
 // Σ_{j=lo..hi} a[j]·b[k−j] (full bounds FLO..FHI for a compile-time order KC, as above)
-template <int KC, int FLO, int FHI, class T>
+template <int KC = -1, int FLO = 0, int FHI = 0, class T>
 inline T conv(const T* a, const T* b, int k, int lo, int hi) {
   return accumulate<KC, FLO, FHI>(T(0), lo, hi, [&](int j) { return a[j] * b[k - j]; });
 }
 // Σ_{j=lo..hi} j·a[j]·b[k−j], the same way.
-template <int KC, int FLO, int FHI, class T>
+template <int KC = -1, int FLO = 0, int FHI = 0, class T>
 inline T wconv(const T* a, const T* b, int k, int lo, int hi) {
   return accumulate<KC, FLO, FHI>(T(0), lo, hi, [&](int j) { return static_cast<T>(j) * a[j] * b[k - j]; });
 }
@@ -399,7 +399,7 @@ template <class T>
         if (a[0] == 0.0) return fail(TaylorStatus::zero_pow_base, id);
         y[0] = std::pow(a[0], n.c);
       } else {
-        const T s = accumulate<-1, 0, 0>(T(0), std::max(0, k - n.da), k - 1, [&](int j) {
+        const T s = accumulate(T(0), std::max(0, k - n.da), k - 1, [&](int j) {
           return (static_cast<T>(n.c) * static_cast<T>(k - j) - static_cast<T>(j)) * a[k - j] * y[j];
         });
         y[k] = s / (dk * a[0]);
@@ -411,7 +411,7 @@ template <class T>
       if (k == 0) {
         y[0] = std::exp(a[0]);
       } else {
-        y[k] = wconv<-1, 0, 0>(a, y, k, 1, std::min(k, n.da)) / dk;
+        y[k] = wconv(a, y, k, 1, std::min(k, n.da)) / dk;
       }
       break;
     }
@@ -422,7 +422,7 @@ template <class T>
         if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
         y[0] = std::log(a[0]);
       } else {
-        const T s = accumulate<-1, 0, 0>(T(0), std::max(1, k - n.da), k - 1,
+        const T s = accumulate(T(0), std::max(1, k - n.da), k - 1,
                                               [&](int j) { return static_cast<T>(j) * y[j] * a[k - j]; });
         y[k] = (a[k] - s / dk) / a[0];
       }
@@ -435,7 +435,7 @@ template <class T>
       if (k == 0) {
         y[0] = n.op == Op::sin ? std::sin(a[0]) : std::cos(a[0]);
       } else {
-        const T s = wconv<-1, 0, 0>(a, w, k, 1, std::min(k, n.da));
+        const T s = wconv(a, w, k, 1, std::min(k, n.da));
         y[k] = n.op == Op::sin ? s / dk : -s / dk;
       }
       break;
@@ -445,7 +445,7 @@ template <class T>
       if (k == 0) {
         y[0] = std::tan(a[0]);
       } else {
-        y[k] = a[k] + wconv<-1, 0, 0>(a, w, k, 1, std::min(k, n.da)) / dk;
+        y[k] = a[k] + wconv(a, w, k, 1, std::min(k, n.da)) / dk;
       }
       break;
     }
@@ -470,12 +470,12 @@ template <class T>
       } else {
         T num = 0;
         if (n.op == Op::atan2) {
-          num = accumulate<-1, 0, 0>(T(0), 0, k - 1,
+          num = accumulate(T(0), 0, k - 1,
                                          [&](int j) { return static_cast<T>(k - j) * (b[j] * a[k - j] - a[j] * b[k - j]); });
         } else {
           num = n.op == Op::acos ? -dk * a[k] : dk * a[k];
         }
-        num = accumulate<-1, 0, 0>(num, 1, std::min(k - 1, n.dw), [&](int j) { return -(w[j] * static_cast<T>(k - j) * y[k - j]); });
+        num = accumulate(num, 1, std::min(k - 1, n.dw), [&](int j) { return -(w[j] * static_cast<T>(k - j) * y[k - j]); });
         y[k] = num / (dk * w[0]);
       }
       break;
