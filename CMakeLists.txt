@@ -48,7 +48,7 @@ target_include_directories(trajopt_lib PUBLIC ${CMAKE_SOURCE_DIR}/lib)
 target_include_directories(trajopt_lib SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
 target_compile_definitions(trajopt_lib PUBLIC TRAJOPT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(trajopt_lib
-  PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
+  PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads ${CMAKE_DL_LIBS}
   PRIVATE trajopt_warnings yaml-cpp PkgConfig::INIH NLopt::nlopt PkgConfig::IPOPT
           ${SPQR_LIBRARY} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 

@@ -97,6 +97,9 @@ struct TaylorOptions {
   int extended_low_orders = -1;
   // A-posteriori check of every step (header comment): none, or the defect at the step end.
   StepCheck step_check = StepCheck::none;
+  // Expand with compiled kernels (compiled_kernel.hpp; the same coefficients, about twice as fast
+  // at low orders, each tape compiled once per machine by the system C++ compiler).
+  bool compiled = false;
   static constexpr int max_order = 100;  // the scenario accepts 1..100
 };
 
@@ -395,6 +398,7 @@ class TaylorStepper {
 
   StepStatus expand(const Sys& sys, const Mode& m, double t, const State& x, const State& e_in) {
     TaylorTape& tape = taylor_system().tape_for(sys, m);
+    if (opt_.compiled) tape.set_compiled(true);
     if (have_expansion_ && &tape == tape_ && t == t0_ && x == x0_) return StepStatus::ok;
     tape_ = &tape;
     have_expansion_ = false;

@@ -1,7 +1,11 @@
 #include "integrators/taylor/taylor_tape.hpp"
 
+#include "integrators/taylor/compiled_kernel.hpp"
+
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
@@ -52,6 +56,12 @@ TaylorTape::TaylorTape(const TaylorTape& o)
     : tape_(o.tape_), num_states_(o.num_states_), order_(o.order_), stride_(o.stride_), coef_(o.coef_), program_(o.program_),
       deg_(o.deg_), fused_(o.fused_), t0_(o.t0_), complete_(o.complete_), failed_node_(o.failed_node_), one_sided_sqrt_(o.one_sided_sqrt_), sweeps_(o.sweeps_),
       extra_passes_(o.extra_passes_), lag_(o.lag_), lagged_(o.lagged_), prev_states_(o.prev_states_) {
+  compiled_ = o.compiled_;
+  kernel_ = o.kernel_;
+  kernel_order_ = o.kernel_order_;
+  kernel_q_ = o.kernel_q_;
+  kernel_error_ = o.kernel_error_;
+  lag_set_ = o.lag_set_;
   lagged_.reserve(o.lagged_.capacity());
   link();
 }
@@ -216,6 +226,7 @@ void TaylorTape::update_constants(const std::vector<double>& c) {
   for (Fused& f : fused_)
     for (int i = 0; i < f.npost; ++i) f.post_c[i] = c[static_cast<std::size_t>(f.post_id[i])];
   link();  // instr_ keeps its capacity
+  if (!kernel_q_.empty()) write_kernel_constants();
   write_constants(coef_.data(), stride_);
   complete_ = false;
   failed_node_ = -1;
@@ -236,9 +247,11 @@ TaylorStatus TaylorTape::expand(double t0, const double* x0, bool all_nodes_to_o
   for (int k = 2; k <= K; ++k) tc[k] = 0.0;
   for (int i = 0; i < num_states_; ++i) coef_[static_cast<std::size_t>(in[static_cast<std::size_t>(1 + i)]) * stride_] = x0[i];
 
-  for (int k = 0; k < K; ++k) {
-    if (const TaylorStatus s = run_pass(k, instr_); s != TaylorStatus::ok) return s;
-    close_states(k);
+  if (!(compiled_ && run_kernel())) {
+    for (int k = 0; k < K; ++k) {
+      if (const TaylorStatus s = run_pass(k, instr_); s != TaylorStatus::ok) return s;
+      close_states(k);
+    }
   }
   if (!lagged_.empty())
     if (const TaylorStatus s = resolve_lagged(); s != TaylorStatus::ok) return s;
@@ -248,6 +261,30 @@ TaylorStatus TaylorTape::expand(double t0, const double* x0, bool all_nodes_to_o
   }
   if (all_nodes_to_order_K) return complete();
   return TaylorStatus::ok;
+}
+
+// The compiled kernel of this tape and order (loaded on first use); false where it declines
+// (special cases at order 0: the interpreter then expands from scratch) or is not available.
+bool TaylorTape::run_kernel() {
+  if (kernel_order_ != order_) {
+    kernel_ = nullptr;
+    kernel_order_ = order_;
+    if (kernel_error_.empty()) {
+      kernel_ = load_kernel(kernel_source(), kernel_error_);
+      if (kernel_ != nullptr) {
+        write_kernel_constants();
+      } else {
+        static std::atomic<bool> warned{false};  // once per process
+        if (!warned.exchange(true)) std::fprintf(stderr, "trajopt: warning: %s; TSI expands with the interpreter\n", kernel_error_.c_str());
+      }
+    }
+  }
+  if (kernel_ == nullptr || kernel_(coef_.data(), kernel_q_.data()) != 0) return false;
+  if (lag_set_) {  // as the interpreter's pass at order 0 would reset them
+    std::fill(lag_.begin(), lag_.end(), 0);
+    lag_set_ = false;
+  }
+  return true;
 }
 
 void TaylorTape::close_states(int k) {
@@ -559,6 +596,7 @@ template <class T, int KC>
           if (a[0] == 0.0) {
             if (!one_sided_sqrt_) return fail(TaylorStatus::zero_sqrt, id);
             lag_[static_cast<std::size_t>(id)] = -1;
+            lag_set_ = true;
             lagged_.push_back(id);
             y[0] = 0.0;
           } else {

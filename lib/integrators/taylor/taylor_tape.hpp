@@ -54,6 +54,7 @@
 // produce. expand() stops and reports which node and why (TaylorStatus); the stepper turns
 // that into StepStatus::non_finite (or its documented RK4 fallback).
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -137,6 +138,18 @@ class TaylorTape {
   // false: every exact zero under a square root fails with zero_sqrt (no one-sided series).
   void set_one_sided_sqrt(bool on) { one_sided_sqrt_ = on; }
 
+  // Compiled kernels (compiled_kernel.hpp): on, expand() runs this tape's program compiled for
+  // its order — the same coefficients bit for bit — loading it on first use, and falls back to
+  // the interpreter where the kernel declines (special cases at order 0) or cannot be had
+  // (kernel_error() says why; then the interpreter is used from there on).
+  void set_compiled(bool on) { compiled_ = on; }
+  bool compiled() const { return compiled_; }
+  bool kernel_loaded() const { return kernel_ != nullptr && kernel_order_ == order_; }
+  const std::string& kernel_error() const { return kernel_error_; }
+  // The C++ source of this tape's kernel at its order (structure only: constants are arguments).
+  std::string kernel_source() const;
+  std::string kernel_source(int max_unrolled) const;  // sums of more terms as loops
+
   // Σ_k c[k] dt^k by Horner.
   static double horner(const double* c, int degree, double dt) {
     double s = c[degree];
@@ -212,6 +225,15 @@ class TaylorTape {
   template <class T>
   void write_constants(T* base, std::size_t stride) const;
   std::vector<Instr> instr_;
+  // compiled kernel (set_compiled)
+  bool compiled_ = false;
+  int (*kernel_)(double*, const double*) = nullptr;
+  int kernel_order_ = -1;
+  std::vector<double> kernel_q_;  // its instruction constants
+  std::string kernel_error_;
+  mutable long kernel_terms_ = 0;  // terms of the sums in the last kernel_source()
+  void write_kernel_constants();
+  bool run_kernel();  // true: all orders done by the kernel
   double t0_ = 0.0;
   bool complete_ = false;
   std::int32_t failed_node_ = -1;
@@ -220,6 +242,7 @@ class TaylorTape {
   int sweeps_ = 1;
   int extra_passes_ = 0;
   std::vector<int> lag_;
+  bool lag_set_ = false;  // some lag_ entry is not 0
   std::vector<std::int32_t> lagged_;  // capacity reserved at construction: no allocation per step
   std::vector<double> prev_states_;   // state coefficients of the previous sweep
 };

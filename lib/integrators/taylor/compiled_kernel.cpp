@@ -1,0 +1,342 @@
+#include "integrators/taylor/compiled_kernel.hpp"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <unordered_map>
+
+#include "integrators/taylor/taylor_tape.hpp"
+
+namespace trajopt::taylor {
+
+namespace {
+
+// Writes the kernel body; mirrors TaylorTape::run_pass_at term for term (see the header).
+class KernelWriter {
+ public:
+  KernelWriter(std::size_t stride, std::ostringstream& out, int max_unrolled) : S_(stride), o_(out), max_unrolled_(max_unrolled) {}
+  // coefficient k of node n
+  std::string c(std::int32_t n, int k) const { return "c[" + std::to_string(static_cast<std::size_t>(n) * S_ + static_cast<std::size_t>(k)) + "]"; }
+  static std::string num(double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    std::string s = b;
+    if (s.find_first_of(".en") == std::string::npos) s += ".0";
+    return s;
+  }
+  // coefficient `idx` (a C++ index expression) of node n
+  std::string c(std::int32_t n, const std::string& idx) const {
+    return "c[" + std::to_string(static_cast<std::size_t>(n) * S_) + " + " + idx + "]";
+  }
+  // s += term(j) for j = lo..hi in increasing j (the interpreter's running sum): one statement
+  // per term for sums of at most max_unrolled terms, else a loop with constant bounds. term(j)
+  // gets j as an index expression.
+  template <class Term>
+  void sum(const char* s, int lo, int hi, Term&& term) {
+    if (hi < lo) return;
+    terms_ += hi - lo + 1;
+    if (hi - lo + 1 <= max_unrolled_) {
+      for (int j = lo; j <= hi; ++j) o_ << "  " << s << " += " << term(std::to_string(j)) << ";\n";
+    } else {
+      o_ << "  for (int j = " << lo << "; j <= " << hi << "; ++j) " << s << " += " << term(std::string("j")) << ";\n";
+    }
+  }
+  long terms() const { return terms_; }
+  std::ostringstream& out() { return o_; }
+
+ private:
+  std::size_t S_;
+  std::ostringstream& o_;
+  int max_unrolled_;
+  long terms_ = 0;
+};
+
+// The interpreter's unary(op, c, k, v) as an expression in v
+std::string unary_expr(Op op, const std::string& c, int k, const std::string& v) {
+  switch (op) {
+    case Op::neg: return "-(" + v + ")";
+    case Op::scale: return "(" + v + ") * " + c;
+    case Op::divc: return "(" + v + ") / " + c;
+    case Op::shift: return k == 0 ? "(" + v + ") + " + c : v;
+    case Op::rsub: return k == 0 ? c + " - (" + v + ")" : "-(" + v + ")";
+    default: return v;
+  }
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char ch : s) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+// Kernel size: every sum unrolled while the kernel has at most kMaxUnrolledKernelTerms terms in
+// all, else sums of more than 8 terms as loops. Measured (min of 5, thread CPU): unrolled, the
+// 25-instruction low-thrust Cartesian kernels at orders 12–16 (≈ 1 000–2 000 terms) take the
+// 10-year propagation from 0.12 to 0.07 ms, but the 43-instruction USM7 kernel at order 16 and
+// the ascent's ~90-instruction kernels at order 20 (≈ 10 000 terms) were no faster than the
+// interpreter; with loops for the long sums the ascent at order 20 goes 0.27 → 0.23 ms.
+constexpr long kMaxUnrolledKernelTerms = 3000;
+
+std::string TaylorTape::kernel_source() const {
+  std::string src = kernel_source(1 << 20);
+  if (kernel_terms_ > kMaxUnrolledKernelTerms) src = kernel_source(8);
+  return src;
+}
+
+std::string TaylorTape::kernel_source(int max_unrolled) const {
+  const int K = order_;
+  const auto& nodes = tape_.nodes();
+  std::ostringstream o;
+  KernelWriter w(stride_, o, max_unrolled);
+  auto d = [&](std::int32_t j) { return j >= 0 ? deg_[static_cast<std::size_t>(j)] : 0; };
+  o << "// trajopt compiled Taylor kernel: " << fused_.size() << " instructions, order " << K << ", " << num_states_
+    << " states (lib/integrators/taylor/compiled_kernel.hpp)\n"
+       "#include <cmath>\n"
+       "extern \"C\" int trajopt_taylor_kernel(double* __restrict c, const double* __restrict q) {\n"
+       "  double s, num;\n"
+       "  (void)s; (void)num; (void)q;\n";
+  for (int k = 0; k < K; ++k) {
+    const std::string dk = KernelWriter::num(static_cast<double>(k));
+    for (std::size_t i = 0; i < fused_.size(); ++i) {
+      const Fused& f = fused_[i];
+      const Node& n = nodes[static_cast<std::size_t>(f.id)];
+      if (k > d(f.id)) continue;
+      const int da = d(n.a), db = d(n.b), dw = d(n.aux);
+      const std::string cq = "q[" + std::to_string(4 * i) + "]";
+      auto y = [&](int j) { return w.c(f.store, j); };
+      auto a = [&](int j) { return w.c(n.a, j); };
+      auto b = [&](int j) { return w.c(n.b, j); };
+      auto x = [&](int j) { return w.c(n.aux, j); };
+      // the same at an index expression, and k − j, j as doubles
+      auto A = [&](const std::string& j) { return w.c(n.a, j); };
+      auto B = [&](const std::string& j) { return w.c(n.b, j); };
+      auto X = [&](const std::string& j) { return w.c(n.aux, j); };
+      auto Y = [&](const std::string& j) { return w.c(f.store, j); };
+      auto km = [&](const std::string& j) { return "(" + std::to_string(k) + " - " + j + ")"; };
+      auto dbl = [](const std::string& e) { return "static_cast<double>(" + e + ")"; };
+      // the value v through the fused unary operations, stored at order k
+      auto store = [&](const std::string& v) {
+        std::string e = v;
+        for (int p = 0; p < f.npost; ++p) e = unary_expr(f.post_op[p], "q[" + std::to_string(4 * i + 1 + static_cast<std::size_t>(p)) + "]", k, e);
+        o << "  " << y(k) << " = " << e << ";\n";
+      };
+      switch (n.op) {
+        case Op::constant:
+        case Op::input: break;
+        case Op::add: store(a(k) + " + " + b(k)); break;
+        case Op::sub: store(a(k) + " - " + b(k)); break;
+        case Op::neg:
+        case Op::scale:
+        case Op::divc:
+        case Op::shift:
+        case Op::rsub: store(unary_expr(n.op, cq, k, a(k))); break;
+        case Op::mul:
+          o << "  s = 0.0;\n";
+          w.sum("s", std::max(0, k - db), std::min(k, da), [&](const std::string& j) { return A(j) + " * " + B(km(j)); });
+          store("s");
+          break;
+        case Op::square:
+          o << "  s = 0.0;\n";
+          w.sum("s", std::max(0, k - da), (k + 1) / 2 - 1, [&](const std::string& j) { return A(j) + " * " + A(km(j)); });
+          o << "  s = 2.0 * s;\n";
+          if (k % 2 == 0) o << "  s += " << a(k / 2) << " * " << a(k / 2) << ";\n";
+          store("s");
+          break;
+        case Op::div:
+          if (k == 0) {
+            o << "  if (" << b(0) << " == 0.0) return 1;\n  " << y(0) << " = " << a(0) << " / " << b(0) << ";\n";
+          } else {
+            o << "  s = " << a(k) << ";\n";
+            w.sum("s", 1, std::min(k, db), [&](const std::string& j) { return "-(" + B(j) + " * " + Y(km(j)) + ")"; });
+            o << "  " << y(k) << " = s / " << b(0) << ";\n";
+          }
+          break;
+        case Op::rdiv:
+          if (k == 0) {
+            o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = " << cq << " / " << a(0) << ";\n";
+          } else {
+            o << "  s = 0.0;\n";
+            w.sum("s", 1, std::min(k, da), [&](const std::string& j) { return A(j) + " * " + Y(km(j)); });
+            o << "  " << y(k) << " = -s / " << a(0) << ";\n";
+          }
+          break;
+        case Op::sqrt:
+          if (k == 0) {
+            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::sqrt(" << a(0) << ");\n";
+          } else {
+            o << "  s = 0.0;\n";
+            w.sum("s", 1, (k + 1) / 2 - 1, [&](const std::string& j) { return Y(j) + " * " + Y(km(j)); });
+            o << "  s = 2.0 * s;\n";
+            if (k % 2 == 0) o << "  s += " << y(k / 2) << " * " << y(k / 2) << ";\n";
+            o << "  " << y(k) << " = (" << a(k) << " - s) / (2.0 * " << y(0) << ");\n";
+          }
+          break;
+        case Op::pow:
+          if (k == 0) {
+            o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = std::pow(" << a(0) << ", " << cq << ");\n";
+          } else {
+            o << "  s = 0.0;\n";
+            w.sum("s", std::max(0, k - da), k - 1, [&](const std::string& j) {
+              return "(" + cq + " * " + dbl(km(j)) + " - " + dbl(j) + ") * " + A(km(j)) + " * " + Y(j);
+            });
+            o << "  " << y(k) << " = s / (" << dk << " * " << a(0) << ");\n";
+          }
+          break;
+        case Op::exp:
+          if (k == 0) {
+            o << "  " << y(0) << " = std::exp(" << a(0) << ");\n";
+          } else {
+            o << "  s = 0.0;\n";
+            w.sum("s", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + Y(km(j)); });
+            o << "  " << y(k) << " = s / " << dk << ";\n";
+          }
+          break;
+        case Op::log:
+          if (k == 0) {
+            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::log(" << a(0) << ");\n";
+          } else {
+            o << "  s = 0.0;\n";
+            w.sum("s", std::max(1, k - da), k - 1, [&](const std::string& j) { return dbl(j) + " * " + Y(j) + " * " + A(km(j)); });
+            o << "  " << y(k) << " = (" << a(k) << " - s / " << dk << ") / " << a(0) << ";\n";
+          }
+          break;
+        case Op::sin:
+        case Op::cos:
+        case Op::tan:
+          if (k == 0) {
+            o << "  " << y(0) << " = std::" << (n.op == Op::sin ? "sin" : n.op == Op::cos ? "cos" : "tan") << "(" << a(0) << ");\n";
+          } else {
+            o << "  s = 0.0;\n";
+            w.sum("s", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + X(km(j)); });
+            if (n.op == Op::sin) o << "  " << y(k) << " = s / " << dk << ";\n";
+            else if (n.op == Op::cos) o << "  " << y(k) << " = -s / " << dk << ";\n";
+            else o << "  " << y(k) << " = " << a(k) << " + s / " << dk << ";\n";
+          }
+          break;
+        case Op::atan:
+        case Op::asin:
+        case Op::acos:
+        case Op::atan2:
+          if (k == 0) {
+            if (n.op == Op::atan2) {
+              o << "  if (" << a(0) << " == 0.0 && " << b(0) << " == 0.0) return 1;\n  " << y(0) << " = std::atan2(" << a(0) << ", " << b(0) << ");\n";
+            } else if (n.op == Op::atan) {
+              o << "  " << y(0) << " = std::atan(" << a(0) << ");\n";
+            } else {
+              o << "  if (!(std::fabs(" << a(0) << ") < 1.0)) return 1;\n  " << y(0) << " = std::" << (n.op == Op::asin ? "asin" : "acos") << "(" << a(0) << ");\n";
+            }
+          } else {
+            if (n.op == Op::atan2) {
+              o << "  num = 0.0;\n";
+              w.sum("num", 0, k - 1, [&](const std::string& j) {
+                return dbl(km(j)) + " * (" + B(j) + " * " + A(km(j)) + " - " + A(j) + " * " + B(km(j)) + ")";
+              });
+            } else {
+              o << "  num = " << (n.op == Op::acos ? "-" + dk : dk) << " * " << a(k) << ";\n";
+            }
+            w.sum("num", 1, std::min(k - 1, dw), [&](const std::string& j) { return "-(" + X(j) + " * " + dbl(km(j)) + " * " + Y(km(j)) + ")"; });
+            o << "  " << y(k) << " = num / (" << dk << " * " << x(0) << ");\n";
+          }
+          break;
+      }
+      if (k == 0 && n.op != Op::constant && n.op != Op::input) o << "  if (!std::isfinite(" << y(0) << ")) return 1;\n";
+    }
+    // close the states: x_i[k+1] = (dx_i/dt)[k] / (k+1)
+    const auto& in = tape_.inputs();
+    const auto& out = tape_.outputs();
+    for (int s = 0; s < num_states_; ++s)
+      o << "  " << w.c(in[static_cast<std::size_t>(1 + s)], k + 1) << " = " << w.c(out[static_cast<std::size_t>(s)], k) << " * (1.0 / "
+        << KernelWriter::num(static_cast<double>(k + 1)) << ");\n";
+  }
+  o << "  return 0;\n}\n";
+  kernel_terms_ = w.terms();
+  return o.str();
+}
+
+// The instruction constants of the kernel's q argument (kernel_source): four per instruction.
+void TaylorTape::write_kernel_constants() {
+  const auto& nodes = tape_.nodes();
+  kernel_q_.assign(4 * fused_.size(), 0.0);
+  for (std::size_t i = 0; i < fused_.size(); ++i) {
+    kernel_q_[4 * i] = nodes[static_cast<std::size_t>(fused_[i].id)].c;
+    for (int p = 0; p < fused_[i].npost; ++p) kernel_q_[4 * i + 1 + static_cast<std::size_t>(p)] = fused_[i].post_c[p];
+  }
+}
+
+std::string kernel_cache_dir() {
+  if (const char* d = std::getenv("TRAJOPT_KERNEL_CACHE"); d != nullptr && *d != '\0') return d;
+  if (const char* d = std::getenv("XDG_CACHE_HOME"); d != nullptr && *d != '\0') return std::string(d) + "/trajopt/kernels";
+  if (const char* d = std::getenv("HOME"); d != nullptr && *d != '\0') return std::string(d) + "/.cache/trajopt/kernels";
+  return "/tmp/trajopt-kernels-" + std::to_string(::getuid());
+}
+
+KernelFn load_kernel(const std::string& source, std::string& error) {
+  static std::mutex mutex;
+  static std::unordered_map<std::string, KernelFn> loaded;  // by source: never unloaded
+  namespace fs = std::filesystem;
+  const char* cxx_env = std::getenv("TRAJOPT_CXX");
+  const std::string cxx = cxx_env != nullptr && *cxx_env != '\0' ? cxx_env : "c++";
+  const std::string flags = "-O2 -fPIC -shared -fno-math-errno -ffp-contract=off";
+  std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = loaded.find(source); it != loaded.end()) return it->second;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(cxx + " " + flags + "\n" + source)));
+  const fs::path dir = kernel_cache_dir();
+  const fs::path so = dir / ("k" + std::string(hex) + ".so");
+  std::error_code ec;
+  if (!fs::exists(so, ec)) {
+    fs::create_directories(dir, ec);
+    if (ec) {
+      error = "cannot create the kernel cache " + dir.string() + ": " + ec.message();
+      return nullptr;
+    }
+    const std::string tmp = (dir / ("k" + std::string(hex) + "." + std::to_string(::getpid()))).string();
+    std::ofstream(tmp + ".cpp") << source;
+    const std::string cmd = cxx + " " + flags + " -o '" + tmp + ".so' '" + tmp + ".cpp' > '" + tmp + ".log' 2>&1";
+    const int rc = std::system(cmd.c_str());
+    if (rc != 0) {
+      std::ifstream log(tmp + ".log");
+      std::string first;
+      std::getline(log, first);
+      error = "kernel compilation failed (" + cmd.substr(0, cmd.find(" -o ")) + ", status " + std::to_string(rc) + ")" +
+              (first.empty() ? std::string() : ": " + first);
+      fs::remove(tmp + ".cpp", ec);
+      fs::remove(tmp + ".so", ec);
+      fs::remove(tmp + ".log", ec);
+      return nullptr;
+    }
+    fs::rename(tmp + ".so", so, ec);  // atomic: a concurrent process either sees it whole or not at all
+    fs::remove(tmp + ".cpp", ec);
+    fs::remove(tmp + ".log", ec);
+    if (!fs::exists(so)) {
+      error = "cannot store the kernel in " + so.string();
+      return nullptr;
+    }
+  }
+  void* h = ::dlopen(so.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (h == nullptr) {
+    error = std::string("cannot load ") + so.string() + ": " + ::dlerror();
+    return nullptr;
+  }
+  auto* fn = reinterpret_cast<KernelFn>(::dlsym(h, "trajopt_taylor_kernel"));
+  if (fn == nullptr) {
+    error = "no trajopt_taylor_kernel in " + so.string();
+    return nullptr;
+  }
+  loaded.emplace(source, fn);
+  return fn;
+}
+
+}  // namespace trajopt::taylor

@@ -1,0 +1,38 @@
+#pragma once
+// Compiled Taylor kernels (optional, integrator.tsi_compile): the program of one TaylorTape at
+// one order written out as straight-line C++ (TaylorTape::kernel_source), compiled once by the
+// system C++ compiler into a shared object and loaded with dlopen — what heyoka does with LLVM,
+// here with the compiler every build machine has. Every coefficient then sits at a constant
+// address and no instruction is dispatched: the expansion of the 10-year low-thrust Cartesian
+// tape at order 12 takes ≈ 0.4 µs instead of ≈ 0.8 µs interpreted (README).
+//
+// The kernel does the very arithmetic of the interpreter (TaylorTape::run_pass: the same terms
+// in the same order, the same degree bounds), so its coefficients are the interpreter's bit for
+// bit (tests/taylor/compiled_kernel_test.cpp). Where the interpreter would take a special path
+// at order 0 — a zero divisor, a square root of 0 (one-sided series) or of a negative number, a
+// zero power base, a non-finite value — the kernel returns 1 and the interpreter expands instead.
+//
+// ABI: int trajopt_taylor_kernel(double* coef, const double* q): coef is the tape's coefficient
+// array (node-major, K + 1 per node) with t, the states' order 0 and the constants set; q holds
+// four constants per instruction (its own and those of up to three fused unary operations), so
+// one kernel serves every tape of the same structure whatever its folded constants.
+//
+// Cache: the shared objects are kept by a 64-bit hash of their source in TRAJOPT_KERNEL_CACHE,
+// else $XDG_CACHE_HOME/trajopt/kernels, else $HOME/.cache/trajopt/kernels (created on demand);
+// the compiler is TRAJOPT_CXX, else c++. A kernel is compiled once per machine, written under a
+// temporary name and renamed (concurrent processes are safe), loaded once per process.
+#include <string>
+
+namespace trajopt::taylor {
+
+using KernelFn = int (*)(double* coef, const double* q);
+
+// The kernel for `source` (TaylorTape::kernel_source), compiled and loaded if need be; nullptr
+// with a message in `error` if that fails (no compiler, compiler error, dlopen error).
+// Thread-safe.
+KernelFn load_kernel(const std::string& source, std::string& error);
+
+// The cache directory load_kernel uses (see above).
+std::string kernel_cache_dir();
+
+}  // namespace trajopt::taylor
