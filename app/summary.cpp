@@ -85,6 +85,7 @@ void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario&
     kv.set("order_setting", in.order > 0 ? std::to_string(in.order) : std::string("auto"));
     kv.set("tsi_step_rule", scenario::to_string(in.tsi_step_rule));
     kv.set("tsi_step_check", scenario::to_string(in.tsi_step_check));
+    kv.set("tsi_compile", in.tsi_compile ? "true" : "false");
   } else {
     kv.set("order", "");
   }

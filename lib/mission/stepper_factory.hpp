@@ -42,6 +42,7 @@ inline taylor::TaylorOptions taylor_options(const scenario::Integrator& c) {
   o.rule = c.tsi_step_rule == scenario::TsiStepRule::scott_martini ? taylor::StepSizeRule::scott_martini
                                                                     : taylor::StepSizeRule::jorba_zou;
   o.step_check = c.tsi_step_check == scenario::TsiStepCheck::defect ? taylor::StepCheck::defect : taylor::StepCheck::none;
+  o.compiled = c.tsi_compile;
   return o;
 }
 

@@ -245,6 +245,7 @@ std::string to_yaml(const Scenario& s) {
   o.kv(1, "max_steps", std::to_string(i.max_steps));
   o.kv(1, "tsi_step_rule", std::string(to_string(i.tsi_step_rule)));
   o.kv(1, "tsi_step_check", std::string(to_string(i.tsi_step_check)));
+  o.kv(1, "tsi_compile", i.tsi_compile ? "true" : "false");
 
   const Optimiser& x = s.optimiser;
   o.line(0, "optimiser:");

@@ -880,7 +880,7 @@ LowThrust read_lowthrust(const Section& s) {
 Integrator read_integrator(const Section& s) {
   s.allow({"method", "order", "tolerance", "step_s", "atol_position_m", "atol_velocity_mps",
            "atol_mass_kg", "atol_other", "min_step_s", "max_step_s", "safety", "max_growth", "min_shrink",
-           "max_steps", "tsi_step_rule", "tsi_step_check"});
+           "max_steps", "tsi_step_rule", "tsi_step_check", "tsi_compile"});
   Integrator x;
   if (const Node* n = s.get("method")) x.method = to_enum(*n, s.key("method"), method_names, "integrator method");
   if (const Node* n = s.get("order")) {
@@ -925,6 +925,7 @@ Integrator read_integrator(const Section& s) {
     x.tsi_step_rule = to_enum(*n, s.key("tsi_step_rule"), step_rule_names, "TSI step rule");
   if (const Node* n = s.get("tsi_step_check"))
     x.tsi_step_check = to_enum(*n, s.key("tsi_step_check"), step_check_names, "TSI step check");
+  if (const Node* n = s.get("tsi_compile")) x.tsi_compile = to_bool(*n, s.key("tsi_compile"));
   return x;
 }
 

@@ -273,6 +273,7 @@ struct Integrator {
   std::int64_t max_steps = 10'000'000;
   TsiStepRule tsi_step_rule = TsiStepRule::jorba_zou;
   TsiStepCheck tsi_step_check = TsiStepCheck::none;  // a-posteriori check of each TSI step
+  bool tsi_compile = false;  // TSI expansions by compiled kernels (integrators/taylor/compiled_kernel.hpp)
   friend bool operator==(const Integrator&, const Integrator&) = default;
 };
 

@@ -274,6 +274,25 @@ TEST(Cli, TsiStepCheckIsAScenarioKey) {
   EXPECT_FALSE(fs::exists(sb.path("chk_bad")));
 }
 
+TEST(Cli, TsiCompileGivesTheInterpretersResults) {
+  // integrator.tsi_compile = true: the kernels are compiled into TRAJOPT_KERNEL_CACHE and the
+  // result files are the interpreter's, byte for byte.
+  Sandbox sb;
+  ::setenv("TRAJOPT_KERNEL_CACHE", sb.path("kernels").c_str(), 1);
+  const std::string base = "propagate " + src + "/scenarios/verification/kepler.yaml --quiet --set integrator.method=tsi "
+                           "--set integrator.order=15 --out ";
+  const auto a = sb.run(base + sb.path("interp").string());
+  const auto b = sb.run(base + sb.path("compiled").string() + " --set integrator.tsi_compile=true");
+  ::unsetenv("TRAJOPT_KERNEL_CACHE");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(b.err, "");  // no fall-back warning: the kernel was compiled and used
+  EXPECT_FALSE(fs::is_empty(sb.path("kernels")));
+  for (const char* f : {"final_state.csv", "trajectory.csv", "events.csv"})
+    EXPECT_EQ(Sandbox::slurp(sb.path("interp") / f), Sandbox::slurp(sb.path("compiled") / f)) << f;
+  EXPECT_TRUE(contains(Sandbox::slurp(sb.path("compiled") / "summary.csv"), "tsi_compile,true")) << "summary";
+}
+
 TEST(Cli, DiffExitCodes) {
   Sandbox sb;
   const std::string a = sb.write("a.csv", "t_s,x_m\n0,1\n1,2\n");
