@@ -9,6 +9,8 @@
 // side (ode::LowThrustCartesianSystem::rhs<long double>), fixed step 100 s (3 155 760 steps); its
 // own error is estimated from the 200 s run (RK4: e(h) ≈ (e(2h) − e(h))/15) and printed.
 //
+// Rows TSIc-*: TSI with compiled kernels (TaylorOptions::compiled; compiled once, outside the
+// timing, into TRAJOPT_KERNEL_CACHE), the same results as the TSI-* rows bit for bit.
 // Output: the Google Benchmark table (time = CPU per propagation) with counters pos_err_m,
 // vel_err_mps, steps, evals. Options: --benchmark_min_time=0.05s keeps a full sweep short.
 #include <benchmark/benchmark.h>
@@ -105,10 +107,11 @@ void finish_counters(benchmark::State& state, const Sys& sys, const integrators:
 }
 
 template <class Sys>
-void bench_tsi(benchmark::State& state, int order, double tol) {
+void bench_tsi(benchmark::State& state, int order, double tol, bool compiled = false) {
   const Sys sys(config());
   taylor::TaylorOptions opt;
   opt.order = order;
+  opt.compiled = compiled;
   taylor::TaylorStepper<Sys> st(tolerances(tol), control(), opt);
   auto res = run_once(sys, st);  // records the tape (once per mode) outside the timing
   for (auto _ : state) {
@@ -154,6 +157,10 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(name, [order, tol](benchmark::State& s) { bench_tsi<ode::LowThrustUsmSystem>(s, order, tol); })->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
       std::snprintf(name, sizeof name, "TSI-Cart/order:%d/tol:%.0e", order, tol);
       benchmark::RegisterBenchmark(name, [order, tol](benchmark::State& s) { bench_tsi<ode::LowThrustCartesianSystem>(s, order, tol); })->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+      std::snprintf(name, sizeof name, "TSIc-USM/order:%d/tol:%.0e", order, tol);
+      benchmark::RegisterBenchmark(name, [order, tol](benchmark::State& s) { bench_tsi<ode::LowThrustUsmSystem>(s, order, tol, true); })->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+      std::snprintf(name, sizeof name, "TSIc-Cart/order:%d/tol:%.0e", order, tol);
+      benchmark::RegisterBenchmark(name, [order, tol](benchmark::State& s) { bench_tsi<ode::LowThrustCartesianSystem>(s, order, tol, true); })->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
     }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
