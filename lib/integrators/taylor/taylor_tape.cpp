@@ -1,15 +1,15 @@
 #include "integrators/taylor/taylor_tape.hpp"
 
-#include "integrators/taylor/compiled_kernel.hpp"
-
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
+
+#include "integrators/taylor/compiled_kernel.hpp"
 
 namespace trajopt::taylor {
 
