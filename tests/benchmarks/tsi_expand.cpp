@@ -3,7 +3,9 @@
 // stepper's own TaylorSystem, so the tapes of exactly the modes flown), then for each order the
 // expansion at the first step of the mode (one mode per row: the mode's live operations, µs per
 // expansion, µs per double RHS in that mode, ratio), and the cost of recording a tape (tracing
-// the model code) against building its TaylorTape.
+// the model code) against building its TaylorTape. Second argument 1: the same expansions by
+// compiled kernels (TaylorTape::set_compiled; compiled before the timing, into
+// TRAJOPT_KERNEL_CACHE).
 //   bench_tsi_expand [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -74,8 +76,13 @@ double seconds_per(auto&& f, int n) {
 void BM_ExpandAllModes(benchmark::State& state) {
   Fixture& fx = fixture();
   const int order = static_cast<int>(state.range(0));
+  const bool compiled = state.range(1) != 0;  // compiled kernels (compiled_kernel.hpp), built here, outside the timing
   std::vector<taylor::TaylorTape> tapes;
   for (const auto& s : fx.samples) tapes.emplace_back(taylor::record_tape(fx.sys, s.mode), Sys::N, order);
+  for (std::size_t i = 0; i < tapes.size(); ++i) {
+    tapes[i].set_compiled(compiled);
+    (void)tapes[i].expand(fx.samples[i].t, fx.samples[i].x.data());
+  }
   double rhs_s = 0, exp_s = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < tapes.size(); ++i) {
@@ -85,7 +92,7 @@ void BM_ExpandAllModes(benchmark::State& state) {
     }
   }
   // per-mode table (thread CPU time of long loops)
-  std::printf("\norder %d: %zu modes\n%4s %6s %6s %10s %10s %8s\n", order, tapes.size(), "mode", "phase", "ops", "expand_us",
+  std::printf("\norder %d%s: %zu modes\n%4s %6s %6s %10s %10s %8s\n", order, compiled ? " (compiled kernels)" : "", tapes.size(), "mode", "phase", "ops", "expand_us",
               "rhs_us", "ratio");
   for (std::size_t i = 0; i < tapes.size(); ++i) {
     const auto& s = fx.samples[i];
@@ -106,7 +113,7 @@ void BM_ExpandAllModes(benchmark::State& state) {
               exp_s * 1e6 / static_cast<double>(tapes.size()), rhs_s * 1e6 / static_cast<double>(tapes.size()), exp_s / rhs_s);
   state.counters["rhs_equiv"] = exp_s / rhs_s;
 }
-BENCHMARK(BM_ExpandAllModes)->Arg(10)->Arg(20)->Arg(30)->Iterations(200)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ExpandAllModes)->ArgsProduct({{10, 20, 30}, {0, 1}})->Iterations(200)->Unit(benchmark::kMicrosecond);
 
 void BM_RecordAllModes(benchmark::State& state) {
   Fixture& fx = fixture();
