@@ -294,6 +294,10 @@ KernelFn load_kernel(const std::string& source, std::string& error) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(cxx + " " + flags + "\n" + source)));
   const fs::path dir = kernel_cache_dir();
+  if (dir.string().find('\'') != std::string::npos || cxx.find('\'') != std::string::npos) {
+    error = "the kernel cache path and the compiler must not contain a single quote: " + dir.string();
+    return nullptr;
+  }
   const fs::path so = dir / ("k" + std::string(hex) + ".so");
   std::error_code ec;
   if (!fs::exists(so, ec)) {
