@@ -142,6 +142,8 @@ TEST(CompiledKernel, PropagationsAreTheInterpretersBitForBit) {
 }
 
 TEST(CompiledKernel, WithoutAWorkingCompilerTheInterpreterIsUsed) {
+  // order 6: a structure no other test of this process compiles (kernel_for keeps kernels by
+  // structure for the whole process)
   KernelEnv env("/nonexistent/c++");
   const Tape tape = every_operation();
   TaylorTape comp(tape, 0, 6);

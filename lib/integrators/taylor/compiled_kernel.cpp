@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <unordered_map>
@@ -273,6 +274,32 @@ void TaylorTape::write_kernel_constants() {
     kernel_q_[4 * i] = nodes[static_cast<std::size_t>(fused_[i].id)].c;
     for (int p = 0; p < fused_[i].npost; ++p) kernel_q_[4 * i + 1 + static_cast<std::size_t>(p)] = fused_[i].post_c[p];
   }
+}
+
+KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<std::string()>& source, std::string& error) {
+  static std::mutex mutex;
+  static std::map<std::vector<std::int64_t>, KernelFn> by_structure;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = by_structure.find(key); it != by_structure.end()) return it->second;
+  KernelFn fn = load_kernel(source(), error);
+  if (fn != nullptr) by_structure.emplace(key, fn);
+  return fn;
+}
+
+// Everything kernel_source() depends on, as integers (kernel_for's key).
+std::vector<std::int64_t> TaylorTape::kernel_key() const {
+  std::vector<std::int64_t> k{order_, static_cast<std::int64_t>(stride_), num_states_, static_cast<std::int64_t>(tape_.size())};
+  for (const std::int32_t i : tape_.inputs()) k.push_back(i);
+  k.push_back(-1);
+  for (const std::int32_t o : tape_.outputs()) k.push_back(o);
+  k.push_back(-1);
+  auto d = [&](std::int32_t j) { return j >= 0 ? deg_[static_cast<std::size_t>(j)] : 0; };
+  for (const Fused& f : fused_) {
+    const Node& n = tape_.nodes()[static_cast<std::size_t>(f.id)];
+    k.insert(k.end(), {static_cast<std::int64_t>(n.op), f.id, f.store, n.a, n.b, n.aux, d(f.id), d(n.a), d(n.b), d(n.aux), f.npost});
+    for (int p = 0; p < f.npost; ++p) k.push_back(static_cast<std::int64_t>(f.post_op[p]));
+  }
+  return k;
 }
 
 std::string kernel_cache_dir() {

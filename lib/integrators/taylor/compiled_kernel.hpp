@@ -21,7 +21,10 @@
 // else $XDG_CACHE_HOME/trajopt/kernels, else $HOME/.cache/trajopt/kernels (created on demand);
 // the compiler is TRAJOPT_CXX, else c++. A kernel is compiled once per machine, written under a
 // temporary name and renamed (concurrent processes are safe), loaded once per process.
+#include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace trajopt::taylor {
 
@@ -31,6 +34,12 @@ using KernelFn = int (*)(double* coef, const double* q);
 // with a message in `error` if that fails (no compiler, compiler error, dlopen error).
 // Thread-safe.
 KernelFn load_kernel(const std::string& source, std::string& error);
+
+// The kernel of the tape structure `key` (TaylorTape::kernel_key: operations, arguments, degree
+// bounds, order), from `source()` through load_kernel the first time the process meets that
+// structure, then from memory — so that a tape rebuilt with the same structure (an optimiser's
+// next propagation) neither regenerates nor hashes its source. Thread-safe.
+KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<std::string()>& source, std::string& error);
 
 // The cache directory load_kernel uses (see above).
 std::string kernel_cache_dir();

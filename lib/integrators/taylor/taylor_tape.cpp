@@ -270,7 +270,7 @@ bool TaylorTape::run_kernel() {
     kernel_ = nullptr;
     kernel_order_ = order_;
     if (kernel_error_.empty()) {
-      kernel_ = load_kernel(kernel_source(), kernel_error_);
+      kernel_ = kernel_for(kernel_key(), [this] { return kernel_source(); }, kernel_error_);
       if (kernel_ != nullptr) {
         write_kernel_constants();
       } else {

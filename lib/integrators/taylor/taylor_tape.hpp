@@ -149,6 +149,7 @@ class TaylorTape {
   // The C++ source of this tape's kernel at its order (structure only: constants are arguments).
   std::string kernel_source() const;
   std::string kernel_source(int max_unrolled) const;  // sums of more terms as loops
+  std::vector<std::int64_t> kernel_key() const;       // what the source depends on (kernel_for)
 
   // Σ_k c[k] dt^k by Horner.
   static double horner(const double* c, int degree, double dt) {
