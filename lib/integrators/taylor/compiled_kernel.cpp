@@ -11,7 +11,6 @@
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <unordered_map>
 
 #include "integrators/taylor/taylor_tape.hpp"
 
@@ -50,6 +49,15 @@ class KernelWriter {
     }
   }
   long terms() const { return terms_; }
+  // s = 2·Σ_{j=lo..hi} term(j) (+ mid·mid for even k): the symmetric Cauchy product of square
+  // and sqrt, as the interpreter forms it
+  template <class Term>
+  void symmetric(int lo, int hi, int k, Term&& term, const std::string& mid) {
+    o_ << "  s = 0.0;\n";
+    sum("s", lo, hi, term);
+    o_ << "  s = 2.0 * s;\n";
+    if (k % 2 == 0) o_ << "  s += " << mid << " * " << mid << ";\n";
+  }
   std::ostringstream& out() { return o_; }
 
  private:
@@ -91,12 +99,13 @@ std::uint64_t fnv1a(const std::string& s) {
 constexpr long kMaxUnrolledKernelTerms = 3000;
 
 std::string TaylorTape::kernel_source() const {
-  std::string src = kernel_source(1 << 20);
-  if (kernel_terms_ > kMaxUnrolledKernelTerms) src = kernel_source(8);
+  long terms = 0;
+  std::string src = kernel_source(1 << 20, &terms);
+  if (terms > kMaxUnrolledKernelTerms) src = kernel_source(8, &terms);
   return src;
 }
 
-std::string TaylorTape::kernel_source(int max_unrolled) const {
+std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
   const int K = order_;
   const auto& nodes = tape_.nodes();
   std::ostringstream o;
@@ -149,10 +158,7 @@ std::string TaylorTape::kernel_source(int max_unrolled) const {
           store("s");
           break;
         case Op::square:
-          o << "  s = 0.0;\n";
-          w.sum("s", std::max(0, k - da), (k + 1) / 2 - 1, [&](const std::string& j) { return A(j) + " * " + A(km(j)); });
-          o << "  s = 2.0 * s;\n";
-          if (k % 2 == 0) o << "  s += " << a(k / 2) << " * " << a(k / 2) << ";\n";
+          w.symmetric(std::max(0, k - da), (k + 1) / 2 - 1, k, [&](const std::string& j) { return A(j) + " * " + A(km(j)); }, a(k / 2));
           store("s");
           break;
         case Op::div:
@@ -177,10 +183,7 @@ std::string TaylorTape::kernel_source(int max_unrolled) const {
           if (k == 0) {
             o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::sqrt(" << a(0) << ");\n";
           } else {
-            o << "  s = 0.0;\n";
-            w.sum("s", 1, (k + 1) / 2 - 1, [&](const std::string& j) { return Y(j) + " * " + Y(km(j)); });
-            o << "  s = 2.0 * s;\n";
-            if (k % 2 == 0) o << "  s += " << y(k / 2) << " * " << y(k / 2) << ";\n";
+            w.symmetric(1, (k + 1) / 2 - 1, k, [&](const std::string& j) { return Y(j) + " * " + Y(km(j)); }, y(k / 2));
             o << "  " << y(k) << " = (" << a(k) << " - s) / (2.0 * " << y(0) << ");\n";
           }
           break;
@@ -262,7 +265,7 @@ std::string TaylorTape::kernel_source(int max_unrolled) const {
         << KernelWriter::num(static_cast<double>(k + 1)) << ");\n";
   }
   o << "  return 0;\n}\n";
-  kernel_terms_ = w.terms();
+  if (terms != nullptr) *terms = w.terms();
   return o.str();
 }
 
@@ -311,13 +314,11 @@ std::string kernel_cache_dir() {
 
 KernelFn load_kernel(const std::string& source, std::string& error) {
   static std::mutex mutex;
-  static std::unordered_map<std::string, KernelFn> loaded;  // by source: never unloaded
   namespace fs = std::filesystem;
   const char* cxx_env = std::getenv("TRAJOPT_CXX");
   const std::string cxx = cxx_env != nullptr && *cxx_env != '\0' ? cxx_env : "c++";
   const std::string flags = "-O2 -fPIC -shared -fno-math-errno -ffp-contract=off";
   std::lock_guard<std::mutex> lock(mutex);
-  if (const auto it = loaded.find(source); it != loaded.end()) return it->second;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(cxx + " " + flags + "\n" + source)));
   const fs::path dir = kernel_cache_dir();
@@ -366,8 +367,7 @@ KernelFn load_kernel(const std::string& source, std::string& error) {
     error = "no trajopt_taylor_kernel in " + so.string();
     return nullptr;
   }
-  loaded.emplace(source, fn);
-  return fn;
+  return fn;  // never unloaded (dlopen of the same file again returns the same handle)
 }
 
 }  // namespace trajopt::taylor

@@ -143,12 +143,12 @@ class TaylorTape {
   // the interpreter where the kernel declines (special cases at order 0) or cannot be had
   // (kernel_error() says why; then the interpreter is used from there on).
   void set_compiled(bool on) { compiled_ = on; }
-  bool compiled() const { return compiled_; }
   bool kernel_loaded() const { return kernel_ != nullptr && kernel_order_ == order_; }
   const std::string& kernel_error() const { return kernel_error_; }
   // The C++ source of this tape's kernel at its order (structure only: constants are arguments).
   std::string kernel_source() const;
-  std::string kernel_source(int max_unrolled) const;  // sums of more terms as loops
+  // sums of more than max_unrolled terms as loops; *terms = the terms of all sums
+  std::string kernel_source(int max_unrolled, long* terms) const;
   std::vector<std::int64_t> kernel_key() const;       // what the source depends on (kernel_for)
 
   // Σ_k c[k] dt^k by Horner.
@@ -232,7 +232,6 @@ class TaylorTape {
   int kernel_order_ = -1;
   std::vector<double> kernel_q_;  // its instruction constants
   std::string kernel_error_;
-  mutable long kernel_terms_ = 0;  // terms of the sums in the last kernel_source()
   void write_kernel_constants();
   bool run_kernel();  // true: all orders done by the kernel
   double t0_ = 0.0;
