@@ -60,6 +60,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error_free.hpp"
 #include "integrators/stepper.hpp"
 #include "integrators/taylor/taylor_system.hpp"
 #include "ode/hybrid_system.hpp"
@@ -284,43 +285,55 @@ class TaylorStepper {
 
  private:
   // x_new = p(h) for every state (the step's polynomial), with the compensated summation's
-  // rounding error of the result in e_out (header comment).
+  // rounding error of the result in e_out (header comment). All states advance together, order by
+  // order (N independent Horner chains in flight instead of one at a time; the arithmetic of each
+  // state is that of TaylorTape::horner and the compensated steps below).
   void evaluate(double h, const State& e_in, State& x_new, State& e_out) const {
     const int K = order_;
+    std::array<const double*, N> c{};
+    std::array<double, N> sh{}, r{};
     for (int i = 0; i < N; ++i) {
-      const double* c = tape_->state_series(i);
-      if (!opt_.compensated_summation) {
-        x_new[i] = TaylorTape::horner(c, K, h);
+      c[i] = tape_->state_series(i);
+      sh[i] = c[i][K];
+    }
+    if (!opt_.compensated_summation) {
+      for (int k = K - 1; k >= 0; --k) {
+#pragma GCC unroll 16
+        for (int i = 0; i < N; ++i) sh[i] = sh[i] * h + c[i][k];
+      }
+      for (int i = 0; i < N; ++i) {
+        x_new[i] = sh[i];
         e_out[i] = 0.0;
-        continue;
       }
-      // Plain Horner for the small high-order terms, then compensated Horner steps (exact
-      // TwoProduct by fma, TwoSum) for the terms k ≤ 2 and the start value, whose rounding
-      // errors are of the size of an ulp of x; the carried error of x is added last.
-      const int kc = std::min(K, 2);
-      double sh = c[K];
-      for (int k = K - 1; k >= kc; --k) sh = sh * h + c[k];
-      double r = 0.0;
-      for (int k = kc - 1; k >= 0; --k) {
-        const double p = sh * h;
-        const double ep = std::fma(sh, h, -p);
-        const double sn = p + c[k];
-        const double bb = sn - p;
-        const double es = (p - (sn - bb)) + (c[k] - bb);
-        r = r * h + (ep + es);
-        sh = sn;
+      return;
+    }
+    // Plain Horner for the small high-order terms, then compensated Horner steps (exact
+    // TwoProduct and TwoSum, core/error_free.hpp) for the terms k ≤ 2 and the start value, whose
+    // rounding errors are of the size of an ulp of x; the carried error of x is added last.
+    const int kc = std::min(K, 2);
+    for (int k = K - 1; k >= kc; --k) {
+#pragma GCC unroll 16
+      for (int i = 0; i < N; ++i) sh[i] = sh[i] * h + c[i][k];
+    }
+    for (int k = kc - 1; k >= 0; --k)
+#pragma GCC unroll 16
+      for (int i = 0; i < N; ++i) {
+        const double p = sh[i] * h;
+        const double sn = p + c[i][k];
+        r[i] = r[i] * h + (two_product_error(sh[i], h, p) + two_sum_error(p, c[i][k], sn));
+        sh[i] = sn;
       }
+    for (int i = 0; i < N; ++i) {
       if (ext_ok_) {
         // the bits of X(1)..X(L) below the double coefficients, from the extended expansion
         const long double* cl = tape_->extended_state_series(i);
         double lo = 0.0;
-        for (int k = ext_L_; k >= 1; --k) lo = (lo + static_cast<double>(cl[k] - static_cast<long double>(c[k]))) * h;
-        r += lo;
+        for (int k = ext_L_; k >= 1; --k) lo = (lo + static_cast<double>(cl[k] - static_cast<long double>(c[i][k]))) * h;
+        r[i] += lo;
       }
-      r += e_in[i];
-      const double xs = sh + r;
-      const double bb = xs - sh;
-      e_out[i] = (sh - (xs - bb)) + (r - bb);
+      r[i] += e_in[i];
+      const double xs = sh[i] + r[i];
+      e_out[i] = two_sum_error(sh[i], r[i], xs);
       x_new[i] = xs;
     }
   }
