@@ -35,32 +35,57 @@ class KernelWriter {
   std::string c(std::int32_t n, const std::string& idx) const {
     return "c[" + std::to_string(static_cast<std::size_t>(n) * S_) + " + " + idx + "]";
   }
-  // s += term(j) for j = lo..hi in increasing j (the interpreter's running sum): one statement
-  // per term for sums of at most max_unrolled terms, else a loop with constant bounds. term(j)
-  // gets j as an index expression.
+  // Σ_{j=lo..hi} term(j) in kSumLanes lanes, as the interpreter's lane_sum (taylor_tape.cpp):
+  // lane r sums the terms j = lo + r, lo + r + kSumLanes, … in increasing j, starting from its
+  // first term; the lanes are combined pairwise. Emits the lanes into p0…, returns
+  // the combined expression ("" for an empty sum). One statement per term for sums of at most
+  // max_unrolled terms, else a loop with constant bounds; term(j) gets j as an index expression.
   template <class Term>
-  void sum(const char* s, int lo, int hi, Term&& term) {
-    if (hi < lo) return;
-    terms_ += hi - lo + 1;
-    if (hi - lo + 1 <= max_unrolled_) {
-      for (int j = lo; j <= hi; ++j) o_ << "  " << s << " += " << term(std::to_string(j)) << ";\n";
-    } else {
-      o_ << "  for (int j = " << lo << "; j <= " << hi << "; ++j) " << s << " += " << term(std::string("j")) << ";\n";
+  std::string lanes(int lo, int hi, Term&& term) {
+    const int n = hi - lo + 1;
+    if (n <= 0) return "";
+    terms_ += n;
+    const int m = std::min(kSumLanes, n);
+    auto p = [](int r) { return "p" + std::to_string(r); };
+    for (int r = 0; r < m; ++r) o_ << "  " << p(r) << " = " << term(std::to_string(lo + r)) << ";\n";
+    int j = lo + m;
+    if (n > max_unrolled_ && n >= 3 * kSumLanes) {
+      const int rounds = (n / kSumLanes) - 1;  // full rounds after the first
+      const int end = lo + kSumLanes * (rounds + 1);
+      o_ << "  for (int j = " << j << "; j < " << end << "; j += " << kSumLanes << ") {";
+      for (int r = 0; r < kSumLanes; ++r) o_ << " " << p(r) << " += " << term(r == 0 ? std::string("j") : "(j + " + std::to_string(r) + ")") << ";";
+      o_ << " }\n";
+      j = end;
     }
+    for (; j <= hi; ++j) o_ << "  " << p((j - lo) % kSumLanes) << " += " << term(std::to_string(j)) << ";\n";
+    return combine(0, m);
+  }
+  // s = init + lanes (init empty: the lanes alone; no terms: init, or 0)
+  template <class Term>
+  void sum(const char* s, const std::string& init, int lo, int hi, Term&& term) {
+    const std::string l = lanes(lo, hi, term);
+    if (l.empty()) o_ << "  " << s << " = " << (init.empty() ? std::string("0.0") : init) << ";\n";
+    else if (init.empty()) o_ << "  " << s << " = " << l << ";\n";
+    else o_ << "  " << s << " = " << init << " + " << l << ";\n";
   }
   long terms() const { return terms_; }
   // s = 2·Σ_{j=lo..hi} term(j) (+ mid·mid for even k): the symmetric Cauchy product of square
   // and sqrt, as the interpreter forms it
   template <class Term>
   void symmetric(int lo, int hi, int k, Term&& term, const std::string& mid) {
-    o_ << "  s = 0.0;\n";
-    sum("s", lo, hi, term);
+    sum("s", "", lo, hi, term);
     o_ << "  s = 2.0 * s;\n";
     if (k % 2 == 0) o_ << "  s += " << mid << " * " << mid << ";\n";
   }
   std::ostringstream& out() { return o_; }
 
  private:
+  // lanes [a, a + m) combined pairwise: ((p0 + p1) + (p2 + p3)) …
+  static std::string combine(int a, int m) {
+    if (m == 1) return "p" + std::to_string(a);
+    const int h = (m + 1) / 2;
+    return "(" + combine(a, h) + " + " + combine(a + h, m - h) + ")";
+  }
   std::size_t S_;
   std::ostringstream& o_;
   int max_unrolled_;
@@ -115,8 +140,8 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
     << " states (lib/integrators/taylor/compiled_kernel.hpp)\n"
        "#include <cmath>\n"
        "extern \"C\" int trajopt_taylor_kernel(double* __restrict c, const double* __restrict q) {\n"
-       "  double s, num;\n"
-       "  (void)s; (void)num; (void)q;\n";
+       "  double s, num, p0, p1, p2, p3;\n"
+       "  (void)s; (void)num; (void)q; (void)p0; (void)p1; (void)p2; (void)p3;\n";
   for (int k = 0; k < K; ++k) {
     const std::string dk = KernelWriter::num(static_cast<double>(k));
     for (std::size_t i = 0; i < fused_.size(); ++i) {
@@ -153,8 +178,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
         case Op::shift:
         case Op::rsub: store(unary_expr(n.op, cq, k, a(k))); break;
         case Op::mul:
-          o << "  s = 0.0;\n";
-          w.sum("s", std::max(0, k - db), std::min(k, da), [&](const std::string& j) { return A(j) + " * " + B(km(j)); });
+          w.sum("s", "", std::max(0, k - db), std::min(k, da), [&](const std::string& j) { return A(j) + " * " + B(km(j)); });
           store("s");
           break;
         case Op::square:
@@ -165,8 +189,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           if (k == 0) {
             o << "  if (" << b(0) << " == 0.0) return 1;\n  " << y(0) << " = " << a(0) << " / " << b(0) << ";\n";
           } else {
-            o << "  s = " << a(k) << ";\n";
-            w.sum("s", 1, std::min(k, db), [&](const std::string& j) { return "-(" + B(j) + " * " + Y(km(j)) + ")"; });
+            w.sum("s", a(k), 1, std::min(k, db), [&](const std::string& j) { return "-(" + B(j) + " * " + Y(km(j)) + ")"; });
             o << "  " << y(k) << " = s / " << b(0) << ";\n";
           }
           break;
@@ -174,8 +197,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           if (k == 0) {
             o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = " << cq << " / " << a(0) << ";\n";
           } else {
-            o << "  s = 0.0;\n";
-            w.sum("s", 1, std::min(k, da), [&](const std::string& j) { return A(j) + " * " + Y(km(j)); });
+            w.sum("s", "", 1, std::min(k, da), [&](const std::string& j) { return A(j) + " * " + Y(km(j)); });
             o << "  " << y(k) << " = -s / " << a(0) << ";\n";
           }
           break;
@@ -191,8 +213,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           if (k == 0) {
             o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = std::pow(" << a(0) << ", " << cq << ");\n";
           } else {
-            o << "  s = 0.0;\n";
-            w.sum("s", std::max(0, k - da), k - 1, [&](const std::string& j) {
+            w.sum("s", "", std::max(0, k - da), k - 1, [&](const std::string& j) {
               return "(" + cq + " * " + dbl(km(j)) + " - " + dbl(j) + ") * " + A(km(j)) + " * " + Y(j);
             });
             o << "  " << y(k) << " = s / (" << dk << " * " << a(0) << ");\n";
@@ -202,8 +223,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           if (k == 0) {
             o << "  " << y(0) << " = std::exp(" << a(0) << ");\n";
           } else {
-            o << "  s = 0.0;\n";
-            w.sum("s", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + Y(km(j)); });
+            w.sum("s", "", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + Y(km(j)); });
             o << "  " << y(k) << " = s / " << dk << ";\n";
           }
           break;
@@ -211,8 +231,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           if (k == 0) {
             o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::log(" << a(0) << ");\n";
           } else {
-            o << "  s = 0.0;\n";
-            w.sum("s", std::max(1, k - da), k - 1, [&](const std::string& j) { return dbl(j) + " * " + Y(j) + " * " + A(km(j)); });
+            w.sum("s", "", std::max(1, k - da), k - 1, [&](const std::string& j) { return dbl(j) + " * " + Y(j) + " * " + A(km(j)); });
             o << "  " << y(k) << " = (" << a(k) << " - s / " << dk << ") / " << a(0) << ";\n";
           }
           break;
@@ -222,8 +241,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           if (k == 0) {
             o << "  " << y(0) << " = std::" << (n.op == Op::sin ? "sin" : n.op == Op::cos ? "cos" : "tan") << "(" << a(0) << ");\n";
           } else {
-            o << "  s = 0.0;\n";
-            w.sum("s", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + X(km(j)); });
+            w.sum("s", "", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + X(km(j)); });
             if (n.op == Op::sin) o << "  " << y(k) << " = s / " << dk << ";\n";
             else if (n.op == Op::cos) o << "  " << y(k) << " = -s / " << dk << ";\n";
             else o << "  " << y(k) << " = " << a(k) << " + s / " << dk << ";\n";
@@ -243,14 +261,13 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
             }
           } else {
             if (n.op == Op::atan2) {
-              o << "  num = 0.0;\n";
-              w.sum("num", 0, k - 1, [&](const std::string& j) {
+              w.sum("num", "", 0, k - 1, [&](const std::string& j) {
                 return dbl(km(j)) + " * (" + B(j) + " * " + A(km(j)) + " - " + A(j) + " * " + B(km(j)) + ")";
               });
             } else {
               o << "  num = " << (n.op == Op::acos ? "-" + dk : dk) << " * " << a(k) << ";\n";
             }
-            w.sum("num", 1, std::min(k - 1, dw), [&](const std::string& j) { return "-(" + X(j) + " * " + dbl(km(j)) + " * " + Y(km(j)) + ")"; });
+            w.sum("num", "num", 1, std::min(k - 1, dw), [&](const std::string& j) { return "-(" + X(j) + " * " + dbl(km(j)) + " * " + Y(km(j)) + ")"; });
             o << "  " << y(k) << " = num / (" << dk << " * " << x(0) << ");\n";
           }
           break;
@@ -317,7 +334,7 @@ KernelFn load_kernel(const std::string& source, std::string& error) {
   namespace fs = std::filesystem;
   const char* cxx_env = std::getenv("TRAJOPT_CXX");
   const std::string cxx = cxx_env != nullptr && *cxx_env != '\0' ? cxx_env : "c++";
-  const std::string flags = "-O2 -fPIC -shared -fno-math-errno -ffp-contract=off";
+  const std::string flags = "-Os -fPIC -shared -fno-math-errno -ffp-contract=off";
   std::lock_guard<std::mutex> lock(mutex);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(cxx + " " + flags + "\n" + source)));

@@ -362,35 +362,76 @@ TaylorStatus TaylorTape::complete() {
 }
 
 namespace {
-// s + Σ_{j=lo..hi} term(j), term by term in increasing j (a single running sum: the rounding, and
-// with it every result, stays that of the plain recurrences; splitting the sum into partial
-// sums was measured ≈ 8 % faster at order 20 but moves the results by round-off).
+// Σ_{j=lo..hi} term(j) in kSumLanes interleaved lanes (taylor_tape.hpp): lane r sums the terms
+// j = lo + r, lo + r + kSumLanes, … in increasing j, starting from its first term; the lanes are
+// then added pairwise, ((p0 + p1) + (p2 + p3)). Four short dependency chains instead of one long
+// one (a convolution is a sum of up to K + 1 products). The compiled kernels
+// (compiled_kernel.cpp) form the very same sums. An empty sum is 0.
 // With a compile-time order (KC ≥ 0, run_pass_at) and bounds equal to the full ones FLO..FHI
 // (no degree bound cuts the sum), the sum is unrolled at compile time: no loop and no loop-exit
 // branch, whose misprediction — once per recurrence per order, since the trip count changes
 // with k — costs about as much as the arithmetic at low orders. Same terms, same order.
-template <int KC = -1, int FLO = 0, int FHI = 0, class T, class Term>
-inline T accumulate(T s, int lo, int hi, Term&& term) {
+template <class T>
+inline T combine_lanes(const T* p, int m) {
+  switch (m) {
+    case 1: return p[0];
+    case 2: return p[0] + p[1];
+    case 3: return (p[0] + p[1]) + p[2];
+    default: return (p[0] + p[1]) + (p[2] + p[3]);
+  }
+}
+static_assert(kSumLanes == 4, "combine_lanes() adds four lanes");
+template <int KC = -1, int FLO = 0, int FHI = 0, class T = double, class Term>
+inline T lane_sum(int lo, int hi, Term&& term) {
+  const int n = hi - lo + 1;
+  if (n <= 0) return T(0);
+  T p[kSumLanes]{};  // every lane used is set from its first term (the braces quiet -Wmaybe-uninitialized)
   if constexpr (KC >= 0 && FHI >= FLO) {
     if (lo == FLO && hi == FHI) {
+      constexpr int NT = FHI - FLO + 1;
       [&]<int... J>(std::integer_sequence<int, J...>) {
-        ((s += term(FLO + J)), ...);
-      }(std::make_integer_sequence<int, FHI - FLO + 1>{});
-      return s;
+        auto step = [&]<int I>() {
+          if constexpr (I < kSumLanes) p[I] = term(FLO + I);
+          else p[I % kSumLanes] += term(FLO + I);
+        };
+        (step.template operator()<J>(), ...);
+      }(std::make_integer_sequence<int, NT>{});
+      return combine_lanes(p, std::min(NT, kSumLanes));
     }
   }
-  for (int j = lo; j <= hi; ++j) s += term(j);
-  return s;
+  // run-time bounds: few branches (each trip count changes from one sum to the next)
+  if (n < kSumLanes) {
+    if (n == 1) return term(lo);
+    if (n == 2) return term(lo) + term(lo + 1);
+    return (term(lo) + term(lo + 1)) + term(lo + 2);
+  }
+  for (int r = 0; r < kSumLanes; ++r) p[r] = term(lo + r);
+  int j = lo + kSumLanes;
+  for (; j + kSumLanes - 1 <= hi; j += kSumLanes)
+    for (int r = 0; r < kSumLanes; ++r) p[r] += term(j + r);
+  switch (hi - j) {  // the last 0..3 terms, to lanes 0, 1, 2
+    case 2: p[2] += term(j + 2); [[fallthrough]];
+    case 1: p[1] += term(j + 1); [[fallthrough]];
+    case 0: p[0] += term(j); break;
+    default: break;
+  }
+  return combine_lanes(p, kSumLanes);
+}
+// s + Σ_{j=lo..hi} term(j), the sum formed by lane_sum (s alone if the sum is empty).
+template <int KC = -1, int FLO = 0, int FHI = 0, class T, class Term>
+inline T accumulate(T s, int lo, int hi, Term&& term) {
+  if (hi < lo) return s;
+  return s + lane_sum<KC, FLO, FHI, T>(lo, hi, term);
 }
 // Σ_{j=lo..hi} a[j]·b[k−j] (full bounds FLO..FHI for a compile-time order KC, as above)
 template <int KC = -1, int FLO = 0, int FHI = 0, class T>
 inline T conv(const T* a, const T* b, int k, int lo, int hi) {
-  return accumulate<KC, FLO, FHI>(T(0), lo, hi, [&](int j) { return a[j] * b[k - j]; });
+  return lane_sum<KC, FLO, FHI, T>(lo, hi, [&](int j) { return a[j] * b[k - j]; });
 }
 // Σ_{j=lo..hi} j·a[j]·b[k−j], the same way.
 template <int KC = -1, int FLO = 0, int FHI = 0, class T>
 inline T wconv(const T* a, const T* b, int k, int lo, int hi) {
-  return accumulate<KC, FLO, FHI>(T(0), lo, hi, [&](int j) { return static_cast<T>(j) * a[j] * b[k - j]; });
+  return lane_sum<KC, FLO, FHI, T>(lo, hi, [&](int j) { return static_cast<T>(j) * a[j] * b[k - j]; });
 }
 // Coefficient k of a unary operation with the constant c applied to a value whose coefficient k
 // is v (the shifts act on order 0 only).
@@ -436,7 +477,7 @@ template <class T>
         if (a[0] == 0.0) return fail(TaylorStatus::zero_pow_base, id);
         y[0] = std::pow(a[0], n.c);
       } else {
-        const T s = accumulate(T(0), std::max(0, k - n.da), k - 1, [&](int j) {
+        const T s = lane_sum<-1, 0, 0, T>(std::max(0, k - n.da), k - 1, [&](int j) {
           return (static_cast<T>(n.c) * static_cast<T>(k - j) - static_cast<T>(j)) * a[k - j] * y[j];
         });
         y[k] = s / (dk * a[0]);
@@ -459,7 +500,7 @@ template <class T>
         if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
         y[0] = std::log(a[0]);
       } else {
-        const T s = accumulate(T(0), std::max(1, k - n.da), k - 1,
+        const T s = lane_sum<-1, 0, 0, T>(std::max(1, k - n.da), k - 1,
                                               [&](int j) { return static_cast<T>(j) * y[j] * a[k - j]; });
         y[k] = (a[k] - s / dk) / a[0];
       }
@@ -507,7 +548,7 @@ template <class T>
       } else {
         T num = 0;
         if (n.op == Op::atan2) {
-          num = accumulate(T(0), 0, k - 1,
+          num = lane_sum<-1, 0, 0, T>(0, k - 1,
                                          [&](int j) { return static_cast<T>(k - j) * (b[j] * a[k - j] - a[j] * b[k - j]); });
         } else {
           num = n.op == Op::acos ? -dk * a[k] : dk * a[k];

@@ -62,6 +62,13 @@
 
 namespace trajopt::taylor {
 
+// Sums of the recurrences (convolutions Σ a[j]·b[k−j] and the like) are formed in this many
+// interleaved lanes, added pairwise at the end (taylor_tape.cpp, lane_sum) — by the interpreter
+// and by the compiled kernels alike, so both give the same coefficients bit for bit. Measured
+// (10-year low-thrust case, Cartesian, compiled, min of 5): 4 lanes take 7–9 % off a propagation
+// at orders 12–16 against one running sum; 2 and 8 lanes were no better.
+inline constexpr int kSumLanes = 4;
+
 enum class TaylorStatus {
   ok,
   zero_divisor,   // x / y or c / y with y = 0, or atan2(0, 0)
