@@ -188,25 +188,28 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
         case Op::div:
           if (k == 0) {
             o << "  if (" << b(0) << " == 0.0) return 1;\n  " << y(0) << " = " << a(0) << " / " << b(0) << ";\n";
+            o << "  const double r" << i << " = 1.0 / " << b(0) << ";\n";  // the reciprocal (taylor_tape.hpp, "Divisions")
           } else {
             w.sum("s", a(k), 1, std::min(k, db), [&](const std::string& j) { return "-(" + B(j) + " * " + Y(km(j)) + ")"; });
-            o << "  " << y(k) << " = s / " << b(0) << ";\n";
+            o << "  " << y(k) << " = s * r" << i << ";\n";
           }
           break;
         case Op::rdiv:
           if (k == 0) {
             o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = " << cq << " / " << a(0) << ";\n";
+            o << "  const double r" << i << " = -1.0 / " << a(0) << ";\n";
           } else {
             w.sum("s", "", 1, std::min(k, da), [&](const std::string& j) { return A(j) + " * " + Y(km(j)); });
-            o << "  " << y(k) << " = -s / " << a(0) << ";\n";
+            o << "  " << y(k) << " = s * r" << i << ";\n";
           }
           break;
         case Op::sqrt:
           if (k == 0) {
             o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::sqrt(" << a(0) << ");\n";
+            o << "  const double r" << i << " = 0.5 / " << y(0) << ";\n";
           } else {
             w.symmetric(1, (k + 1) / 2 - 1, k, [&](const std::string& j) { return Y(j) + " * " + Y(km(j)); }, y(k / 2));
-            o << "  " << y(k) << " = (" << a(k) << " - s) / (2.0 * " << y(0) << ");\n";
+            o << "  " << y(k) << " = (" << a(k) << " - s) * r" << i << ";\n";
           }
           break;
         case Op::pow:

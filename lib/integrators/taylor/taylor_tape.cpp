@@ -607,7 +607,7 @@ template <class T, int KC>
         } else {
           // s − p is exactly s + (−p): the same rounding as subtracting term by term
           const T s = accumulate<KC, 1, KC>(a[k], 1, std::min(k, n.db), [&](int j) { return -(b[j] * y[k - j]); });
-          y[k] = s / b[0];
+          y[k] = s * (T(1) / b[0]);  // by the reciprocal (taylor_tape.hpp, "Divisions")
         }
         break;
       }
@@ -617,7 +617,7 @@ template <class T, int KC>
           if (a[0] == 0.0) return fail(TaylorStatus::zero_divisor, id);
           y[0] = n.c / a[0];
         } else {
-          y[k] = -conv<KC, 1, KC>(a, y, k, 1, std::min(k, n.da)) / a[0];
+          y[k] = conv<KC, 1, KC>(a, y, k, 1, std::min(k, n.da)) * (T(-1) / a[0]);
         }
         break;
       }
@@ -651,7 +651,7 @@ template <class T, int KC>
         {
           T s = 2.0 * conv<KC, 1, (KC + 1) / 2 - 1>(y, y, k, 1, (k + 1) / 2 - 1);
           if (k % 2 == 0) s += y[k / 2] * y[k / 2];
-          y[k] = (a[k] - s) / (2.0 * y[0]);
+          y[k] = (a[k] - s) * (T(0.5) / y[0]);
         }
         break;
       }

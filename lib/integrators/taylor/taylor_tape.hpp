@@ -68,6 +68,11 @@ namespace trajopt::taylor {
 // (10-year low-thrust case, Cartesian, compiled, min of 5): 4 lanes take 7–9 % off a propagation
 // at orders 12–16 against one running sum; 2 and 8 lanes were no better.
 inline constexpr int kSumLanes = 4;
+// Divisions: the quotient, reciprocal and square-root recurrences divide every order by the
+// same order-0 coefficient; they multiply by its reciprocal instead (1/b₀, −1/a₀, ½/s₀ — in the
+// kernels computed once per expansion, off the chain of dependent operations that runs from one
+// order to the next). Measured on the compiled 10-year low-thrust Cartesian case: 11–13 % off a
+// propagation at orders 12–15 (two square roots and two reciprocals per order on that chain).
 
 enum class TaylorStatus {
   ok,
