@@ -2,7 +2,7 @@
 // tangential 0.15 N from the Asteroid orbit (scenarios/verification/lowthrust_tangential_asteroid),
 // 10 years, variable step. CPU time per propagation vs the final-state error for
 //   TSI (orders 10–25, automatic Taylor engine) and DOPRI8(7) (RK8(7)13M), in USM7 and Cartesian,
-// over tolerances 1e-6 … 1e-15 (rtol; absolute tolerances 1e-6 m, 1e-9 m/s, 1e-9 kg, and rtol
+// over tolerances 1e-6 … 1e-15 (rtol, half decades 3e-9 … 3e-11; absolute tolerances 1e-6 m, 1e-9 m/s, 1e-9 kg, and rtol
 // itself for the USM7 quaternion components, whose scale is 1).
 // Error = |r − r_ref| and |v − v_ref| at 10 years (final, not RMS: the seed shows the two have the
 // same shape, §7.5.2). Reference: classical RK4 in long double on the same Cartesian right-hand
@@ -143,7 +143,8 @@ int main(int argc, char** argv) {
   std::printf("reference: long-double RK4, h = 100 s; |r(100) - r(200)| = %.3e m, |v(100) - v(200)| = %.3e m/s "
               "(estimated error of the 100 s reference: /15)\n",
               norm(reference.r - r2.r), norm(reference.v - r2.v));
-  const std::vector<double> tols{1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14, 1e-15};
+  // decades, and half decades where the 1 km comparison is made
+  const std::vector<double> tols{1e-6, 1e-7, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10, 3e-11, 1e-11, 1e-12, 1e-13, 1e-14, 1e-15};
   char name[96];
   for (double tol : tols) {
     std::snprintf(name, sizeof name, "RK-USM/tol:%.0e", tol);
@@ -151,7 +152,7 @@ int main(int argc, char** argv) {
     std::snprintf(name, sizeof name, "RK-Cart/tol:%.0e", tol);
     benchmark::RegisterBenchmark(name, [tol](benchmark::State& s) { bench_rk<ode::LowThrustCartesianSystem>(s, tol); })->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
   }
-  for (int order : {10, 12, 15, 16, 18, 20, 22, 25})
+  for (int order : {10, 12, 13, 14, 15, 16, 18, 20, 22, 25})
     for (double tol : tols) {
       std::snprintf(name, sizeof name, "TSI-USM/order:%d/tol:%.0e", order, tol);
       benchmark::RegisterBenchmark(name, [order, tol](benchmark::State& s) { bench_tsi<ode::LowThrustUsmSystem>(s, order, tol); })->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
