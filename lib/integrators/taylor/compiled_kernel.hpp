@@ -3,11 +3,12 @@
 // one order written out as straight-line C++ (TaylorTape::kernel_source), compiled once by the
 // system C++ compiler into a shared object and loaded with dlopen — what heyoka does with LLVM,
 // here with the compiler every build machine has. Every coefficient then sits at a constant
-// address and no instruction is dispatched: the expansion of the 10-year low-thrust Cartesian
-// tape at order 12 takes ≈ 0.4 µs instead of ≈ 0.8 µs interpreted (README).
+// address and no instruction is dispatched: a step of the 10-year low-thrust Cartesian case at
+// order 12 costs ≈ 0.44 µs instead of ≈ 0.9 µs interpreted (README). Compiled with -Os: GCC's
+// -O2 scheduling made these long straight-line functions slower (and slower to compile).
 //
 // The kernel does the very arithmetic of the interpreter (TaylorTape::run_pass: the same terms
-// in the same order, the same degree bounds), so its coefficients are the interpreter's bit for
+// in the same order and lanes, the same reciprocals, the same degree bounds), so its coefficients are the interpreter's bit for
 // bit (tests/taylor/compiled_kernel_test.cpp). Where the interpreter would take a special path
 // at order 0 — a zero divisor, a square root of 0 (one-sided series) or of a negative number, a
 // zero power base, a non-finite value — the kernel returns 1 and the interpreter expands instead.
