@@ -296,11 +296,15 @@ class TaylorStepper {
       c[i] = tape_->state_series(i);
       sh[i] = c[i][K];
     }
-    if (!opt_.compensated_summation) {
-      for (int k = K - 1; k >= 0; --k) {
+    // plain Horner steps k = K−1 … k_low, all states at once
+    auto horner_down_to = [&](int k_low) {
+      for (int k = K - 1; k >= k_low; --k) {
 #pragma GCC unroll 16
         for (int i = 0; i < N; ++i) sh[i] = sh[i] * h + c[i][k];
       }
+    };
+    if (!opt_.compensated_summation) {
+      horner_down_to(0);
       for (int i = 0; i < N; ++i) {
         x_new[i] = sh[i];
         e_out[i] = 0.0;
@@ -311,10 +315,7 @@ class TaylorStepper {
     // TwoProduct and TwoSum, core/error_free.hpp) for the terms k ≤ 2 and the start value, whose
     // rounding errors are of the size of an ulp of x; the carried error of x is added last.
     const int kc = std::min(K, 2);
-    for (int k = K - 1; k >= kc; --k) {
-#pragma GCC unroll 16
-      for (int i = 0; i < N; ++i) sh[i] = sh[i] * h + c[i][k];
-    }
+    horner_down_to(kc);
     for (int k = kc - 1; k >= 0; --k)
 #pragma GCC unroll 16
       for (int i = 0; i < N; ++i) {
