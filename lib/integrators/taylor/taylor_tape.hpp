@@ -15,8 +15,9 @@
 // anything else of a non-constant argument is unbounded). Coefficients above d are exact zeros
 // (every term of their recurrence has a zero factor), so they are not computed, and the
 // convolutions skip the terms that are zero by degree: m/c with a linearly falling mass, the
-// spline thrust (a cubic in t), a steering angle linear in t cost O(1) per order, not O(k). The
-// coefficients are bit for bit those of the full recurrences (only exact zero terms are dropped).
+// spline thrust (a cubic in t), a steering angle linear in t cost O(1) per order, not O(k). Only
+// exact zero terms are dropped, so the coefficients are those of the full recurrences up to the
+// rounding of the sums (whose lanes, kSumLanes, are formed over the remaining terms).
 // Fusion: a unary operation with a constant (c·x, x + c, c − x, x/c, −x) whose argument has no
 // other use and is itself a sum, difference, product, square or such a unary operation is
 // applied to the argument's value before it is stored (Horner's a·p + c, chains like
