@@ -2,8 +2,9 @@
 // tangential 0.15 N from the Asteroid orbit (scenarios/verification/lowthrust_tangential_asteroid),
 // 10 years, variable step. CPU time per propagation vs the final-state error for
 //   TSI (orders 10–25, automatic Taylor engine) and DOPRI8(7) (RK8(7)13M), in USM7 and Cartesian,
-// over tolerances 1e-6 … 1e-15 (rtol, half decades 3e-9 … 3e-11; absolute tolerances 1e-6 m, 1e-9 m/s, 1e-9 kg, and rtol
-// itself for the USM7 quaternion components, whose scale is 1).
+// over tolerances 1e-6 … 1e-15 (rtol, with half decades 3e-9 … 3e-11; absolute tolerances
+// 1e-6 m, 1e-9 m/s, 1e-9 kg, and rtol itself for the USM7 quaternion components, whose scale
+// is 1).
 // Error = |r − r_ref| and |v − v_ref| at 10 years (final, not RMS: the seed shows the two have the
 // same shape, §7.5.2). Reference: classical RK4 in long double on the same Cartesian right-hand
 // side (ode::LowThrustCartesianSystem::rhs<long double>), fixed step 100 s (3 155 760 steps); its

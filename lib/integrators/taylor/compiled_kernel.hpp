@@ -8,8 +8,8 @@
 // -O2 scheduling made these long straight-line functions slower (and slower to compile).
 //
 // The kernel does the very arithmetic of the interpreter (TaylorTape::run_pass: the same terms
-// in the same order and lanes, the same reciprocals, the same degree bounds), so its coefficients are the interpreter's bit for
-// bit (tests/taylor/compiled_kernel_test.cpp). Where the interpreter would take a special path
+// in the same order and lanes, the same reciprocals, the same degree bounds), so its
+// coefficients are the interpreter's bit for bit (tests/taylor/compiled_kernel_test.cpp). Where the interpreter would take a special path
 // at order 0 — a zero divisor, a square root of 0 (one-sided series) or of a negative number, a
 // zero power base, a non-finite value — the kernel returns 1 and the interpreter expands instead.
 //
