@@ -9,9 +9,10 @@
 //
 // The kernel does the very arithmetic of the interpreter (TaylorTape::run_pass: the same terms
 // in the same order and lanes, the same reciprocals, the same degree bounds), so its
-// coefficients are the interpreter's bit for bit (tests/taylor/compiled_kernel_test.cpp). Where the interpreter would take a special path
-// at order 0 — a zero divisor, a square root of 0 (one-sided series) or of a negative number, a
-// zero power base, a non-finite value — the kernel returns 1 and the interpreter expands instead.
+// coefficients are the interpreter's bit for bit (tests/taylor/compiled_kernel_test.cpp). Where
+// the interpreter would take a special path at order 0 — a zero divisor, a square root of 0
+// (one-sided series) or of a negative number, a zero power base, a non-finite value — the kernel
+// returns 1 and the interpreter expands instead.
 //
 // ABI: int trajopt_taylor_kernel(double* coef, const double* q): coef is the tape's coefficient
 // array (node-major, K + 1 per node) with t, the states' order 0 and the constants set; q holds
