@@ -27,6 +27,7 @@
 #include "integrators/rk/steppers.hpp"
 #include "integrators/taylor/taylor_stepper.hpp"
 #include "mission/lowthrust_from_scenario.hpp"
+#include "mission/systems.hpp"
 #include "ode/lowthrust.hpp"
 #include "scenario/load.hpp"
 
@@ -91,10 +92,7 @@ integrators::PropagationResult<Sys> run_once(const Sys& sys, Stepper& st) {
   integrators::PropagateOptions o;
   o.t_end = sys.config().end_time_s;
   o.initial_step_s = 100.0;
-  const auto x0 = sys.initial_state();
-  Eigen::Matrix<double, Sys::N, 1> x;
-  for (int i = 0; i < Sys::N; ++i) x[i] = x0[static_cast<std::size_t>(i)];
-  return integrators::propagate(sys, st, 0.0, x, o);
+  return integrators::propagate(sys, st, 0.0, mission::to_state<Sys::N>(sys.initial_state()), o);
 }
 
 template <class Sys>

@@ -14,6 +14,7 @@
 #include "integrators/taylor/compiled_kernel.hpp"
 #include "integrators/taylor/taylor_stepper.hpp"
 #include "mission/lowthrust_from_scenario.hpp"
+#include "mission/systems.hpp"
 #include "ode/lowthrust.hpp"
 #include "scenario/load.hpp"
 #include "taylor/test_systems.hpp"
@@ -125,10 +126,7 @@ TEST(CompiledKernel, PropagationsAreTheInterpretersBitForBit) {
     integrators::PropagateOptions o;
     o.t_end = sys.config().end_time_s;
     o.initial_step_s = 100.0;
-    const auto a = sys.initial_state();
-    Eigen::Matrix<double, Sys::N, 1> x0;
-    for (int i = 0; i < Sys::N; ++i) x0[i] = a[static_cast<std::size_t>(i)];
-    return integrators::propagate(sys, st, 0.0, x0, o);
+    return integrators::propagate(sys, st, 0.0, mission::to_state<Sys::N>(sys.initial_state()), o);
   };
   const ode::LowThrustCartesianSystem cart(mission::lowthrust_config(sc));
   const ode::LowThrustUsmSystem usm(mission::lowthrust_config(sc));
