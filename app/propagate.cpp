@@ -1,6 +1,7 @@
 // `trajopt propagate SCENARIO [--params parameters.csv]`: one propagation of the scenario's
 // nominal guidance (or the given parameters) with the configured integrator; writes
-// trajectory.csv, events.csv, final_state.csv, summary.csv, parameters.csv.
+// trajectory.csv, events.csv, final_state.csv, summary.csv, parameters.csv (and steps.csv with
+// output.steps).
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -49,7 +50,8 @@ int run_propagate(const PropagateOptions& o) {
       param_rows = mission::parameter_rows(sc, values, ev.insertion_reserve_kg);
     } else {
       mission::visit_system(sc, [&](const auto& sys, const auto& x0, double t_end) {
-        rep = mission::run_propagation(sys, sc.integrator, 0.0, x0, t_end, sc.output.sample_step_s, true, sc.output.times_s);
+        rep = mission::run_propagation(sys, sc.integrator, 0.0, x0, t_end, sc.output.sample_step_s, true, sc.output.times_s,
+                                       sc.output.steps);
         if constexpr (std::is_same_v<std::decay_t<decltype(sys)>, ode::AscentSystem>)
           summary.set("GLOM_kg", sys.config().initial_mass_kg);
       });
@@ -67,12 +69,7 @@ int run_propagate(const PropagateOptions& o) {
   add_propagation_summary(summary, sc, rep, wall_seconds() - wall0);
   const std::filesystem::path out = output_dir(o.common, sc);
   try {
-    output::write_files_atomically(
-        out, {{"trajectory.csv", output::trajectory_table(rep.trajectory).text()},
-              {"events.csv", output::events_table(rep.events).text()},
-              {"final_state.csv", output::trajectory_table({rep.final_state}).text()},
-              {"parameters.csv", output::parameters_table(param_rows).text()},
-              {"summary.csv", summary.text()}});
+    output::write_files_atomically(out, result_files(rep, param_rows, summary, sc.output.steps));
   } catch (const std::exception& e) {
     fmt::print(stderr, "trajopt propagate: {}\n", e.what());
     return exit_failed;

@@ -23,12 +23,14 @@ double wall_seconds() {
 
 output::FileSet result_files(const mission::PropagationReport& rep,
                              const std::vector<output::ParameterRow>& parameter_rows,
-                             const output::KeyValueTable& summary) {
-  return {{"trajectory.csv", output::trajectory_table(rep.trajectory).text()},
-          {"events.csv", output::events_table(rep.events).text()},
-          {"final_state.csv", output::trajectory_table({rep.final_state}).text()},
-          {"parameters.csv", output::parameters_table(parameter_rows).text()},
-          {"summary.csv", summary.text()}};
+                             const output::KeyValueTable& summary, bool with_steps) {
+  output::FileSet files{{"trajectory.csv", output::trajectory_table(rep.trajectory).text()},
+                        {"events.csv", output::events_table(rep.events).text()},
+                        {"final_state.csv", output::trajectory_table({rep.final_state}).text()},
+                        {"parameters.csv", output::parameters_table(parameter_rows).text()},
+                        {"summary.csv", summary.text()}};
+  if (with_steps) files.push_back({"steps.csv", output::steps_table(rep.steps).text()});
+  return files;
 }
 
 std::filesystem::path output_dir(const CommonOptions& o, const scenario::Scenario& s) {

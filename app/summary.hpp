@@ -31,10 +31,11 @@ void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario&
 
 
 // The four files every ascent/propagation result set has (trajectory.csv, events.csv,
-// final_state.csv, parameters.csv) plus summary.csv, ready for output::write_files_atomically.
+// final_state.csv, parameters.csv) plus summary.csv, and steps.csv if with_steps (output.steps),
+// ready for output::write_files_atomically.
 output::FileSet result_files(const mission::PropagationReport& rep,
                              const std::vector<output::ParameterRow>& parameter_rows,
-                             const output::KeyValueTable& summary);
+                             const output::KeyValueTable& summary, bool with_steps);
 
 // Reads a parameters.csv (as written by run/propagate). Throws std::runtime_error naming the
 // file and line on malformed content.

@@ -114,6 +114,9 @@ struct PropagateOptions {
 };
 
 enum class SampleKind { start, grid, event_before, event_after, end };
+// What bounded the step the driver offered the stepper (h_max): the next time event, the end
+// time, or a state-event crossing predicted from the previous step (predict_crossing()).
+enum class StepLimit { time_event, end, state_event };
 enum class EventSource { time_event, state_event, end_time };
 
 struct EventRecord {
@@ -142,6 +145,9 @@ struct PropagationResult {
 };
 
 // Observer: receives samples (t, x, mode, kind) and events. Called from the driver only.
+// Optionally also every step: obs.step(t, x, mode, h, h_max, limit) — the step from (t, x) as the
+// stepper took it (h ≤ h_max; a state event found inside it then ends it earlier, at the next
+// step's start), h_max the limit offered, bounded by `limit`.
 template <class Obs, class Sys>
 concept PropagationObserver =
     requires(Obs& o, double t, const Eigen::Matrix<double, Sys::N, 1>& x,
@@ -217,6 +223,11 @@ class Propagator {
       if (!(h > 0.0) || !(t1 > t_))
         return finish(PropagationStatus::step_underflow, msg("step below the time resolution"));
       ++steps;
+      if constexpr (requires { obs_.step(t_, x_, mode_, h, h_max, StepLimit::end); }) {
+        const StepLimit limit = pred_clip_ ? StepLimit::state_event
+                                : t_te_ < opt_.t_end ? StepLimit::time_event : StepLimit::end;
+        obs_.step(t_, x_, mode_, t1 - t_, h_max, limit);
+      }
       if (h < h_max) h_ref_ = h;
       if (!after_step(t1, t1 == t_stop)) return result_;
     }

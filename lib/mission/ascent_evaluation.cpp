@@ -6,6 +6,7 @@
 #include "core/constants.hpp"
 #include "core/elements.hpp"
 #include "mission/ascent_from_scenario.hpp"
+#include "mission/systems.hpp"
 #include "models/propulsion.hpp"
 #include "ode/ascent.hpp"
 #include "scenario/load.hpp"
@@ -32,11 +33,8 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
   ev.target_periapsis_radius_m = s.body.radius_m + cfg.insertion.target_periapsis_altitude_m;
 
   const ode::AscentSystem sys(std::move(cfg));
-  const auto x0a = sys.initial_state();
-  Eigen::Matrix<double, 7, 1> x0;
-  for (int i = 0; i < 7; ++i) x0[i] = x0a[static_cast<std::size_t>(i)];
-  ev.propagation = run_propagation(sys, s.integrator, 0.0, x0, sys.config().end.end_time_s,
-                                   s.output.sample_step_s, record, s.output.times_s);
+  ev.propagation = run_propagation(sys, s.integrator, 0.0, to_state<ode::AscentSystem::N>(sys.initial_state()), sys.config().end.end_time_s,
+                                   s.output.sample_step_s, record, s.output.times_s, record && s.output.steps);
   const auto& rep = ev.propagation;
   for (const auto& row : rep.trajectory) ev.max_dynamic_pressure_pa = std::max(ev.max_dynamic_pressure_pa, row.dynamic_pressure_pa);
   ev.propagated = rep.success();

@@ -19,6 +19,7 @@ namespace trajopt::mission {
 struct PropagationReport {
   std::vector<output::TrajectoryRow> trajectory;
   std::vector<output::EventRow> events;
+  std::vector<output::StepRow> steps;  // only when asked for (run_propagation's record_steps)
   output::TrajectoryRow final_state;
   integrators::PropagationStatus status = integrators::PropagationStatus::ok;
   std::string message;
@@ -55,8 +56,32 @@ class Recorder {
  public:
   using State = Eigen::Matrix<double, Sys::N, 1>;
   using Mode = typename Sys::Mode;
-  Recorder(const Sys& sys, PropagationReport& rep, bool record_rows)
-      : sys_(sys), rep_(rep), rows_(record_rows) {}
+  Recorder(const Sys& sys, PropagationReport& rep, bool record_rows, bool record_steps)
+      : sys_(sys), rep_(rep), rows_(record_rows), steps_(record_steps) {}
+
+  void step(double t, const State& x, const Mode& m, double h, double h_max, integrators::StepLimit limit) {
+    if (!steps_) return;
+    using L = integrators::StepLimit;
+    output::StepRow r;
+    r.step = static_cast<long long>(rep_.steps.size()) + 1;
+    r.t_s = t;
+    r.step_size_s = h;
+    r.h_max_s = h_max;
+    r.ended_by = h < h_max ? "control" : limit == L::time_event ? "time_event" : limit == L::state_event ? "state_event" : "end";
+    r.phase = trajectory_row(sys_, t, x, m).phase;
+    rep_.steps.push_back(std::move(r));
+  }
+
+  // Each step's accepted length: to the next step's start, the last to the final time t_end
+  // (shorter than the step taken where a state event inside it ended it).
+  void finish_steps(double t_end) {
+    auto& st = rep_.steps;
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const double t1 = i + 1 < st.size() ? st[i + 1].t_s : t_end;
+      st[i].h_s = t1 - st[i].t_s;
+      if (st[i].h_s < st[i].step_size_s) st[i].ended_by = "state_event";
+    }
+  }
 
   void sample(double t, const State& x, const Mode& m, integrators::SampleKind kind) {
     last_t_ = t;
@@ -96,6 +121,7 @@ class Recorder {
   const Sys& sys_;
   PropagationReport& rep_;
   bool rows_;
+  bool steps_;
   output::TrajectoryRow before_;
   State before_x_ = State::Zero();
   bool has_before_ = false;
@@ -106,13 +132,14 @@ class Recorder {
 // Propagates `sys` from (t0, x0) to `t_end` (or a terminal event). record_rows = false skips the
 // trajectory table (optimiser evaluations): only the final state and the events are kept.
 // sample_times: extra trajectory rows (output.times_s) beside the sample_step_s grid.
+// record_steps: one row per step in PropagationReport::steps (steps.csv, output.steps).
 template <ode::HybridSystem Sys>
 PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& integrator,
                                   double t0, const Eigen::Matrix<double, Sys::N, 1>& x0,
                                   double t_end, double sample_step_s, bool record_rows = true,
-                                  std::span<const double> sample_times = {}) {
+                                  std::span<const double> sample_times = {}, bool record_steps = false) {
   PropagationReport rep;
-  detail::Recorder<Sys> rec(sys, rep, record_rows);
+  detail::Recorder<Sys> rec(sys, rep, record_rows, record_steps);
   integrators::PropagateOptions opt;
   opt.t_end = t_end;
   opt.sample_step_s = record_rows ? sample_step_s : 0.0;
@@ -124,6 +151,7 @@ PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& in
     return integrators::propagate(sys, stepper, t0, x0, opt, rec);
   });
   rep.cpu_s = thread_cpu_seconds() - c0;
+  rec.finish_steps(result.t);
   rep.status = result.status;
   rep.message = result.message;
   rep.counters = result.counters;

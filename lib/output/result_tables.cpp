@@ -67,4 +67,14 @@ CsvTable cpu_times_table(const std::vector<CpuTimeRow>& rows) {
   return t;
 }
 
+CsvTable steps_table(const std::vector<StepRow>& rows) {
+  CsvTable t({"step", "t_s", "h_s", "step_size_s", "h_max_s", "ended_by", "phase"});
+  for (const auto& r : rows) {
+    t.add(r.step).add(r.t_s).add(r.h_s).add(r.step_size_s).add(r.h_max_s);
+    t.add(std::string_view(r.ended_by)).add(std::string_view(r.phase));
+    t.end_row();
+  }
+  return t;
+}
+
 }  // namespace trajopt::output

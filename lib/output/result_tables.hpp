@@ -52,6 +52,19 @@ struct CpuTimeRow {
   double position_error_m = 0, velocity_error_mps = 0, mass_error_kg = 0;
 };
 
+// steps.csv (output.steps: true): one row per integration step. h_s is the step as accepted (to
+// the next step's start: shorter than step_size_s where a state event was found inside the
+// step); step_size_s the step the integrator took, h_max_s the limit it was offered (the next
+// time event or the end, or a predicted state-event crossing); ended_by says which of these
+// ended the step: control (the integrator's own step size: error control, Taylor step rule or
+// fixed step), time_event, state_event, end.
+struct StepRow {
+  long long step = 0;
+  double t_s = 0, h_s = 0, step_size_s = 0, h_max_s = 0;
+  std::string ended_by;
+  std::string phase;
+};
+
 const std::vector<std::string>& trajectory_columns();
 
 CsvTable trajectory_table(const std::vector<TrajectoryRow>& rows);  // also final_state.csv (1 row)
@@ -59,5 +72,6 @@ CsvTable events_table(const std::vector<EventRow>& rows);
 CsvTable parameters_table(const std::vector<ParameterRow>& rows);
 CsvTable mbh_log_table(const std::vector<MbhLogRow>& rows);
 CsvTable cpu_times_table(const std::vector<CpuTimeRow>& rows);
+CsvTable steps_table(const std::vector<StepRow>& rows);
 
 }  // namespace trajopt::output

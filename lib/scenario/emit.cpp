@@ -267,6 +267,7 @@ std::string to_yaml(const Scenario& s) {
   o.line(0, "output:");
   o.kv(1, "sample_step_s", num(s.output.sample_step_s));
   if (!s.output.times_s.empty()) o.kv(1, "times_s", list(s.output.times_s));
+  o.kv(1, "steps", s.output.steps ? "true" : "false");
   return o.str();
 }
 

@@ -973,9 +973,10 @@ Optimiser read_optimiser(const Section& s, std::size_t n_active) {
 }
 
 Output read_output(const Section& s) {
-  s.allow({"sample_step_s", "times_s"});
+  s.allow({"sample_step_s", "times_s", "steps"});
   Output o;
   o.sample_step_s = positive(s, "sample_step_s", s.num("sample_step_s", 1.0));
+  if (const Node* n = s.get("steps")) o.steps = to_bool(*n, s.key("steps"));
   if (const Node* n = s.get("times_s")) {
     o.times_s = to_doubles(*n, s.key("times_s"));
     for (std::size_t i = 0; i < o.times_s.size(); ++i) {

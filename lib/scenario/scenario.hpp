@@ -302,6 +302,7 @@ struct Optimiser {
 struct Output {
   double sample_step_s = 1.0;
   std::vector<double> times_s;  // extra sample instants (strictly increasing, ≥ 0)
+  bool steps = false;           // write steps.csv (one row per integration step)
   friend bool operator==(const Output&, const Output&) = default;
 };
 

@@ -17,6 +17,7 @@
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
 #include "support/slurp.hpp"
+#include "support/steps_csv.hpp"
 
 namespace fs = std::filesystem;
 
@@ -272,6 +273,52 @@ TEST(Cli, TsiStepCheckIsAScenarioKey) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(contains(bad.err, "integrator.tsi_step_check")) << bad.err;
   EXPECT_FALSE(fs::exists(sb.path("chk_bad")));
+}
+
+TEST(Cli, StepsCsvListsEveryStep) {
+  // output.steps = true adds steps.csv and changes nothing else; its rows are the integrator's
+  // steps (as many as summary.csv counts), tiling [0, 600 s] and starting at every event of
+  // events.csv; a fixed-step RK4 takes its step_s wherever nothing else ends the step.
+  Sandbox sb;
+  const std::string v2 = "propagate " + src + "/scenarios/verification/mav_two_stage_gravity_turn.yaml --quiet --out ";
+  for (const std::string method : {"tsi", "rkf78", "rk4"}) {
+    SCOPED_TRACE(method);
+    const std::string base = v2 + sb.path(method).string() + " --set integrator.method=" + method +
+                             (method == "rk4" ? " --set integrator.step_s=2" : " --set integrator.tolerance=1e-10");
+    const auto plain = sb.run(base);
+    ASSERT_EQ(plain.code, 0) << plain.err;
+    EXPECT_FALSE(fs::exists(sb.path(method) / "steps.csv"));
+    const std::string final_plain = Sandbox::slurp(sb.path(method) / "final_state.csv");
+    const auto with = sb.run(base + " --set output.steps=true");
+    ASSERT_EQ(with.code, 0) << with.err;
+    const fs::path dir = sb.path(method);
+    EXPECT_EQ(Sandbox::slurp(dir / "final_state.csv"), final_plain);
+    const auto steps = trajopt::output::parse_csv(Sandbox::slurp(dir / "steps.csv"));
+    std::vector<double> events;
+    for (const auto& row : trajopt::output::parse_csv(Sandbox::slurp(dir / "events.csv")).rows) events.push_back(std::stod(row[0]));
+    ASSERT_GE(events.size(), 13u);
+    trajopt::testing::expect_steps_tile_the_run(steps, 0.0, 600.0, events);
+    EXPECT_EQ(steps.rows.back()[5], "end");
+    EXPECT_EQ(steps.rows.front()[6], "vertical_rise");
+    EXPECT_EQ(steps.rows.back()[6], "gravity_turn");
+    std::string counted = "(missing)";
+    for (const auto& row : trajopt::output::parse_csv(Sandbox::slurp(dir / "summary.csv")).rows)
+      if (row.size() == 2 && row[0] == "steps") counted = row[1];
+    EXPECT_EQ(counted, std::to_string(steps.rows.size()));
+    if (method == "rk4") {
+      int full = 0;
+      for (const auto& r : steps.rows)
+        if (r[5] == "control") {
+          EXPECT_NEAR(std::stod(r[3]), 2.0, 1e-13);  // 2 s as the clock can step it: fl(t + 2) − t
+          ++full;
+        }
+      EXPECT_GT(full, 250);  // 600 s in 2 s steps, less those cut by the 14 events
+    }
+  }
+  const auto bad = sb.run(v2 + sb.path("bad").string() + " --set output.steps=maybe");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.err, "output.steps")) << bad.err;
+  EXPECT_FALSE(fs::exists(sb.path("bad")));
 }
 
 TEST(Cli, TsiCompileGivesTheInterpretersResults) {

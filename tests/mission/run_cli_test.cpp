@@ -19,6 +19,7 @@
 
 #include "output/csv.hpp"
 #include "support/slurp.hpp"
+#include "support/steps_csv.hpp"
 
 namespace fs = std::filesystem;
 
@@ -91,10 +92,12 @@ void expect_all_files(const fs::path& dir) {
     EXPECT_TRUE(fs::exists(dir / f)) << f << " missing in " << dir;
 }
 
-// One run shared by the tests that only read its results.
+// One run shared by the tests that only read its results (with steps.csv).
 const fs::path& reference_run() {
   static Dir dir;
-  static const int code = run(small, dir.path());
+  std::vector<std::string> args = small;
+  args.insert(args.end(), {"--set", "output.steps=true"});
+  static const int code = run(args, dir.path());
   EXPECT_EQ(code, 0) << slurp(dir.path().string() + ".log");
   return dir.path();
 }
@@ -127,6 +130,12 @@ TEST(RunCli, BaselineReachesTheTargetOrbit) {
   const auto traj = trajopt::output::parse_csv(slurp(out / "trajectory.csv"));
   EXPECT_EQ(traj.rows.back()[0], fs_doc.rows[0][0]);
   EXPECT_NE(slurp(out / "events.csv").find("apoapsis+insertion"), std::string::npos);
+  // steps.csv (output.steps): the steps of the best trajectory's propagation, from the pad to
+  // the insertion, stopping at each of its events.
+  std::vector<double> event_times;
+  for (const auto& row : trajopt::output::parse_csv(slurp(out / "events.csv")).rows) event_times.push_back(std::stod(row[0]));
+  trajopt::testing::expect_steps_tile_the_run(trajopt::output::parse_csv(slurp(out / "steps.csv")), 0.0,
+                                              std::stod(fs_doc.rows[0][0]), event_times);
   // parameters.csv: all 14 + the reserve; mbh_log.csv: one row per local solve.
   const auto params = trajopt::output::parse_csv(slurp(out / "parameters.csv"));
   EXPECT_EQ(params.rows.size(), 15u);
