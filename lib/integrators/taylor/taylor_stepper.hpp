@@ -40,7 +40,9 @@
 // round-off of the state, so V_G passes ≈ 1e-14 m/s from 0 near t = 0 and √ has a complex
 // branch-point pair there, at distance ≈ t0 from the expansion point; its weight is
 // O(|δV_G|²) ≈ 1e-28, and the rule on the last two coefficients sees it only as a mild limit
-// h ≲ (tol/δ²)^{1/K}·t0 — which is what makes the first steps grow roughly geometrically.
+// h ≲ (tol/δ²)^{1/K}·t0. On V2 it does not bind: steps.csv shows the first steps as long as the
+// later ones (order 10 at 1e-10: 4.8 s from the pad, then 4.5 s; orders 20/30 at 1e-12/1e-14
+// reach the first event, 5.6 s, in one step).
 // Last resort (TaylorOptions::startup_step_s): where no series exists at all (√ of an odd-order
 // zero, x/0, 0^α), one classical RK4 step with the double RHS, then TSI resumes.
 // Order: fixed by the user (1…60) or auto, K = ceil(−½ ln ε) + 1 with ε = rtol (Jorba & Zou
