@@ -14,6 +14,7 @@
 #include "integrators/rk/steppers.hpp"
 #include "mission/ascent_from_scenario.hpp"
 #include "mission/simple_systems.hpp"
+#include "mission/systems.hpp"
 #include "ode/ascent.hpp"
 #include "ode/two_body.hpp"
 #include "scenario/load.hpp"
@@ -67,9 +68,7 @@ struct V2Calls {
     integrators::rk::RKF78Stepper<Recording> st(tol);
     integrators::PropagateOptions opt;
     opt.t_end = sys.config().end.end_time_s;
-    const auto a = sys.initial_state();
-    Eigen::Matrix<double, 7, 1> x0;
-    for (int i = 0; i < 7; ++i) x0[i] = a[static_cast<std::size_t>(i)];
+    const Eigen::Matrix<double, 7, 1> x0 = mission::to_state<7>(sys.initial_state());
     integrators::propagate(rec, st, 0.0, x0, opt);
     for (const auto& c : all) {
       if (c.mode.burn < 0) coast.push_back(c);

@@ -15,6 +15,7 @@
 
 #include "fit/emit.hpp"
 #include "fit/fit.hpp"
+#include "mission/systems.hpp"
 #include "fit/fit_test_util.hpp"
 #include "mission/ascent_from_scenario.hpp"
 #include "mission/propagation_run.hpp"
@@ -184,9 +185,7 @@ TEST(FitAtmosphereCli, WritesIncludableBlockAndReport) {
 Eigen::Matrix<double, 7, 1> propagate_v2(const fs::path& scenario_file) {
   const auto s = scenario::load_scenario(scenario_file.string());
   const ode::AscentSystem sys(mission::ascent_config_explicit(s));
-  const auto a = sys.initial_state();
-  Eigen::Matrix<double, 7, 1> x0;
-  for (int i = 0; i < 7; ++i) x0[i] = a[static_cast<std::size_t>(i)];
+  const Eigen::Matrix<double, 7, 1> x0 = mission::to_state<7>(sys.initial_state());
   const auto rep = mission::run_propagation(sys, s.integrator, 0.0, x0, sys.config().end.end_time_s, 0.0, false);
   EXPECT_TRUE(rep.success()) << rep.message;
   Eigen::Matrix<double, 7, 1> x;

@@ -15,6 +15,7 @@
 #include "integrators/rk/steppers.hpp"
 #include "integrators/test_systems.hpp"
 #include "mission/ascent_from_scenario.hpp"
+#include "mission/systems.hpp"
 #include "ode/ascent.hpp"
 #include "scenario/load.hpp"
 
@@ -142,8 +143,7 @@ struct V2 {
   V2()
       : sys(mission::ascent_config_explicit(scenario::load_scenario(
             std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/verification/mav_two_stage_gravity_turn.yaml"))) {
-    const auto a = sys.initial_state();
-    for (int i = 0; i < 7; ++i) x0[i] = a[static_cast<std::size_t>(i)];
+    x0 = mission::to_state<7>(sys.initial_state());
     t_end = sys.config().end.end_time_s;
   }
 };

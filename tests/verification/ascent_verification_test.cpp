@@ -18,6 +18,7 @@
 #include "core/constants.hpp"
 #include "mission/ascent_from_scenario.hpp"
 #include "mission/propagation_run.hpp"
+#include "mission/systems.hpp"
 #include "ode/ascent.hpp"
 #include "scenario/load.hpp"
 
@@ -37,9 +38,7 @@ struct Final {
 
 Final propagate(const scenario::Scenario& s) {
   const ode::AscentSystem sys(mission::ascent_config_explicit(s));
-  const auto a = sys.initial_state();
-  State x0;
-  for (int i = 0; i < 7; ++i) x0[i] = a[static_cast<std::size_t>(i)];
+  const State x0 = mission::to_state<7>(sys.initial_state());
   Final f;
   f.rep = mission::run_propagation(sys, s.integrator, 0.0, x0, sys.config().end.end_time_s, 0.0, false);
   EXPECT_TRUE(f.rep.success()) << f.rep.message;
