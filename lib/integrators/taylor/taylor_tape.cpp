@@ -225,7 +225,12 @@ void TaylorTape::update_constants(const std::vector<double>& c) {
   tape_.set_constants(c);
   for (Fused& f : fused_)
     for (int i = 0; i < f.npost; ++i) f.post_c[i] = c[static_cast<std::size_t>(f.post_id[i])];
-  link();  // instr_ keeps its capacity
+  // the same program over the same storage: only its constants change
+  for (std::size_t i = 0; i < fused_.size(); ++i) {
+    instr_[i].c = tape_.nodes()[static_cast<std::size_t>(fused_[i].id)].c;
+    for (int p = 0; p < fused_[i].npost; ++p) instr_[i].post_c[p] = fused_[i].post_c[p];
+  }
+  ext_order_ = -1;  // the extended program re-links with the new constants (expand_extended)
   if (!kernel_q_.empty()) write_kernel_constants();
   write_constants(coef_.data(), stride_);
   complete_ = false;
