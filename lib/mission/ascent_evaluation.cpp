@@ -33,8 +33,9 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
   ev.target_periapsis_radius_m = s.body.radius_m + cfg.insertion.target_periapsis_altitude_m;
 
   const ode::AscentSystem sys(std::move(cfg));
-  ev.propagation = run_propagation(sys, s.integrator, 0.0, to_state<ode::AscentSystem::N>(sys.initial_state()), sys.config().end.end_time_s,
-                                   s.output.sample_step_s, record, s.output.times_s, record && s.output.steps);
+  ev.propagation = run_propagation(sys, s.integrator, 0.0, to_state<ode::AscentSystem::N>(sys.initial_state()),
+                                   sys.config().end.end_time_s, s.output.sample_step_s, record, s.output.times_s,
+                                   record && s.output.steps);
   const auto& rep = ev.propagation;
   for (const auto& row : rep.trajectory) ev.max_dynamic_pressure_pa = std::max(ev.max_dynamic_pressure_pa, row.dynamic_pressure_pa);
   ev.propagated = rep.success();

@@ -72,14 +72,16 @@ class Recorder {
     rep_.steps.push_back(std::move(r));
   }
 
-  // Each step's accepted length: to the next step's start, the last to the final time t_end
-  // (shorter than the step taken where a state event inside it ended it).
+  // Each step's accepted length: to the next step's start, the last to the final time t_end.
+  // It differs from the step taken only where the driver located a state event and moved the
+  // step's end onto it: shorter for a crossing inside the step, slightly longer for a predicted
+  // or just-missed crossing found after it.
   void finish_steps(double t_end) {
     auto& st = rep_.steps;
     for (std::size_t i = 0; i < st.size(); ++i) {
       const double t1 = i + 1 < st.size() ? st[i + 1].t_s : t_end;
       st[i].h_s = t1 - st[i].t_s;
-      if (st[i].h_s < st[i].step_size_s) st[i].ended_by = "state_event";
+      if (st[i].h_s != st[i].step_size_s) st[i].ended_by = "state_event";
     }
   }
 

@@ -53,8 +53,8 @@ struct CpuTimeRow {
 };
 
 // steps.csv (output.steps: true): one row per integration step. h_s is the step as accepted (to
-// the next step's start: shorter than step_size_s where a state event was found inside the
-// step); step_size_s the step the integrator took, h_max_s the limit it was offered (the next
+// the next step's start: it differs from step_size_s where the end was moved onto a located
+// state event); step_size_s the step the integrator took, h_max_s the limit it was offered (the next
 // time event or the end, or a predicted state-event crossing); ended_by says which of these
 // ended the step: control (the integrator's own step size: error control, Taylor step rule or
 // fixed step), time_event, state_event, end.
