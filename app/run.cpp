@@ -137,7 +137,7 @@ int run_optimise(const RunOptions& o) {
   summary.set("best_chain", static_cast<long long>(res.best_chain));
 
   output::FileSet files = result_files(best.propagation, out_r.parameters, summary, sc.output.steps);
-  files.insert(files.end() - (sc.output.steps ? 2 : 1), {"mbh_log.csv", output::mbh_log_table(log_rows(res.log)).text()});
+  files.insert(files.end() - 1, {"mbh_log.csv", output::mbh_log_table(log_rows(res.log)).text()});  // before summary.csv
   const std::filesystem::path out = output_dir(o.common, sc);
   try {
     output::write_files_atomically(out, files);

@@ -27,9 +27,9 @@ output::FileSet result_files(const mission::PropagationReport& rep,
   output::FileSet files{{"trajectory.csv", output::trajectory_table(rep.trajectory).text()},
                         {"events.csv", output::events_table(rep.events).text()},
                         {"final_state.csv", output::trajectory_table({rep.final_state}).text()},
-                        {"parameters.csv", output::parameters_table(parameter_rows).text()},
-                        {"summary.csv", summary.text()}};
+                        {"parameters.csv", output::parameters_table(parameter_rows).text()}};
   if (with_steps) files.push_back({"steps.csv", output::steps_table(rep.steps).text()});
+  files.push_back({"summary.csv", summary.text()});  // last, as always
   return files;
 }
 

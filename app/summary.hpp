@@ -31,7 +31,7 @@ void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario&
 
 
 // The four files every ascent/propagation result set has (trajectory.csv, events.csv,
-// final_state.csv, parameters.csv) plus summary.csv, and steps.csv if with_steps (output.steps),
+// final_state.csv, parameters.csv), steps.csv if with_steps (output.steps), and summary.csv last,
 // ready for output::write_files_atomically.
 output::FileSet result_files(const mission::PropagationReport& rep,
                              const std::vector<output::ParameterRow>& parameter_rows,
