@@ -61,27 +61,32 @@ class Recorder {
 
   void step(double t, const State& x, const Mode& m, double h, double h_max, integrators::StepLimit limit) {
     if (!steps_) return;
-    using L = integrators::StepLimit;
     output::StepRow r;
     r.step = static_cast<long long>(rep_.steps.size()) + 1;
     r.t_s = t;
     r.step_size_s = h;
     r.h_max_s = h_max;
-    r.ended_by = h < h_max ? "control" : limit == L::time_event ? "time_event" : limit == L::state_event ? "state_event" : "end";
     r.phase = trajectory_row(sys_, t, x, m).phase;
     rep_.steps.push_back(std::move(r));
+    limits_.push_back(limit);
   }
 
-  // Each step's accepted length: to the next step's start, the last to the final time t_end.
-  // It differs from the step taken only where the driver located a state event and moved the
-  // step's end onto it: shorter for a crossing inside the step, slightly longer for a predicted
-  // or just-missed crossing found after it.
+  // Each step's accepted length (to the next step's start, the last to the final time t_end) and
+  // what ended it. The length differs from the step taken only where the driver located a state
+  // event and moved the step's end onto it: shorter for a crossing inside the step, slightly
+  // longer for a predicted or just-missed crossing found after it.
   void finish_steps(double t_end) {
+    using L = integrators::StepLimit;
     auto& st = rep_.steps;
     for (std::size_t i = 0; i < st.size(); ++i) {
-      const double t1 = i + 1 < st.size() ? st[i + 1].t_s : t_end;
-      st[i].h_s = t1 - st[i].t_s;
-      if (st[i].h_s != st[i].step_size_s) st[i].ended_by = "state_event";
+      output::StepRow& r = st[i];
+      r.h_s = (i + 1 < st.size() ? st[i + 1].t_s : t_end) - r.t_s;
+      const L limit = limits_[i];
+      r.ended_by = r.h_s != r.step_size_s    ? "state_event"
+                   : r.step_size_s < r.h_max_s ? "control"
+                   : limit == L::time_event    ? "time_event"
+                   : limit == L::state_event   ? "state_event"
+                                               : "end";
     }
   }
 
@@ -124,6 +129,7 @@ class Recorder {
   PropagationReport& rep_;
   bool rows_;
   bool steps_;
+  std::vector<integrators::StepLimit> limits_;  // per recorded step: what bounded h_max
   output::TrajectoryRow before_;
   State before_x_ = State::Zero();
   bool has_before_ = false;
