@@ -279,6 +279,26 @@ void validate(const Problem& p, const MbhOptions& o) {
 
 }  // namespace
 
+ChainSpread chain_spread(const MbhResult& r) {
+  ChainSpread s;
+  s.chains = static_cast<unsigned>(r.chains.size());
+  double worst = -HUGE_VAL;
+  for (const auto& c : r.chains) {
+    if (!c.best.feasible) continue;
+    if (s.feasible_chains == 0 || c.best.objective < s.best_objective) s.best_objective = c.best.objective, s.best_chain = c.chain;
+    if (s.feasible_chains == 0 || c.best.objective > worst) worst = c.best.objective, s.worst_chain = c.chain;
+    ++s.feasible_chains;
+  }
+  if (s.feasible_chains > 0) s.worst_objective = worst;
+  if (s.feasible_chains >= 2) s.relative = (worst - s.best_objective) / std::max(std::fabs(s.best_objective), 1e-300);
+  return s;
+}
+
+unsigned effective_threads(unsigned requested, unsigned chains) {
+  const unsigned t = requested ? requested : std::max(1u, std::thread::hardware_concurrency());
+  return std::max(1u, std::min(t, chains));
+}
+
 MbhResult Mbh::evolve(const Problem& problem) const {
   validate(problem, options_);
   const MbhOptions& o = options_;
@@ -298,8 +318,7 @@ MbhResult Mbh::evolve(const Problem& problem) const {
   }
 
   Shared shared;
-  unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min(threads, o.chains);
+  const unsigned threads = effective_threads(o.threads, o.chains);
   std::atomic<unsigned> next{0};
   auto worker = [&] {
     for (unsigned c = next++; c < o.chains; c = next++) chains[c]->run(shared, progress_);
@@ -346,6 +365,7 @@ MbhResult Mbh::evolve(const Problem& problem) const {
              : evals_out   ? MbhStatus::evaluation_limit
                            : MbhStatus::hop_limit;
   res.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  res.threads = threads;
   return res;
 }
 

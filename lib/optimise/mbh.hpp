@@ -104,6 +104,9 @@ struct MbhChainSummary {
   Assessment best;
 };
 
+// The worker threads evolve() uses: `requested` (0: the hardware threads), at most one per chain.
+unsigned effective_threads(unsigned requested, unsigned chains);
+
 struct MbhResult {
   std::vector<double> x;  // the best point over all chains
   double objective = HUGE_VAL, violation = HUGE_VAL;
@@ -112,11 +115,28 @@ struct MbhResult {
   MbhStatus status = MbhStatus::hop_limit;
   std::size_t hops = 0, funnels = 0, evaluations = 0;
   double wall_s = 0;
+  unsigned threads = 0;   // worker threads used (effective_threads)
   std::vector<MbhChainSummary> chains;
   std::vector<MbhLogRow> log;  // chain 0's hops in order, then chain 1's, …
 
   std::string brief_report() const;
 };
+
+// How far apart the chains' bests lie. Independent chains that end at different objectives say
+// that the budget did not settle the problem; `disagree` flags a relative spread of the feasible
+// bests above `threshold`, or a chain without a feasible best while another has one.
+struct ChainSpread {
+  unsigned chains = 0, feasible_chains = 0;
+  unsigned best_chain = 0, worst_chain = 0;  // among the feasible chains
+  double best_objective = HUGE_VAL, worst_objective = HUGE_VAL;
+  double relative = 0;  // (worst − best) / max(|best|, 1e-300); 0 with fewer than 2 feasible chains
+  bool disagree(double threshold) const {
+    return relative > threshold || (feasible_chains > 0 && feasible_chains < chains);
+  }
+};
+// The threshold runs report against: 0.1 % of the objective (0.14 kg of a 141 kg GLOM).
+inline constexpr double chain_spread_threshold = 1e-3;
+ChainSpread chain_spread(const MbhResult& r);
 
 class Mbh {
  public:
