@@ -67,6 +67,7 @@ OptimisationResult optimise_ascent(const scenario::Scenario& s, const Optimisati
   r.best = problem.ascent(r.x.data(), control.record_best_trajectory);
   r.best_evaluation = problem.evaluation_of(r.x.data(), r.best);
   r.assessment = optimise::assess(r.best_evaluation, opt.constraint_tolerance);
+  r.constraints = problem.constraint_records(r.x.data(), r.best);
   r.parameters = problem.parameter_rows(r.x.data());
   return r;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mission/ascent_evaluation.hpp"
+#include "mission/ascent_problem.hpp"
 #include "optimise/mbh.hpp"
 #include "optimise/problem.hpp"
 #include "output/result_tables.hpp"
@@ -28,6 +29,7 @@ struct OptimisationResult {
   AscentEvaluation best;                        // its propagation (rows if recorded)
   optimise::Evaluation best_evaluation;
   optimise::Assessment assessment;              // feasibility with optimiser.constraint_tolerance
+  std::vector<ConstraintRecord> constraints;    // the best point's constraints one by one
   std::string local_solver;                     // "slsqp" | "ipopt"
   std::vector<output::ParameterRow> parameters;  // parameters.csv rows of the best point
 };

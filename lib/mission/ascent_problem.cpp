@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -27,7 +28,31 @@ double evaluation_accuracy(const scenario::Integrator& in) {
   return std::max(in.tolerance, 4.0 * eps);
 }
 
+// Names of the constraint records, in the order of the eq and ineq values.
+const char* const constraint_record_names[] = {"coast_apoapsis_altitude", "insertion_propellant", "inclination_max",
+                                               "inclination_min",         "launch_angle",         "insertion_radial_velocity",
+                                               "max_dynamic_pressure"};
+
 }  // namespace
+
+double ConstraintRecord::violation() const {
+  if (!known) return std::numeric_limits<double>::quiet_NaN();
+  switch (relation) {
+    case Relation::equal: return std::fabs(value - target);
+    case Relation::at_most: return std::max(value - target, 0.0);
+    case Relation::at_least: return std::max(target - value, 0.0);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+const char* to_string(ConstraintRecord::Relation r) {
+  switch (r) {
+    case ConstraintRecord::Relation::equal: return "=";
+    case ConstraintRecord::Relation::at_most: return "<=";
+    case ConstraintRecord::Relation::at_least: return ">=";
+  }
+  return "?";
+}
 
 AscentProblem::AscentProblem(scenario::Scenario s) : s_(std::move(s)) {
   if (s_.kind != scenario::Kind::ascent || !s_.parameter_mode())
@@ -76,11 +101,8 @@ std::vector<std::string> AscentProblem::variable_names() const {
 }
 
 std::vector<std::string> AscentProblem::constraint_names() const {
-  std::vector<std::string> c{"coast_apoapsis_minus_target_periapsis_km", "insertion_propellant_minus_reserve_kg",
-                             "inclination_above_tolerance_deg",          "inclination_below_tolerance_deg",
-                             "launch_angle_above_max_deg",               "insertion_descent_rate_mps"};
-  if (has_q_limit()) c.push_back("max_dynamic_pressure_above_limit_kpa");
-  return c;
+  const auto first = std::begin(constraint_record_names);
+  return std::vector<std::string>(first, first + static_cast<std::ptrdiff_t>(n_constraints()));
 }
 
 std::vector<double> AscentProblem::parameters(const double* x) const {
@@ -113,34 +135,56 @@ AscentEvaluation AscentProblem::ascent(const double* x, bool record_trajectory) 
   return evaluate_ascent(s_, parameters(x), reserve_kg(x), record_trajectory);
 }
 
-optimise::Evaluation AscentProblem::evaluation_of(const double* x, const AscentEvaluation& ev) const {
+std::vector<ConstraintRecord> AscentProblem::constraint_records(const double* x, const AscentEvaluation& ev) const {
+  using R = ConstraintRecord::Relation;
   const std::vector<double> p = parameters(x);
-  const double reserve = reserve_kg(x);
   const auto& t = *s_.target;
+  const double tol = s_.optimiser.constraint_tolerance, radius_km = s_.body.radius_m / apoapsis_unit_m;
+  const double i_target = p[i_index_], di = ev.final_inclination_deg - i_target;
+  const double max_tilt = t.max_launch_angle_from_vertical_deg;
+  const bool known = ev.constraints_known();
+  // The normalised values are exactly those the solver has always seen (rounding included).
+  std::vector<ConstraintRecord> c{
+      {"", R::equal, ev.coast_apoapsis_radius_m / apoapsis_unit_m - radius_km,
+       ev.target_periapsis_radius_m / apoapsis_unit_m - radius_km, tol, "km",
+       (ev.coast_apoapsis_radius_m - ev.target_periapsis_radius_m) / apoapsis_unit_m, known || ev.coast_apoapsis_radius_m > 0},
+      {"", R::at_most, ev.insertion_propellant_kg, reserve_kg(x), tol, "kg", ev.insertion_propellant_kg - reserve_kg(x), known},
+      {"", R::at_most, ev.final_inclination_deg, i_target + t.inclination_tolerance_deg, tol, "deg",
+       di - t.inclination_tolerance_deg, known},
+      {"", R::at_least, ev.final_inclination_deg, i_target - t.inclination_tolerance_deg, tol, "deg",
+       -di - t.inclination_tolerance_deg, known},
+      {"", R::at_most, p[eps_t1_index_], max_tilt, tol, "deg", p[eps_t1_index_] - max_tilt, true},
+      {"", R::at_least, ev.insertion_radial_velocity_mps, 0.0, tol, "m/s", -ev.insertion_radial_velocity_mps, known}};
+  if (has_q_limit())
+    c.push_back({"", R::at_most, ev.max_dynamic_pressure_pa, *t.max_dynamic_pressure_pa, tol * dynamic_pressure_unit_pa,
+                 "Pa", (ev.max_dynamic_pressure_pa - *t.max_dynamic_pressure_pa) / dynamic_pressure_unit_pa, known});
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    c[k].name = constraint_record_names[k];
+    c[k].known = c[k].known && std::isfinite(c[k].value) && std::isfinite(c[k].normalised);
+    if (!c[k].known) c[k].normalised = failure_penalty;
+  }
+  return c;
+}
+
+optimise::Evaluation AscentProblem::evaluation_of(const double* x, const AscentEvaluation& ev) const {
   const double glom = ev.glom_kg;
-  const double launch_angle = p[eps_t1_index_] - t.max_launch_angle_from_vertical_deg;
+  const std::vector<ConstraintRecord> c = constraint_records(x, ev);
   auto failure = [&](const std::string& why) {
     auto e = optimise::Evaluation::failure(why.empty() ? "no insertion" : why, glom / objective_scale_kg, n_eq(),
                                            n_ineq(), failure_penalty);
     // What is known stays informative: the coast apoapsis (when the final coast reached it,
     // or it was predicted) and the launch angle.
-    if (ev.coast_apoapsis_radius_m > 0)
-      e.eq[0] = (ev.coast_apoapsis_radius_m - ev.target_periapsis_radius_m) / apoapsis_unit_m;
-    e.ineq[3] = launch_angle;
+    if (ev.coast_apoapsis_radius_m > 0) e.eq[0] = c[0].normalised;
+    e.ineq[3] = c[4].normalised;
     return e;
   };
   if (!ev.constraints_known()) return failure(ev.failure);
   optimise::Evaluation e;
   e.objective = glom / objective_scale_kg;
-  e.eq = {(ev.coast_apoapsis_radius_m - ev.target_periapsis_radius_m) / apoapsis_unit_m};
-  const double di = ev.final_inclination_deg - p[i_index_];
-  e.ineq = {ev.insertion_propellant_kg - reserve, di - t.inclination_tolerance_deg, -di - t.inclination_tolerance_deg,
-            launch_angle, -ev.insertion_radial_velocity_mps};
-  if (has_q_limit()) e.ineq.push_back((ev.max_dynamic_pressure_pa - *t.max_dynamic_pressure_pa) / dynamic_pressure_unit_pa);
-  for (double v : e.eq)
-    if (!std::isfinite(v)) return optimise::Evaluation::failure("non-finite constraint", e.objective, n_eq(), n_ineq(), failure_penalty);
-  for (double v : e.ineq)
-    if (!std::isfinite(v)) return optimise::Evaluation::failure("non-finite constraint", e.objective, n_eq(), n_ineq(), failure_penalty);
+  e.eq = {c[0].normalised};
+  for (std::size_t k = 1; k < c.size(); ++k) e.ineq.push_back(c[k].normalised);
+  for (const auto& r : c)
+    if (!r.known) return optimise::Evaluation::failure("non-finite constraint", e.objective, n_eq(), n_ineq(), failure_penalty);
   if (!std::isfinite(e.objective))
     return optimise::Evaluation::failure("non-finite objective", failure_penalty, n_eq(), n_ineq(), failure_penalty);
   // Predicted or continued values guide the solver towards the target; only a propagation that

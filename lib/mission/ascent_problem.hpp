@@ -44,6 +44,24 @@
 
 namespace trajopt::mission {
 
+// One constraint of the problem in its own terms (reports: summary.csv, stderr): the achieved
+// `value` must be equal to, at most or at least `target`, missing it by no more than
+// `tolerance` (optimiser.constraint_tolerance in this unit); `normalised` is what the solver
+// sees (the h_i or g_j of evaluation_of, with the failure penalty where nothing is known).
+struct ConstraintRecord {
+  enum class Relation { equal, at_most, at_least };
+  std::string name;
+  Relation relation = Relation::equal;
+  double value = 0, target = 0, tolerance = 0;
+  std::string unit;
+  double normalised = 0;
+  bool known = true;  // false: the evaluation could not tell (impact, unbound orbit, failure)
+
+  double violation() const;  // in `unit`, ≥ 0; NaN when not known
+  bool satisfied() const { return known && violation() <= tolerance; }
+};
+const char* to_string(ConstraintRecord::Relation r);  // "=", "<=", ">="
+
 class AscentProblem final : public optimise::Problem {
  public:
   static constexpr double objective_scale_kg = 100.0;
@@ -95,6 +113,9 @@ class AscentProblem final : public optimise::Problem {
   AscentEvaluation ascent(const double* x, bool record_trajectory) const;
   // The optimiser's view of an ascent evaluation at x.
   optimise::Evaluation evaluation_of(const double* x, const AscentEvaluation& ev) const;
+  // The same constraints one by one, in the order of evaluation_of (eq, then ineq), each with
+  // value, target, tolerance and unit; a non-finite value makes it unknown.
+  std::vector<ConstraintRecord> constraint_records(const double* x, const AscentEvaluation& ev) const;
 
   // parameters.csv rows at x: the 14 parameters with their effective bounds and active
   // flags, then the reserve.
