@@ -1,7 +1,8 @@
 // `trajopt bench SCENARIO [--integrators L] [--orders L] [--tolerances L] [--steps L] [--repeat N]
 //                         [--mode propagate|run] [--out DIR] [--set K=V]... [--quiet]`
 // CPU time and final-state accuracy per integrator setting (SPEC §2, §3, §9); the work is done by
-// mission::run_bench (lib/mission/bench.hpp). Writes cpu_times.csv and summary.csv atomically.
+// mission::run_bench (lib/mission/bench.hpp). Writes cpu_times.csv and summary.csv (and
+// scenario.yaml) as one result set, by default into results/<name>.bench/.
 // Exit codes: 0 done (individual settings may have failed: NaN errors in their rows, listed in
 // summary.csv); 1 no usable reference solution (files still written); 2 invalid input/usage;
 // 130 SIGINT/SIGTERM (the settings completed so far are written, status interrupted).
@@ -15,6 +16,7 @@
 #include "commands.hpp"
 #include "mission/bench.hpp"
 #include "mission/bench_run.hpp"
+#include "optimise/mbh.hpp"
 #include "output/atomic_file.hpp"
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
@@ -40,9 +42,9 @@ BenchTable collect(const std::vector<mission::BenchRow>& rows) {
   return t;
 }
 
-// Summary lines both modes share, then cpu_times.csv and summary.csv written atomically.
-// Returns false (after printing why) when the files cannot be written.
-bool write_bench_files(const BenchOptions& o, const scenario::Scenario& sc, const BenchTable& t, int failed,
+// Summary lines both modes share, then cpu_times.csv and summary.csv written as one result set.
+// Returns exit_ok, or exit_write_failed (after printing why) when the files cannot be written.
+int write_bench_files(const BenchOptions& o, const scenario::Scenario& sc, const BenchTable& t, int failed,
                        const char* cpu_clock, double wall0, output::KeyValueTable& kv, std::filesystem::path& out) {
   const mission::MachineInfo mi = mission::machine_info();
   kv.set("settings", static_cast<long long>(t.rows.size())).set("failed_settings", static_cast<long long>(failed));
@@ -50,15 +52,9 @@ bool write_bench_files(const BenchOptions& o, const scenario::Scenario& sc, cons
   kv.set("repeats", o.repeat).set("warmup_runs", 1).set("cpu_clock", cpu_clock);
   kv.set("machine_nproc", static_cast<long long>(mi.nproc)).set("machine_cpu_model", mi.cpu_model);
   kv.set("wall_s", wall_seconds() - wall0);
-  out = output_dir(o.common, sc);
-  try {
-    output::write_files_atomically(out, {{"cpu_times.csv", output::cpu_times_table(t.rows).text()},
-                                         {"summary.csv", kv.text()}});
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "trajopt bench: {}\n", e.what());
-    return false;
-  }
-  return true;
+  out = output_dir(o.common, sc, "bench");
+  return write_result_set("bench", out, {{"cpu_times.csv", output::cpu_times_table(t.rows).text()}, {"summary.csv", kv.text()}},
+                          sc);
 }
 
 // --mode run: complete optimisations per setting (lib/mission/bench_run.hpp says what each
@@ -84,11 +80,16 @@ int bench_optimisations(const BenchOptions& o, const scenario::Scenario& sc,
          "cpu_s = process CPU time of one whole optimisation; steps = propagations; rhs_evaluations = local "
          "solves; position/velocity_error = final state of the optimum vs the reference optimum; mass_error_kg = "
          "|GLOM - reference GLOM|");
-  kv.set("threads", static_cast<long long>(o.common.threads)).set("chains", static_cast<long long>(sc.optimiser.chains));
+  kv.set("threads", static_cast<long long>(optimise::effective_threads(static_cast<unsigned>(o.common.threads),
+                                                                         static_cast<unsigned>(sc.optimiser.chains))));
+  kv.set("threads_requested", static_cast<long long>(o.common.threads));
+  kv.set("chains", static_cast<long long>(sc.optimiser.chains));
   kv.set("hops", static_cast<long long>(sc.optimiser.hops)).set("seed", std::to_string(sc.optimiser.seed));
   std::filesystem::path out;
-  if (!write_bench_files(o, sc, table, rep.failed, "process CPU time (CLOCK_PROCESS_CPUTIME_ID)", wall0, kv, out))
-    return exit_failed;
+  if (const int written = write_bench_files(o, sc, table, rep.failed, "process CPU time (CLOCK_PROCESS_CPUTIME_ID)",
+                                            wall0, kv, out);
+      written != exit_ok)
+    return written;
   if (!o.common.quiet)
     fmt::print(stderr, "bench {} (run mode): {} settings ({} infeasible) → {}\n", sc.name, rep.rows.size(), rep.failed,
                out.string());
@@ -112,7 +113,7 @@ int run_bench(const BenchOptions& o) {
     fmt::print(stderr, "trajopt bench: {}\n", e.what());
     return exit_usage;
   }
-  if (!output_dir_usable("bench", output_dir(o.common, sc))) return exit_usage;
+  if (!output_dir_usable("bench", output_dir(o.common, sc, "bench"))) return exit_usage;
   const double wall0 = wall_seconds();
   StopSignals signals;
   mission::BenchConfig cfg;
@@ -136,6 +137,7 @@ int run_bench(const BenchOptions& o) {
   if (!ref.ok) kv.set("status", "reference_failed");
   if (rep.interrupted) kv.set("status", "interrupted");
   kv.set("mode", o.mode).set("system", rep.system);
+  kv.set("threads", 1);  // the settings run one after another on one thread
   if (rep.insertion_reserve_kg >= 0) kv.set("insertion_reserve_kg", rep.insertion_reserve_kg);
   kv.set("reference", ref.used == "cross_check" ? ref.cross_check : ref.used == "primary" ? ref.method : "none");
   kv.set("reference_primary", ref.method).set("reference_primary_status", ref.primary.status);
@@ -150,8 +152,10 @@ int run_bench(const BenchOptions& o) {
   kv.set("atol_position_m", sc.integrator.atol_position_m).set("atol_velocity_mps", sc.integrator.atol_velocity_mps);
   kv.set("atol_mass_kg", sc.integrator.atol_mass_kg).set("adaptive_initial_step_s", sc.integrator.step_s);
   std::filesystem::path out;
-  if (!write_bench_files(o, sc, table, rep.failed, "thread CPU time (CLOCK_THREAD_CPUTIME_ID)", wall0, kv, out))
-    return exit_failed;
+  if (const int written = write_bench_files(o, sc, table, rep.failed, "thread CPU time (CLOCK_THREAD_CPUTIME_ID)",
+                                            wall0, kv, out);
+      written != exit_ok)
+    return written;
   if (!o.common.quiet)
     fmt::print(stderr, "bench {}: {} settings ({} failed), reference {} → {}\n", sc.name, rep.rows.size(), rep.failed,
                ref.used, out.string());

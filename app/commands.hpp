@@ -1,6 +1,8 @@
 #pragma once
 // One function per subcommand; main.cpp only parses the command line (CLI11) and dispatches.
-// Exit codes (SPEC §2): 0 success, 1 run finished but failed, 2 invalid input/usage, 130 interrupted.
+// Exit codes (SPEC §2): 0 success, 1 run finished but failed, 2 invalid input/usage, 3 the
+// results could not be written (disk full, I/O error; an earlier result set left as it was),
+// 130 interrupted.
 #include <string>
 #include <vector>
 
@@ -9,11 +11,12 @@ namespace trajopt::app {
 inline constexpr int exit_ok = 0;
 inline constexpr int exit_failed = 1;
 inline constexpr int exit_usage = 2;
+inline constexpr int exit_write_failed = 3;
 inline constexpr int exit_interrupted = 130;
 
 struct CommonOptions {
   std::string scenario;
-  std::string out_dir;                // empty: results/<scenario name>/
+  std::string out_dir;                // empty: the command's default folder (summary.hpp output_dir)
   std::vector<std::string> sets;      // --set KEY=VALUE
   bool quiet = false;
   int threads = 0;                    // 0: hardware concurrency
@@ -63,6 +66,9 @@ struct FitAtmosphereOptions {
   std::vector<double> latitude, longitude;  // at most one each
   bool quiet = false;
 };
+
+// main(): the command line as given, for summary.csv (summary.cpp).
+void record_command_line(int argc, const char* const* argv);
 
 int run_check(const CommonOptions& o);
 int run_fit_atmosphere(const FitAtmosphereOptions& o);

@@ -25,6 +25,7 @@ void add_common(CLI::App* cmd, CommonOptions& o, bool with_scenario = true) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  record_command_line(argc, argv);
   CLI::App app{"trajopt — batch trajectory optimiser for rocket ascent (Mars Ascent Vehicle)", "trajopt"};
   app.set_version_flag("--version", std::string("trajopt ") + TRAJOPT_VERSION);
   app.require_subcommand(1);

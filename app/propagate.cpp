@@ -45,13 +45,18 @@ const char* ascent_status(const scenario::Scenario& sc, const mission::AscentEva
 // The propagated point assessed as `run` assesses its optimum (the ascent problem of a scenario
 // with a target that stops with the insertion burn); nothing if it is not an optimisable problem
 // (e.g. bounds that exclude the launch constraint).
-std::optional<optimise::Assessment> assess_point(const scenario::Scenario& sc, const std::vector<double>& values,
-                                                 const mission::AscentEvaluation& ev) {
+struct AssessedPoint {
+  optimise::Assessment assessment;
+  std::vector<mission::ConstraintRecord> constraints;
+};
+std::optional<AssessedPoint> assess_point(const scenario::Scenario& sc, const std::vector<double>& values,
+                                          const mission::AscentEvaluation& ev) {
   if (!sc.target || sc.propagation.stop_at != scenario::StopAt::insertion) return std::nullopt;
   try {
     const mission::AscentProblem problem(sc);
     const std::vector<double> x = problem.point(values, ev.insertion_reserve_kg);
-    return optimise::assess(problem.evaluation_of(x.data(), ev), sc.optimiser.constraint_tolerance);
+    return AssessedPoint{optimise::assess(problem.evaluation_of(x.data(), ev), sc.optimiser.constraint_tolerance),
+                         problem.constraint_records(x.data(), ev)};
   } catch (const std::invalid_argument&) {
     return std::nullopt;
   }
@@ -93,7 +98,7 @@ int run_propagate(const PropagateOptions& o) {
     fmt::print(stderr, "trajopt propagate: {}\n", e.what());
     return exit_usage;
   }
-  if (!output_dir_usable("propagate", output_dir(o.common, sc))) return exit_usage;
+  if (!output_dir_usable("propagate", output_dir(o.common, sc, "propagate"))) return exit_usage;
   const double wall0 = wall_seconds();
   StopSignals signals;
   mission::PropagationReport rep;
@@ -101,16 +106,20 @@ int run_propagate(const PropagateOptions& o) {
   begin_summary(summary, sc, "propagate");
   std::vector<output::ParameterRow> param_rows;
   const char* status = nullptr;  // a failed ascent (ascent_status), or nullptr
+  std::optional<AssessedPoint> assessed;  // a parameter-mode ascent with a target
   try {
     if (sc.kind == scenario::Kind::ascent && sc.parameter_mode()) {
       const auto ev = mission::evaluate_ascent(sc, values, reserve, true, &stop_flag());
       rep = ev.propagation;
       status = ascent_status(sc, ev);
       if (status) summary.set("status", status);
-      const auto assessed = assess_point(sc, values, ev);
-      if (assessed) add_objective_summary(summary, *assessed);
+      assessed = assess_point(sc, values, ev);
+      if (assessed) add_objective_summary(summary, assessed->assessment);
       add_ascent_summary(summary, sc, ev);
-      if (assessed) add_violation_summary(summary, *assessed, sc.optimiser.constraint_tolerance);
+      if (assessed) {
+        add_violation_summary(summary, assessed->assessment, sc.optimiser.constraint_tolerance);
+        add_constraint_summary(summary, assessed->constraints);
+      }
       if (!ev.reached_insertion) add_orbit_summary(summary, sc.body, ev.propagation.final_x);  // where it ended
       param_rows = mission::parameter_rows(sc, values, ev.insertion_reserve_kg);
     } else {
@@ -134,17 +143,17 @@ int run_propagate(const PropagateOptions& o) {
   add_propagation_summary(summary, sc, rep, wall_seconds() - wall0);
   const bool interrupted = rep.status == integrators::PropagationStatus::interrupted;
   if (interrupted) summary.set("status", "interrupted");  // the files show how far it got
-  const std::filesystem::path out = output_dir(o.common, sc);
-  try {
-    write_result_set(out, result_files(rep, param_rows, summary, sc.output.steps));
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "trajopt propagate: {}\n", e.what());
-    return exit_failed;
-  }
+  const std::filesystem::path out = output_dir(o.common, sc, "propagate");
+  if (const int written = write_result_set("propagate", out, result_files(rep, param_rows, summary, sc.output.steps), sc);
+      written != exit_ok)
+    return written;
   if (!o.common.quiet)
     fmt::print(stderr, "propagate {}: {} ({}){}, {} steps, {} events, cpu {:.3f} s → {}\n", sc.name,
                integrators::to_string(rep.status), rep.message, status ? fmt::format(", {}", status) : "",
                rep.counters.steps, rep.event_count, rep.cpu_s, out.string());
+  if (!o.common.quiet && assessed && !assessed->assessment.feasible)
+    if (const std::string unmet = unmet_constraints_report(assessed->constraints); !unmet.empty())
+      fmt::print(stderr, "propagate {}: constraints not met:\n{}", sc.name, unmet);
   if (interrupted) return exit_interrupted;
   return rep.success() && !status ? exit_ok : exit_failed;
 }

@@ -42,6 +42,31 @@ std::vector<output::MbhLogRow> log_rows(const std::vector<optimise::MbhLogRow>& 
   return out;
 }
 
+// Per-chain bests in summary.csv (objective and GLOM), and how far apart they are.
+void add_chain_spread_summary(output::KeyValueTable& kv, const optimise::ChainSpread& s) {
+  constexpr double kg = mission::AscentProblem::objective_scale_kg;
+  kv.set("chains_feasible", static_cast<long long>(s.feasible_chains));
+  if (s.feasible_chains == 0) return;
+  kv.set("chain_best_objective", s.best_objective).set("chain_best_GLOM_kg", kg * s.best_objective);
+  kv.set("chain_worst", static_cast<long long>(s.worst_chain));
+  kv.set("chain_worst_objective", s.worst_objective).set("chain_worst_GLOM_kg", kg * s.worst_objective);
+  kv.set("chain_spread_relative", s.relative).set("chain_spread_threshold", optimise::chain_spread_threshold);
+}
+
+std::string chain_spread_warning(const std::string& name, const optimise::ChainSpread& s) {
+  constexpr double kg = mission::AscentProblem::objective_scale_kg;
+  std::string what;
+  if (s.feasible_chains < s.chains)
+    what = fmt::format("{} of {} chains found no feasible point", s.chains - s.feasible_chains, s.chains);
+  if (s.relative > optimise::chain_spread_threshold)
+    what += fmt::format("{}best GLOM {:.4f} kg (chain {}), worst {:.4f} kg (chain {}): {:.3g} % apart (threshold {:g} %)",
+                        what.empty() ? "" : "; ", kg * s.best_objective, s.best_chain, kg * s.worst_objective,
+                        s.worst_chain, 100 * s.relative, 100 * optimise::chain_spread_threshold);
+  return fmt::format("trajopt run: warning: {}: the chains disagree: {}; a larger budget (optimiser.hops, "
+                     "optimiser.chains) may find a better optimum\n",
+                     name, what);
+}
+
 }  // namespace
 
 int run_optimise(const RunOptions& o) {
@@ -58,7 +83,7 @@ int run_optimise(const RunOptions& o) {
     fmt::print(stderr, "trajopt run: {}\n", msg);
     return exit_usage;
   }
-  if (!output_dir_usable("run", output_dir(o.common, sc))) return exit_usage;
+  if (!output_dir_usable("run", output_dir(o.common, sc, "run"))) return exit_usage;
   const double wall0 = wall_seconds(), cpu0 = mission::process_cpu_seconds();
   const auto& opt = sc.optimiser;
 
@@ -96,6 +121,7 @@ int run_optimise(const RunOptions& o) {
   add_ascent_summary(summary, sc, best);
   if (!best.reached_insertion) add_orbit_summary(summary, sc.body, best.propagation.final_x);  // where it ended
   add_violation_summary(summary, a, opt.constraint_tolerance);
+  add_constraint_summary(summary, out_r.constraints);
   if (!best_eval.ok) summary.set("evaluation_failure", best_eval.reason);
   summary.set("mbh_status", optimise::to_string(res.status));
   summary.set("local_solver", out_r.local_solver);
@@ -111,24 +137,25 @@ int run_optimise(const RunOptions& o) {
   add_integrator_summary(summary, sc);
   summary.set("seed", std::to_string(opt.seed));
   summary.set("chains", static_cast<long long>(opt.chains));
-  summary.set("threads", static_cast<long long>(o.common.threads));
+  summary.set("threads", static_cast<long long>(res.threads));  // used
+  summary.set("threads_requested", static_cast<long long>(o.common.threads));  // --threads (0: all cores)
   summary.set("best_chain", static_cast<long long>(res.best_chain));
+  const optimise::ChainSpread spread = optimise::chain_spread(res);
+  add_chain_spread_summary(summary, spread);
 
   output::FileSet files = result_files(best.propagation, out_r.parameters, summary, sc.output.steps);
   files.insert(files.end() - 1, {"mbh_log.csv", output::mbh_log_table(log_rows(res.log)).text()});  // before summary.csv
-  const std::filesystem::path out = output_dir(o.common, sc);
-  try {
-    write_result_set(out, files);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "trajopt run: {}\n", e.what());
-    return exit_failed;
-  }
+  const std::filesystem::path out = output_dir(o.common, sc, "run");
+  if (const int written = write_result_set("run", out, files, sc); written != exit_ok) return written;
   if (!o.common.quiet) {
     fmt::print(stderr, "{}\n", res.brief_report());
     fmt::print(stderr, "run {}: {} GLOM {:.4f} kg, {} propagations ({:.0f}/s), wall {:.2f} s → {}\n", sc.name,
                interrupted ? "interrupted" : a.feasible ? "feasible" : "infeasible", best.glom_kg, res.evaluations,
                res.wall_s > 0 ? static_cast<double>(res.evaluations) / res.wall_s : 0.0, wall_s, out.string());
+    if (const std::string unmet = unmet_constraints_report(out_r.constraints); !a.feasible && !unmet.empty())
+      fmt::print(stderr, "run {}: constraints not met:\n{}", sc.name, unmet);
   }
+  if (spread.disagree(optimise::chain_spread_threshold)) fmt::print(stderr, "{}", chain_spread_warning(sc.name, spread));
   if (interrupted) return exit_interrupted;
   return a.feasible ? exit_ok : exit_failed;
 }

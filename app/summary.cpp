@@ -13,6 +13,7 @@
 #include "core/elements.hpp"
 #include "mission/ascent_problem.hpp"
 #include "mission/stepper_factory.hpp"
+#include "scenario/emit.hpp"
 #include "scenario/load.hpp"
 
 namespace trajopt::app {
@@ -34,29 +35,54 @@ output::FileSet result_files(const mission::PropagationReport& rep,
   return files;
 }
 
-std::filesystem::path output_dir(const CommonOptions& o, const scenario::Scenario& s) {
+std::filesystem::path output_dir(const CommonOptions& o, const scenario::Scenario& s, const char* command) {
   if (!o.out_dir.empty()) return o.out_dir;
-  return std::filesystem::path("results") / s.name;
+  const std::string run = "run";
+  return std::filesystem::path("results") / (command == run ? s.name : s.name + "." + command);
 }
 
 bool output_dir_usable(const char* command, const std::filesystem::path& out) {
-  const std::string why = output::unusable_output_directory(out);
+  const std::string why = output::unusable_result_folder(out);
   if (why.empty()) return true;
   fmt::print(stderr, "trajopt {}: --out {}\n", command, why);
   return false;
 }
 
-void write_result_set(const std::filesystem::path& out, const output::FileSet& files) {
-  output::write_files_atomically(out, files);
-  for (const char* optional : {"steps.csv", "mbh_log.csv"}) {
-    const bool written = std::any_of(files.begin(), files.end(), [&](const auto& f) { return f.first == optional; });
-    std::error_code ec;
-    if (!written) std::filesystem::remove(out / optional, ec);
+int write_result_set(const char* command, const std::filesystem::path& out, output::FileSet files,
+                     const scenario::Scenario& s) {
+  files.insert(files.begin(), {"scenario.yaml", scenario::to_yaml(s)});
+  try {
+    output::write_result_folder(out, files);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "trajopt {}: results not written: {}\n", command, e.what());
+    return exit_write_failed;
   }
+  return exit_ok;
+}
+
+namespace {
+std::string& command_line() {
+  static std::string line;
+  return line;
+}
+}  // namespace
+
+void record_command_line(int argc, const char* const* argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool plain = !a.empty() && a.find_first_of(" \t\n'\"\\$`*?[]{}()<>|&;#~!") == std::string::npos;
+    std::string quoted = "'";
+    for (char c : a) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += (i ? " " : "") + (plain ? a : quoted + "'");
+  }
+  command_line() = line;
 }
 
 void begin_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const char* command) {
   kv.set("scenario", s.name).set("command", command).set("status", "ok");
+  kv.set("trajopt_version", TRAJOPT_VERSION).set("trajopt_commit", build_commit());
+  kv.set("command_line", command_line());
 }
 
 void add_orbit_summary(output::KeyValueTable& kv, const scenario::Body& body, const std::vector<double>& x) {
@@ -108,6 +134,31 @@ void add_violation_summary(output::KeyValueTable& kv, const optimise::Assessment
   kv.set("constraint_tolerance", constraint_tolerance);
 }
 
+void add_constraint_summary(output::KeyValueTable& kv, const std::vector<mission::ConstraintRecord>& constraints) {
+  for (const auto& c : constraints) {
+    const std::string k = "constraint." + c.name + ".";
+    if (c.known) kv.set(k + "value", c.value); else kv.set(k + "value", "unknown");
+    kv.set(k + "relation", mission::to_string(c.relation)).set(k + "target", c.target);
+    kv.set(k + "tolerance", c.tolerance).set(k + "unit", c.unit);
+    if (c.known) kv.set(k + "violation", c.violation()); else kv.set(k + "violation", "unknown");
+    kv.set(k + "status", !c.known ? "unknown" : c.satisfied() ? "ok" : "violated");
+  }
+}
+
+std::string unmet_constraints_report(const std::vector<mission::ConstraintRecord>& constraints) {
+  std::string out;
+  for (const auto& c : constraints) {
+    if (c.satisfied()) continue;
+    const std::string need = fmt::format("needs {} {:.10g} {} within {:.3g} {}", mission::to_string(c.relation), c.target,
+                                         c.unit, c.tolerance, c.unit);
+    if (c.known)
+      out += fmt::format("  {}: {:.10g} {}, {} (off by {:.4g} {})\n", c.name, c.value, c.unit, need, c.violation(), c.unit);
+    else
+      out += fmt::format("  {}: unknown (the ascent did not get there), {}\n", c.name, need);
+  }
+  return out;
+}
+
 void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario& s) {
   const auto& in = s.integrator;
   kv.set("integrator", mission::method_name(in));
@@ -136,6 +187,7 @@ void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario
   kv.set("message", rep.message);
   kv.set("final_time_s", rep.final_time_s);
   kv.set("propagations", 1);
+  kv.set("threads", 1);
   kv.set("steps", static_cast<long long>(rep.counters.steps));
   kv.set("rejected_steps", static_cast<long long>(rep.counters.rejected_steps));
   kv.set("rhs_evaluations", static_cast<long long>(rep.counters.rhs_evaluations));

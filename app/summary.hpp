@@ -7,9 +7,11 @@
 
 #include "commands.hpp"
 #include "mission/ascent_evaluation.hpp"
+#include "mission/ascent_problem.hpp"
 #include "mission/propagation_run.hpp"
 #include "optimise/problem.hpp"
 #include "output/atomic_file.hpp"
+#include "output/result_folder.hpp"
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
 #include "scenario/scenario.hpp"
@@ -17,17 +19,25 @@
 namespace trajopt::app {
 
 double wall_seconds();
+// The git commit this binary was built from (app/commit_id.cmake), or "unknown".
+const char* build_commit();
 
-// --out, or results/<scenario name>/.
-std::filesystem::path output_dir(const CommonOptions& o, const scenario::Scenario& s);
-// False (after printing "trajopt <command>: <why>") when files cannot be written there: called
-// before the work, so that a bad --out is invalid input (exit 2, nothing written).
+// --out, or the command's own default folder: results/<scenario name>/ for run,
+// results/<scenario name>.propagate/ and results/<scenario name>.bench/ for propagate and bench
+// (so that one command's results never replace another's).
+std::filesystem::path output_dir(const CommonOptions& o, const scenario::Scenario& s, const char* command);
+// False (after printing "trajopt <command>: --out <why>") when a result set cannot be written
+// there (output::unusable_result_folder): called before the work, so that a bad --out is invalid
+// input (exit 2, nothing written).
 bool output_dir_usable(const char* command, const std::filesystem::path& out);
-// Writes a run/propagate result set atomically, then removes the optional files an earlier
-// result set may have left in the same folder and this one does not have (steps.csv,
-// mbh_log.csv), so that the folder never mixes two results.
-void write_result_set(const std::filesystem::path& out, const output::FileSet& files);
+// Writes a result set, with scenario.yaml (the resolved scenario, as `trajopt check` prints it),
+// as the new content of `out` (output::write_result_folder: one folder swapped in whole).
+// Returns exit_ok, or exit_write_failed after printing "trajopt <command>: results not written: <why>".
+int write_result_set(const char* command, const std::filesystem::path& out, output::FileSet files,
+                     const scenario::Scenario& s);
 
+// scenario, command, status "ok"; then what reproduces the result: trajopt_version,
+// trajopt_commit (the build's git commit, "-dirty" with local changes), command_line.
 void begin_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const char* command);
 // Final orbit (periapsis/apoapsis altitude, inclination) of a Cartesian state about the body.
 void add_orbit_summary(output::KeyValueTable& kv, const scenario::Body& body, const std::vector<double>& x);
@@ -37,6 +47,13 @@ void add_ascent_summary(output::KeyValueTable& kv, const scenario::Scenario& s, 
 // tolerance it is judged by.
 void add_objective_summary(output::KeyValueTable& kv, const optimise::Assessment& a);
 void add_violation_summary(output::KeyValueTable& kv, const optimise::Assessment& a, double constraint_tolerance);
+// Each constraint: constraint.<name>.value, .relation, .target, .tolerance, .unit, .violation
+// (all in .unit; value and violation "unknown" where the evaluation cannot tell) and .status
+// (ok | violated | unknown).
+void add_constraint_summary(output::KeyValueTable& kv, const std::vector<mission::ConstraintRecord>& constraints);
+// The constraints that are not met, one line each ("  coast_apoapsis_altitude: 455.2 km, needs
+// = 460 km within 0.001 km (off by 4.8 km)"); empty when all are.
+std::string unmet_constraints_report(const std::vector<mission::ConstraintRecord>& constraints);
 // Status, counters, times, integrator settings.
 void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario& s,
                              const mission::PropagationReport& rep, double wall_s);
@@ -45,7 +62,7 @@ void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario&
 
 // The four files every ascent/propagation result set has (trajectory.csv, events.csv,
 // final_state.csv, parameters.csv), steps.csv if with_steps (output.steps), and summary.csv last,
-// ready for output::write_files_atomically.
+// ready for write_result_set.
 output::FileSet result_files(const mission::PropagationReport& rep,
                              const std::vector<output::ParameterRow>& parameter_rows,
                              const output::KeyValueTable& summary, bool with_steps);

@@ -1,9 +1,13 @@
 #pragma once
 // Atomic file output: content goes to a temporary file in the same directory, is flushed, and
 // is renamed over the target only when complete, so an interrupted or failed run never leaves
-// a half-written CSV (SPEC §2).
+// a half-written file. Result sets of several files are written as one folder
+// (result_folder.hpp).
 #include <filesystem>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace trajopt::output {
 
@@ -11,21 +15,11 @@ namespace trajopt::output {
 // std::runtime_error naming the path on failure (the temporary file is removed).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
-}  // namespace trajopt::output
+// Writes `content` to a new file `path`, flushed and fsync'ed. Throws std::runtime_error
+// "cannot write <shown>: <reason>" (shown: the name to report, default `path`).
+void write_synced_file(const std::filesystem::path& path, std::string_view content, const std::string& shown = {});
 
-#include <string>
-#include <utility>
-#include <vector>
-
-namespace trajopt::output {
-
-// A set of named files (name → content) written into one directory, each atomically.
+// A set of named files (name → content) written into one folder.
 using FileSet = std::vector<std::pair<std::string, std::string>>;
-void write_files_atomically(const std::filesystem::path& dir, const FileSet& files);
-
-// Why files could not be written into `dir` (which need not exist yet): it is not a directory,
-// or its nearest existing ancestor is not a writable directory. Empty when it looks usable —
-// checked before long work so that a bad --out fails at once, with nothing written.
-std::string unusable_output_directory(const std::filesystem::path& dir);
 
 }  // namespace trajopt::output

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -328,6 +330,226 @@ TEST(Cli, AResultSetReplacesTheOptionalFilesOfAnEarlierOne) {
   EXPECT_FALSE(fs::exists(sb.path("r") / "mbh_log.csv"));
   EXPECT_FALSE(fs::exists(sb.path("r") / "steps.csv"));
   EXPECT_EQ(summary_of(sb.path("r"))["command"], "propagate");
+}
+
+// The entries of a folder (names only).
+std::set<std::string> entries(const fs::path& dir) {
+  std::set<std::string> s;
+  for (const auto& e : fs::directory_iterator(dir)) s.insert(e.path().filename().string());
+  return s;
+}
+
+TEST(Cli, EachCommandHasItsOwnDefaultFolder) {
+  // Without --out, run writes results/<name>/, propagate results/<name>.propagate/ and bench
+  // results/<name>.bench/: a propagate or bench after a run leaves the run's result set whole.
+  Sandbox sb;
+  const std::string cd = "cd " + sb.path("").string() + " && " + std::string(TRAJOPT_EXE) + " ";
+  const std::string baseline = src + "/scenarios/mav_baseline.yaml --quiet";
+  for (const std::string& args : {"run " + baseline + " --set optimiser.hops=2", "propagate " + baseline,
+                                 "bench " + baseline + " --integrators rkf45 --tolerances 1e-6 --repeat 1"})
+    ASSERT_EQ(std::system((cd + args + " > /dev/null 2>&1").c_str()), 0) << args;
+  const fs::path results = sb.path("results");
+  EXPECT_EQ(entries(results), (std::set<std::string>{"mav_baseline", "mav_baseline.propagate", "mav_baseline.bench"}));
+  EXPECT_EQ(summary_of(results / "mav_baseline")["command"], "run");
+  EXPECT_TRUE(fs::exists(results / "mav_baseline" / "mbh_log.csv"));
+  EXPECT_EQ(summary_of(results / "mav_baseline.propagate")["command"], "propagate");
+  EXPECT_EQ(summary_of(results / "mav_baseline.bench")["command"], "bench");
+  EXPECT_TRUE(fs::exists(results / "mav_baseline.bench" / "cpu_times.csv"));
+}
+
+// The inclination [deg] of the orbit through the state of a trajectory row.
+double inclination_of_row(const std::vector<std::string>& row) {
+  const double x = std::stod(row[1]), y = std::stod(row[2]), z = std::stod(row[3]);
+  const double vx = std::stod(row[4]), vy = std::stod(row[5]), vz = std::stod(row[6]);
+  const double hx = y * vz - z * vy, hy = z * vx - x * vz, hz = x * vy - y * vx;
+  return std::acos(hz / std::sqrt(hx * hx + hy * hy + hz * hz)) * 180.0 / M_PI;
+}
+
+// Every file of a Kepler result folder describes the same propagation: trajectory.csv ends in
+// final_state.csv's row, whose orbit has summary.csv's inclination; returns that inclination.
+double consistent_kepler_inclination(const fs::path& dir) {
+  const auto traj = trajopt::output::parse_csv(Sandbox::slurp(dir / "trajectory.csv"));
+  const auto fin = trajopt::output::parse_csv(Sandbox::slurp(dir / "final_state.csv"));
+  EXPECT_FALSE(traj.rows.empty());
+  EXPECT_EQ(fin.rows.size(), 1u);
+  if (traj.rows.empty() || fin.rows.size() != 1) return NAN;
+  EXPECT_EQ(traj.rows.back(), fin.rows[0]) << "trajectory.csv and final_state.csv come from different runs";
+  const double i = std::stod(summary_of(dir)["final_inclination_deg"]);
+  EXPECT_NEAR(inclination_of_row(fin.rows[0]), i, 1e-6) << "final_state.csv and summary.csv come from different runs";
+  return i;
+}
+
+TEST(Cli, TwoRunsIntoOneFolderAtOnceLeaveOneCompleteSet) {
+  // Two propagations of different orbits (45° and 46°) written into the same --out at the same
+  // time: the folder holds the files of one of them, all of them.
+  Sandbox sb;
+  const fs::path out = sb.path("shared");
+  const std::string base = std::string(TRAJOPT_EXE) + " propagate " + src +
+                           "/scenarios/verification/kepler.yaml --quiet --set output.sample_step_s=0.5 --out " +
+                           out.string() + " --set propagation.kepler.inclination_deg=";
+  for (int round = 0; round < 4; ++round) {
+    const std::string both = "(" + base + "45 & " + base + "46 & wait) > /dev/null 2>&1";
+    ASSERT_EQ(std::system(both.c_str()), 0);
+    const double i = consistent_kepler_inclination(out);
+    EXPECT_TRUE(std::fabs(i - 45) < 1e-6 || std::fabs(i - 46) < 1e-6) << i;
+    EXPECT_EQ(entries(sb.path("")).count("shared"), 1u);
+    for (const auto& name : entries(sb.path(""))) EXPECT_EQ(name.find(".shared."), std::string::npos) << name << " left";
+  }
+}
+
+TEST(Cli, TemporariesOfAKilledWriterAreRemoved) {
+  // What a writer killed by SIGKILL leaves (its staging folder beside --out, or a partial file of
+  // an older version inside it) is removed by the next result set written there.
+  Sandbox sb;
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  const fs::path out = sb.path("k");
+  fs::create_directories(out);
+  sb.write("k/trajectory.csv.tmp-" + std::to_string(dead), "t_s,x_m\r\n0,");
+  const std::string staging = ".k.tmp-" + std::to_string(dead) + "-0";
+  fs::create_directories(sb.path(staging));
+  sb.write(staging + "/trajectory.csv", "t_s,x_m\r\n0,");
+  const auto r = sb.run("propagate " + src + "/scenarios/verification/kepler.yaml --quiet --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(sb.path(staging)));
+  for (const auto& name : entries(out)) EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name << " left";
+}
+
+TEST(Cli, AFolderThatIsNotAResultFolderIsNeverReplaced) {
+  // A result set replaces its whole folder, so --out must be new, empty or an earlier result
+  // set: a folder with other files, or the current folder, is invalid input (exit 2, untouched).
+  Sandbox sb;
+  const std::string notes = sb.write("notes.txt", "keep me");
+  const std::string kepler = "propagate " + src + "/scenarios/verification/kepler.yaml --quiet --out ";
+  auto r = sb.run(kepler + sb.path("").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "not a trajopt result file")) << r.err;
+  EXPECT_EQ(Sandbox::slurp(notes), "keep me");
+  fs::create_directories(sb.path("here"));
+  const std::string cd = "cd " + sb.path("here").string() + " && " + std::string(TRAJOPT_EXE) + " " + kepler + ". 2> " +
+                         sb.path("err.txt").string();
+  const int rc = std::system(cd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  EXPECT_TRUE(contains(Sandbox::slurp(sb.path("err.txt")), "current folder")) << Sandbox::slurp(sb.path("err.txt"));
+  EXPECT_TRUE(fs::is_empty(sb.path("here")));
+}
+
+TEST(Cli, OutWhereNoFolderCanBeCreatedIsInvalidInput) {
+  // /proc takes no new folders, even for root: exit 2 before any work, as for any unusable --out.
+  Sandbox sb;
+  for (const std::string cmd : {"run", "propagate", "bench"}) {
+    const auto r = sb.run(cmd + " " + src + "/scenarios/mav_baseline.yaml --quiet --out /proc/trajopt_nope");
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "--out /proc/trajopt_nope: cannot create folders in /proc")) << r.err;
+  }
+}
+
+TEST(Cli, ResultsThatCannotBeWrittenExitThreeAndKeepTheEarlierSet) {
+  // A write that fails (here: a file-size limit, EFBIG, as a full disk gives ENOSPC) is exit 3,
+  // "results not written" on stderr, and the folder keeps the earlier result set, complete —
+  // also when the failing file (steps.csv, the only large one) comes after others were done.
+  Sandbox sb;
+  const fs::path out = sb.path("full");
+  const std::string args = "propagate " + src + "/scenarios/verification/kepler.yaml --quiet --out " + out.string() +
+                           " --set integrator.method=rk4 --set integrator.step_s=1 --set output.sample_step_s=1000"
+                           " --set propagation.kepler.inclination_deg=";
+  ASSERT_EQ(sb.run(args + "45").code, 0);
+  const std::string limited = "trap '' XFSZ; ulimit -f 64; " + std::string(TRAJOPT_EXE) + " " + args +
+                              "46 --set output.steps=true 2> " + sb.path("err.txt").string();
+  const int rc = std::system(limited.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 3);
+  const std::string err = Sandbox::slurp(sb.path("err.txt"));
+  EXPECT_TRUE(contains(err, "trajopt propagate: results not written: cannot write ")) << err;
+  EXPECT_TRUE(contains(err, "steps.csv: File too large")) << err;
+  EXPECT_NEAR(consistent_kepler_inclination(out), 45.0, 1e-6);
+  for (const auto& name : entries(sb.path(""))) EXPECT_EQ(name.find(".full."), std::string::npos) << name << " left";
+}
+
+TEST(Cli, AResultFolderSaysHowToReproduceIt) {
+  // scenario.yaml is the resolved scenario exactly as `check` prints it, and propagating it
+  // again gives the same result; summary.csv names the version, the commit and the thread count
+  // actually used.
+  Sandbox sb;
+  const std::string kepler = src + "/scenarios/verification/kepler.yaml --set integrator.tolerance=1e-11";
+  const auto checked = sb.run("check " + kepler);
+  ASSERT_EQ(checked.code, 0) << checked.err;
+  ASSERT_EQ(sb.run("propagate " + kepler + " --quiet --out " + sb.path("a").string()).code, 0);
+  EXPECT_EQ(Sandbox::slurp(sb.path("a") / "scenario.yaml"), checked.out);
+  ASSERT_EQ(sb.run("propagate " + sb.path("a").string() + "/scenario.yaml --quiet --out " + sb.path("b").string()).code, 0);
+  EXPECT_EQ(Sandbox::slurp(sb.path("a") / "final_state.csv"), Sandbox::slurp(sb.path("b") / "final_state.csv"));
+  auto kv = summary_of(sb.path("a"));
+  const std::string version = sb.run("--version").out;  // "trajopt X.Y.Z\n"
+  EXPECT_EQ("trajopt " + kv["trajopt_version"] + "\n", version);
+  EXPECT_EQ(kv["threads"], "1");
+  EXPECT_TRUE(contains(kv["command_line"], "propagate ")) << kv["command_line"];
+  EXPECT_TRUE(contains(kv["command_line"], "--set integrator.tolerance=1e-11")) << kv["command_line"];
+  // The commit: a commit of this repository (its hash, "-dirty" with local changes), or
+  // "unknown" when the binary was not built from a git checkout.
+  const std::string commit = kv["trajopt_commit"];
+  if (commit != "unknown") {
+    const std::string hash = commit.substr(0, commit.find('-'));
+    EXPECT_EQ(hash.size(), 40u) << commit;
+    EXPECT_TRUE(commit.size() == 40 || commit.substr(40) == "-dirty") << commit;
+    EXPECT_EQ(std::system(("git -C " + src + " cat-file -e " + hash + "^{commit} 2>/dev/null").c_str()), 0) << commit;
+  }
+  // run: the worker threads used (one per chain at most), not the --threads option's 0.
+  const std::string run = "run " + src + "/scenarios/mav_baseline.yaml --quiet --set optimiser.hops=2 --set optimiser.chains=2 ";
+  ASSERT_EQ(sb.run(run + "--out " + sb.path("r0").string()).code, 0);
+  ASSERT_EQ(sb.run(run + "--threads 1 --out " + sb.path("r1").string()).code, 0);
+  const long hw = std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN));
+  kv = summary_of(sb.path("r0"));
+  EXPECT_EQ(kv["threads"], std::to_string(std::min(hw, 2L)));
+  EXPECT_EQ(kv["threads_requested"], "0");
+  EXPECT_EQ(summary_of(sb.path("r1"))["threads"], "1");
+  EXPECT_TRUE(fs::exists(sb.path("r0") / "scenario.yaml"));
+  ASSERT_EQ(sb.run("bench " + src + "/scenarios/verification/kepler.yaml --quiet --integrators rkf45 --tolerances 1e-6 "
+                   "--repeat 1 --out " + sb.path("bench").string()).code, 0);
+  EXPECT_EQ(summary_of(sb.path("bench"))["threads"], "1");
+  EXPECT_TRUE(fs::exists(sb.path("bench") / "scenario.yaml"));
+}
+
+TEST(Cli, AnInfeasibleResultNamesEachConstraint) {
+  // The nominal baseline ascent misses the 460 km target periapsis: summary.csv gives every
+  // constraint with value, relation, target, tolerance and unit, and stderr lists the unmet ones.
+  Sandbox sb;
+  const fs::path out = sb.path("nominal");
+  const auto r = sb.run("propagate " + src + "/scenarios/mav_baseline.yaml --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto kv = summary_of(out);
+  ASSERT_EQ(kv["feasible"], "false");
+  const std::string apo = "constraint.coast_apoapsis_altitude.";
+  EXPECT_DOUBLE_EQ(std::stod(kv[apo + "value"]), std::stod(kv["coast_apoapsis_altitude_m"]) / 1000.0);
+  EXPECT_NEAR(std::stod(kv[apo + "target"]), 460.0, 1e-9);  // target.periapsis_altitude_m, in km
+  EXPECT_EQ(kv[apo + "relation"], "=");
+  EXPECT_EQ(kv[apo + "unit"], "km");
+  EXPECT_EQ(kv[apo + "tolerance"], kv["constraint_tolerance"]);  // 1e-3 of the 1 km unit
+  EXPECT_EQ(kv[apo + "status"], "violated");
+  EXPECT_NEAR(std::stod(kv[apo + "violation"]), std::fabs(std::stod(kv[apo + "value"]) - 460.0), 1e-9);
+  const std::string inc = "constraint.inclination_max.";
+  EXPECT_EQ(kv[inc + "value"], kv["final_inclination_deg"]);
+  EXPECT_NEAR(std::stod(kv[inc + "target"]), 45.2, 1e-12);
+  EXPECT_EQ(kv[inc + "relation"], "<=");
+  EXPECT_EQ(kv[inc + "unit"], "deg");
+  EXPECT_NEAR(std::stod(kv["constraint.inclination_min.target"]), 44.8, 1e-12);
+  EXPECT_EQ(kv["constraint.inclination_min.relation"], ">=");
+  EXPECT_EQ(kv["constraint.launch_angle.target"], "35");
+  EXPECT_EQ(kv["constraint.insertion_propellant.unit"], "kg");
+  // The largest violation, each in units of its own tolerance, is the unitless constraint_violation.
+  double worst = 0;
+  int records = 0;
+  for (const auto& [k, v] : kv)
+    if (k.rfind("constraint.", 0) == 0 && k.size() > 10 && k.substr(k.size() - 10) == ".violation") {
+      const std::string name = k.substr(0, k.size() - 10);
+      worst = std::max(worst, std::stod(v) * std::stod(kv["constraint_tolerance"]) / std::stod(kv[name + ".tolerance"]));
+      ++records;
+    }
+  EXPECT_EQ(records, 6);
+  EXPECT_NEAR(worst, std::stod(kv["constraint_violation"]), 1e-9 * worst);
+  EXPECT_TRUE(contains(r.err, "propagate mav_baseline: constraints not met:\n  coast_apoapsis_altitude: ")) << r.err;
+  EXPECT_TRUE(contains(r.err, " km, needs = 460 km within 0.001 km (off by ")) << r.err;
+  EXPECT_FALSE(contains(r.err, "  launch_angle:")) << "only the unmet ones: " << r.err;
 }
 
 TEST(Cli, FallingBodyReproducesSeedTable81) {

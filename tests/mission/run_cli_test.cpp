@@ -6,8 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -251,6 +253,50 @@ TEST(RunCli, UnreachableTargetIsInfeasibleExit1FilesWritten) {
   auto kv = summary(out.path());
   EXPECT_EQ(kv["status"], "infeasible");
   EXPECT_EQ(kv["feasible"], "false");
+  // Which constraint is missed, in its own unit: the coast apoapsis against the 50 000 km target.
+  EXPECT_EQ(kv["constraint.coast_apoapsis_altitude.target"], "50000");
+  EXPECT_EQ(kv["constraint.coast_apoapsis_altitude.unit"], "km");
+  EXPECT_NE(kv["constraint.coast_apoapsis_altitude.status"], "ok");
+}
+
+TEST(RunCli, ChainsThatDisagreeAreReported) {
+  // Two chains of one local solve each: summary.csv gives the best and the worst chain's
+  // objective as mbh_log.csv shows them (each chain's lowest feasible local objective), and
+  // stderr warns exactly when they differ by more than 0.1 % or a chain found no feasible point.
+  int warned = 0;
+  for (const char* seed : {"1", "5"}) {
+    SCOPED_TRACE(std::string("seed ") + seed);
+    Dir out;
+    const int code = run({"--seed", seed, "--set", "optimiser.hops=2", "--set", "optimiser.chains=2"}, out.path());
+    ASSERT_EQ(code, 0) << slurp(out.path().string() + ".log");
+    std::map<std::string, double> best;  // chain → lowest feasible local objective
+    for (const auto& row : trajopt::output::parse_csv(slurp(out.path() / "mbh_log.csv")).rows)
+      if (row.at(5) == "true") {
+        const double f = std::stod(row.at(3));
+        if (!best.count(row.at(1)) || f < best[row.at(1)]) best[row.at(1)] = f;
+      }
+    auto kv = summary(out.path());
+    ASSERT_EQ(kv["chains_feasible"], std::to_string(best.size()));
+    ASSERT_GE(best.size(), 1u);
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (const auto& [chain, f] : best) lo = std::min(lo, f), hi = std::max(hi, f);
+    EXPECT_EQ(std::stod(kv["chain_best_objective"]), lo);
+    EXPECT_EQ(std::stod(kv["chain_worst_objective"]), hi);
+    EXPECT_NEAR(std::stod(kv["chain_worst_GLOM_kg"]), 100 * hi, 1e-12 * hi);
+    EXPECT_NEAR(std::stod(kv["chain_spread_relative"]), (hi - lo) / lo, 1e-15);
+    EXPECT_EQ(kv["chain_spread_threshold"], "0.001");
+    const bool disagree = (hi - lo) / lo > 1e-3 || best.size() < 2;
+    const std::string log = slurp(out.path().string() + ".log");
+    EXPECT_EQ(log.find("warning: mav_baseline: the chains disagree: ") != std::string::npos, disagree) << log;
+    if (best.size() < 2) {
+      EXPECT_NE(log.find("1 of 2 chains found no feasible point"), std::string::npos) << log;
+    }
+    if ((hi - lo) / lo > 1e-3) {
+      EXPECT_NE(log.find("(threshold 0.1 %)"), std::string::npos) << log;
+    }
+    warned += disagree;
+  }
+  EXPECT_GE(warned, 1) << "neither case makes the chains disagree: the warning is not exercised";
 }
 
 TEST(RunCli, InvalidInputExits2AndWritesNothing) {
