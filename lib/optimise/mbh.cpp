@@ -8,6 +8,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "optimise/rng.hpp"
@@ -308,7 +309,17 @@ MbhResult Mbh::evolve(const Problem& problem) const {
     worker();
   } else {
     std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+    pool.reserve(threads);
+    for (unsigned t = 0; t < threads; ++t) {
+      // A thread that cannot start (address space, process limits) leaves its chains to the
+      // others: the chains are independent, so fewer threads give the same result.
+      try {
+        pool.emplace_back(worker);
+      } catch (const std::system_error&) {
+        break;
+      }
+    }
+    if (pool.empty()) worker();
     for (auto& t : pool) t.join();
   }
 
