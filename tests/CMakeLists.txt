@@ -6,7 +6,7 @@ include(GoogleTest)
 file(GLOB TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${TEST_DIRS})
   get_filename_component(name ${dir} NAME)
-  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "benchmarks")
+  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "benchmarks" AND NOT name STREQUAL "fuzz")
     file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(sources)
       add_executable(test_${name} ${sources})
@@ -19,6 +19,9 @@ foreach(dir ${TEST_DIRS})
     endif()
   endif()
 endforeach()
+
+# Fuzzing reproducers as regression tests; the libFuzzer targets (clang, TRAJOPT_FUZZ).
+add_subdirectory(fuzz)
 
 # Benchmarks (Google Benchmark): every tests/benchmarks/<name>.cpp is one program bench_<name>.
 # They are measurements, not tests: ctest does not run them (see README, "Benchmarks").

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "scenario/text_file.hpp"
 #include "scenario/tree.hpp"
 
 namespace trajopt::scenario {
@@ -343,8 +344,13 @@ std::vector<Row> read_csv(const Node& n, const std::string& key, std::size_t min
   fs::path p(trim(n.text));
   if (p.is_relative()) p = fs::path(n.pos.dir.empty() ? "." : n.pos.dir) / p;
   const std::string file = p.lexically_normal().string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail(n.pos, key, "cannot open table file '" + file + "'");
+  std::string text;
+  try {
+    text = read_text_file(file);
+  } catch (const FileReadError& e) {
+    fail(n.pos, key, e.unopenable() ? "cannot open table file '" + file + "'" : "table file '" + file + "' " + e.what());
+  }
+  std::istringstream in(text);
   std::vector<Row> rows;
   std::string line;
   int lineno = 0;
@@ -1196,7 +1202,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     throw;
   } catch (const std::exception& e) {
     // Safety net: a scenario never crashes the program (SPEC §4); report instead of aborting.
-    throw ScenarioError(path, 0, "", std::string("cannot load scenario: ") + e.what());
+    throw ScenarioError(path == "-" ? stdin_name : path, 0, "", std::string("cannot load scenario: ") + e.what());
   }
 }
 

@@ -1,7 +1,6 @@
 #include "scenario/tree.hpp"
 
 #include <ini.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
@@ -12,6 +11,9 @@
 #include <sstream>
 
 #include "scenario/error.hpp"
+#include "scenario/limits.hpp"
+#include "scenario/text_file.hpp"
+#include "scenario/yaml_reader.hpp"
 
 namespace trajopt::scenario {
 
@@ -112,61 +114,19 @@ bool only_blank_or_comments(std::string_view text) {
   return true;
 }
 
-Node from_yaml(const YAML::Node& y, const SourcePos& base, const std::string& path = "") {
-  Node n;
-  n.pos = base;
-  n.pos.line = y.Mark().line >= 0 ? y.Mark().line + 1 : base.line;
-  switch (y.Type()) {
-    case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null: n.kind = Node::Kind::null; break;
-    case YAML::NodeType::Scalar:
-      n.kind = Node::Kind::scalar;
-      n.text = y.Scalar();
-      n.quoted = y.Tag() == "!" || y.Tag() == "tag:yaml.org,2002:str";
-      break;
-    case YAML::NodeType::Sequence:
-      n.kind = Node::Kind::sequence;
-      {
-        std::size_t k = 0;
-        for (const auto& item : y)
-          n.items.push_back(from_yaml(item, base, (path.empty() ? "" : path + ".") + std::to_string(++k)));
-      }
-      break;
-    case YAML::NodeType::Map: {
-      n.kind = Node::Kind::map;
-      for (auto it = y.begin(); it != y.end(); ++it) {
-        SourcePos kp = base;
-        kp.line = it->first.Mark().line + 1;
-        if (!it->first.IsScalar())
-          throw ScenarioError(kp.file, kp.line, "", "mapping keys must be plain names");
-        const std::string key = it->first.Scalar();
-        const std::string full = path.empty() ? key : path + "." + key;
-        if (const MapEntry* prev = n.find(key))
-          throw ScenarioError(kp.file, kp.line, full,
-                              "duplicate key (first defined at line " +
-                                  std::to_string(prev->key_pos.line) + ")");
-        n.entries.push_back(MapEntry{key, kp, from_yaml(it->second, base, full)});
-      }
-      break;
-    }
-  }
-  return n;
-}
-
-
-std::vector<YAML::Node> yaml_documents(std::string_view text, const std::string& file,
-                                       int line_offset) {
+// One YAML value written inline (an INI flow collection, a --set value): at most one document.
+Node yaml_value(const std::string& text, const SourcePos& pos, const std::string& key) {
+  std::vector<Node> docs;
   try {
-    return YAML::LoadAll(std::string(text));
-  } catch (const YAML::Exception& e) {
-    int line = (e.mark.line >= 0 ? e.mark.line + 1 : 1) + line_offset;
-    // yaml-cpp reports truncation one past the last line; point at the last line instead.
-    const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n')) +
-                      (text.empty() || text.back() == '\n' ? 0 : 1);
-    std::string where;
-    if (line > lines) { line = std::max(lines, 1); where = " (at end of file: truncated?)"; }
-    throw ScenarioError(file, line, "", "YAML syntax error: " + e.msg + where);
+    docs = parse_yaml_documents(text, pos);
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(pos.file, pos.line, key, "cannot parse value '" + text + "': " + e.message());
   }
+  if (docs.size() > 1)
+    throw ScenarioError(pos.file, pos.line, key, "cannot parse value '" + text + "': more than one YAML document");
+  Node n = docs.empty() ? Node{} : std::move(docs[0]);
+  n.pos = pos;
+  return n;
 }
 
 }  // namespace
@@ -175,17 +135,11 @@ Node parse_yaml_text(std::string_view text, const std::string& file) {
   check_text(text, file);
   if (only_blank_or_comments(text))
     throw ScenarioError(file, 0, "", "file is empty (expected a mapping of scenario keys)");
-  auto docs = yaml_documents(text, file, 0);
+  auto docs = parse_yaml_documents(text, SourcePos{file, 1, dir_of(file)});
   if (docs.size() != 1)
     throw ScenarioError(file, 0, "",
                         "expected exactly one YAML document, found " + std::to_string(docs.size()));
-  SourcePos base{file, 1, dir_of(file)};
-  Node root;
-  try {
-    root = from_yaml(docs[0], base);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(file, e.mark.line + 1, "", "YAML error: " + e.msg);
-  }
+  Node root = std::move(docs[0]);
   if (!root.is_map())
     throw ScenarioError(file, root.pos.line, "",
                         "the top level must be a mapping of keys, found " +
@@ -269,14 +223,7 @@ Node ini_value(const std::string& raw, const SourcePos& pos, const std::string& 
   if (v.empty()) return n;  // null
   if (v.front() == '[' || v.front() == '{') {
     // Flow collections (e.g. tables [[0.5, 0.2], [1.0, 0.4]]) use YAML flow syntax.
-    YAML::Node y;
-    try {
-      y = YAML::Load(v);
-    } catch (const YAML::Exception& e) {
-      throw ScenarioError(pos.file, pos.line, key, "cannot parse value '" + v + "': " + e.msg);
-    }
-    SourcePos p = pos;
-    Node out = from_yaml(y, p);
+    Node out = yaml_value(v, pos, key);
     // all sub-nodes sit on the INI line
     std::vector<Node*> stack{&out};
     while (!stack.empty()) {
@@ -338,18 +285,24 @@ int ini_handler(void* user, const char* section, const char* name, const char* v
                           "duplicate key (first defined at line " + std::to_string(it->second) +
                               ")");
     st.seen[full] = line;
+    const auto sec_parts = sec.empty() ? std::vector<std::string>{} : split(sec, '.');
+    const auto parts = split(nm, '.');
+    if (sec_parts.size() + parts.size() > limits::max_depth)
+      throw ScenarioError(st.file, line, "",
+                          "key '" + (full.size() > 80 ? full.substr(0, 80) + "…" : full) + "' has " +
+                              std::to_string(sec_parts.size() + parts.size()) + " components, more than " +
+                              std::to_string(limits::max_depth) + " levels of nesting");
     Node* cur = &st.root;
     std::string path;
     if (!sec.empty()) {
       SourcePos spos{st.file, st.section_line, st.dir};
-      for (const auto& part : split(sec, '.')) {
+      for (const auto& part : sec_parts) {
         if (part.empty())
           throw ScenarioError(st.file, st.section_line, sec, "empty component in section name");
         path += path.empty() ? part : "." + part;
         cur = ensure_map_child(*cur, part, spos);
       }
     }
-    auto parts = split(nm, '.');
     for (std::size_t i = 0; i + 1 < parts.size(); ++i) cur = ensure_map_child(*cur, parts[i], pos);
     const std::string& leaf = parts.back();
     if (MapEntry* e = cur->find(leaf))
@@ -406,7 +359,12 @@ Node parse_ini_text(std::string_view text, const std::string& file) {
   {
     std::istringstream in{std::string(text)};
     std::string l;
-    while (std::getline(in, l)) st.lines.push_back(l);
+    while (std::getline(in, l)) {
+      st.lines.push_back(l);
+      if (l.size() > limits::max_line_bytes)
+        throw ScenarioError(file, static_cast<int>(st.lines.size()), "",
+                            "line is longer than " + std::to_string(limits::max_line_bytes >> 20) + " MiB");
+    }
   }
   st.root.kind = Node::Kind::map;
   st.root.pos = SourcePos{file, 1, st.dir};
@@ -415,16 +373,18 @@ Node parse_ini_text(std::string_view text, const std::string& file) {
   // stop at the first error so the reported line is the first bad one.
   ini_use_stack = false;
   ini_allow_realloc = true;
-  ini_max_line = 1 << 20;
+  ini_max_line = static_cast<int>(limits::max_line_bytes) + 16;  // room for the line end: no line is split
   ini_allow_multiline = false;
   ini_stop_on_first_error = true;
   const std::string buf(text);
   const int rc = ini_parse_string(buf.c_str(), ini_handler, &st);
   if (st.failed) throw st.pending;
-  if (rc > 0)
+  if (rc > 0) {
+    const auto i = static_cast<std::size_t>(rc - 1);
     throw ScenarioError(file, rc, "",
-                        "INI syntax error (expected '[section]' or 'key = value'): '" +
-                            trim(st.lines[static_cast<std::size_t>(rc - 1)]) + "'");
+                        "INI syntax error (expected '[section]' or 'key = value')" +
+                            (i < st.lines.size() ? ": '" + trim(st.lines[i]) + "'" : std::string{}));
+  }
   if (rc < 0) throw ScenarioError(file, 0, "", "INI parser failed (out of memory)");
   ini_maps_to_lists(st.root, "");
   return st.root;
@@ -451,20 +411,16 @@ void merge_into(Node& base, const Node& over) {
 namespace {
 
 std::string read_file(const std::string& path, const SourcePos* from, const std::string& key) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    if (from) throw ScenarioError(from->file, from->line, key, "'" + path + "' is a directory");
-    throw ScenarioError(path, 0, "", "is a directory, not a scenario file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  try {
+    return read_text_file(path);
+  } catch (const FileReadError& e) {
     if (from)
-      throw ScenarioError(from->file, from->line, key, "cannot open included file '" + path + "'");
-    throw ScenarioError(path, 0, "", "cannot open file");
+      throw ScenarioError(from->file, from->line, key,
+                          e.unopenable() ? "cannot open included file '" + path + "'"
+                                         : "'" + path + "' " + e.what());
+    throw ScenarioError(path == "-" ? stdin_name : path, 0, "",
+                        e.unopenable() ? std::string("cannot open file") : std::string(e.what()));
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 bool is_ini(const std::string& path) {
@@ -473,10 +429,15 @@ bool is_ini(const std::string& path) {
   return ext == ".ini";
 }
 
-Node load_recursive(const std::string& path, std::vector<std::string>& stack,
+Node load_recursive(const std::string& path, std::vector<std::string>& stack, std::size_t& loads,
                     const SourcePos* from) {
+  const bool from_stdin = !from && path == "-";
+  // Includes may share files (a diamond): bound the loads, not only the cycles.
+  if (from && ++loads > limits::max_includes)
+    throw ScenarioError(from->file, from->line, "include",
+                        "more than " + std::to_string(limits::max_includes) + " included files in one scenario");
   std::error_code ec;
-  const std::string canon = fs::weakly_canonical(path, ec).string();
+  const std::string canon = from_stdin ? std::string(stdin_name) : fs::weakly_canonical(path, ec).string();
   for (std::size_t i = 0; i < stack.size(); ++i) {
     if (stack[i] == canon) {
       std::string chain;
@@ -486,7 +447,10 @@ Node load_recursive(const std::string& path, std::vector<std::string>& stack,
     }
   }
   const std::string text = read_file(path, from, "include");
-  Node self = is_ini(path) ? parse_ini_text(text, path) : parse_yaml_text(text, path);
+  // Standard input is YAML, its relative paths relative to the current directory.
+  Node self = from_stdin     ? parse_yaml_text(text, stdin_name)
+              : is_ini(path) ? parse_ini_text(text, path)
+                             : parse_yaml_text(text, path);
 
   auto it = std::find_if(self.entries.begin(), self.entries.end(),
                          [](const MapEntry& e) { return e.key == "include"; });
@@ -519,7 +483,7 @@ Node load_recursive(const std::string& path, std::vector<std::string>& stack,
                           "expected a file path, found " + std::string(kind_name(item)));
     fs::path p(item.text);
     if (p.is_relative()) p = fs::path(dir_of(path)) / p;
-    const Node sub = load_recursive(p.lexically_normal().string(), stack, &item.pos);
+    const Node sub = load_recursive(p.lexically_normal().string(), stack, loads, &item.pos);
     merge_into(merged, sub);
   }
   stack.pop_back();
@@ -532,7 +496,8 @@ Node load_recursive(const std::string& path, std::vector<std::string>& stack,
 
 Node load_tree(const std::string& path) {
   std::vector<std::string> stack;
-  return load_recursive(path, stack, nullptr);
+  std::size_t loads = 0;
+  return load_recursive(path, stack, loads, nullptr);
 }
 
 // ---------------------------------------------------------------------------------- --set --
@@ -551,15 +516,7 @@ void apply_set(Node& root, const std::string& assignment, const std::string& bas
   if (parts[0] == "include")
     throw ScenarioError(origin, 0, key, "includes cannot be changed with --set");
 
-  Node val;
-  try {
-    YAML::Node y = YAML::Load(value);
-    val = from_yaml(y, pos);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(origin, 0, key, "cannot parse value '" + value + "': " + e.msg);
-  } catch (const ScenarioError& e) {
-    throw ScenarioError(origin, 0, key, e.message());
-  }
+  Node val = yaml_value(value, pos, key);
   std::vector<Node*> stack{&val};
   while (!stack.empty()) {
     Node* c = stack.back();
