@@ -250,7 +250,7 @@ double linear_mass_flow_integral(double T0, double a, double I0, double b, doubl
   if (std::abs(x) < 0.1) {
     const double beta = -b / I0;
     double p = L, c = 1.0;  // p = L^(n+1), c = beta^n
-    for (int n = 0; n < 24; ++n) {
+    for (int n = 0; n < 24 && c != 0.0; ++n) {  // c = 0: the rest is 0 (and 0 · inf is not)
       m += c * (T0 * p / (n + 1) + a * p * L / (n + 2));
       p *= L;
       c *= beta;

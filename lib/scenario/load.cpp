@@ -584,6 +584,7 @@ Vehicle read_vehicle(const Section& s) {
     if (const Node* t = st.get("thrust_table")) {
       const std::string k = st.key("thrust_table");
       const auto rows = read_table(*t, k, 2, 3);
+      if (rows.size() < 2) fail(t->pos, k, "needs at least 2 rows [time_s, thrust_n(, isp_s)] (linear between rows)");
       column_check(rows, 0, k, "time_s", false);
       strictly_increasing(rows, 0, k, "time_s");
       column_check(rows, 1, k, "thrust_n", false);
@@ -600,11 +601,34 @@ Vehicle read_vehicle(const Section& s) {
     dry += g.inert_kg;
     v.stages.push_back(std::move(g));
   }
-  if (v.initial_mass_kg)
+  if (v.initial_mass_kg) {
     check(*v.initial_mass_kg >= dry, s, "initial_mass_kg",
           "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses " +
               fmt_num(dry));
+    // Separations drop at most the inert masses of all stages but the last: something must remain.
+    double dropped = 0;
+    for (std::size_t i = 0; i + 1 < v.stages.size(); ++i) dropped += v.stages[i].inert_kg;
+    check(*v.initial_mass_kg > dropped, s, "initial_mass_kg",
+          "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " leaves no mass after the separations (inert masses of stages 1.." +
+              std::to_string(v.stages.size() - 1) + ": " + fmt_num(dropped) + " kg); it must be greater");
+  }
   return v;
+}
+
+// Explicit mode without initial_mass_kg: the lift-off mass is payload + Σ(inert + propellant_kg),
+// and the separations (all stages but the last at most) must leave some of it.
+void check_explicit_liftoff_mass(const Section& s, const Vehicle& v) {
+  if (v.initial_mass_kg) return;
+  double m = v.payload_kg, dropped = 0;
+  for (std::size_t i = 0; i < v.stages.size(); ++i) {
+    m += v.stages[i].inert_kg + v.stages[i].propellant_kg.value_or(0.0);
+    if (i + 1 < v.stages.size()) dropped += v.stages[i].inert_kg;
+  }
+  if (!(m > dropped))
+    fail(s.where(), s.key("initial_mass_kg"),
+         "missing: the lift-off mass payload + inert + propellant_kg = " + fmt_num(m) +
+             " kg leaves no mass after the separations (" + fmt_num(dropped) +
+             " kg dropped); give initial_mass_kg or propellant_kg");
 }
 
 std::vector<Burn> read_burns(const Node& list, const std::string& key, Vehicle& vehicle) {
@@ -757,7 +781,9 @@ template <class At>
 void check_parameter_domain(const Parameter& p, const Body& body, At at) {
   const std::pair<const char*, double> fields[] = {{"value", p.value}, {"lower", p.lower}, {"upper", p.upper}};
   static const std::vector<std::string> times{"t_v", "t_T1", "t_1", "t_c1", "t_2", "t_T2"};
-  for (const auto& [field, x] : fields) {
+  for (const auto& fx : fields) {
+    const char* field = fx.first;  // not a structured binding: clang 14 cannot capture those
+    const double x = fx.second;
     auto bad = [&](const std::string& msg) {
       const auto [pos, key] = at(field);
       fail(pos, key, msg + ", found " + fmt_num(x));
@@ -1133,6 +1159,7 @@ Scenario scenario_from_tree(const Node& root) {
       if (!r.has("burns")) fail(r.where(), "burns", "missing required section (or give ascent_parameters)");
       sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);
       sc.guidance = read_guidance(r.require_sub("guidance"));
+      check_explicit_liftoff_mass(r.sub("vehicle"), sc.vehicle);
     }
   }
 

@@ -14,36 +14,15 @@
 #include "support/slurp.hpp"
 
 namespace fs = std::filesystem;
+using trajopt::scenario::testing::listing;
+using trajopt::scenario::testing::CliRun;
+using trajopt::scenario::testing::run_in;
 using trajopt::scenario::testing::TempDir;
 
 namespace {
 
 const std::string src = TRAJOPT_SOURCE_DIR;
 const std::string baseline = src + "/scenarios/mav_baseline.yaml";
-
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs trajopt with `args` in `cwd`; stdout/stderr go to files outside it.
-Run run_in(const fs::path& cwd, const std::string& args, const TempDir& logs) {
-  const std::string out = logs.path("stdout.txt"), err = logs.path("stderr.txt");
-  const std::string cmd = "cd '" + cwd.string() + "' && " + std::string(TRAJOPT_EXE) + " " + args + " > '" + out +
-                          "' 2> '" + err + "'";
-  const int rc = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = trajopt::testing::slurp(out);
-  r.err = trajopt::testing::slurp(err);
-  return r;
-}
-
-std::set<std::string> listing(const fs::path& dir) {
-  std::set<std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) files.insert(fs::relative(e.path(), dir).string());
-  return files;
-}
 
 struct CliCase {
   std::string command;  // run | propagate | check
@@ -57,7 +36,7 @@ void expect_rejected(const CliCase& c, bool with_out) {
   const bool writes = c.command != "check";  // check takes neither --quiet nor --out
   const std::string args = c.command + " " + baseline + (writes ? " --quiet " : " ") + c.sets +
                            (writes && with_out ? " --out " + out.string() : "");
-  const Run r = run_in(cwd.dir(), args, logs);
+  const CliRun r = run_in(cwd.dir(), args, logs);
   EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
   EXPECT_EQ(r.err.rfind("trajopt " + c.command + ": " + c.message, 0), 0u) << args << "\n" << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
