@@ -12,8 +12,10 @@ namespace {
 
 using namespace trajopt::app;
 
+constexpr const char* scenario_help = "scenario file (.yaml or .ini; - reads YAML from standard input)";
+
 void add_common(CLI::App* cmd, CommonOptions& o, bool with_scenario = true) {
-  if (with_scenario) cmd->add_option("scenario", o.scenario, "scenario file (.yaml or .ini)")->required();
+  if (with_scenario) cmd->add_option("scenario", o.scenario, scenario_help)->required();
   cmd->add_option("--out", o.out_dir, "output directory (default results/<scenario name>/)");
   cmd->add_option("--set", o.sets, "override a scenario key: --set integrator.method=tsi (repeatable)")
       ->allow_extra_args(false);
@@ -37,7 +39,7 @@ int main(int argc, char** argv) {
   PropagateOptions prop;
   auto* prop_cmd = app.add_subcommand("propagate", "propagate the nominal (or given) parameters once");
   add_common(prop_cmd, prop.common);
-  prop_cmd->add_option("--params", prop.params_csv, "parameters.csv of an earlier run")
+  prop_cmd->add_option("--params", prop.params_csv, "parameters.csv of an earlier run, or a name,value file")
       ->check(CLI::ExistingFile);
 
   BenchOptions bench;
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
 
   CommonOptions check;
   auto* check_cmd = app.add_subcommand("check", "validate a scenario and print it fully resolved (YAML)");
-  check_cmd->add_option("scenario", check.scenario, "scenario file (.yaml or .ini)")->required();
+  check_cmd->add_option("scenario", check.scenario, scenario_help)->required();
   check_cmd->add_option("--set", check.sets, "override a scenario key (repeatable)");
 
   DiffOptions diff;

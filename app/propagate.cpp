@@ -23,6 +23,7 @@
 #include "output/atomic_file.hpp"
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
+#include "parameters_file.hpp"
 #include "scenario/load.hpp"
 #include "stop_signals.hpp"
 #include "summary.hpp"
@@ -76,15 +77,15 @@ std::function<void(double)> progress_printer(const PropagateOptions& o, const st
 
 int run_propagate(const PropagateOptions& o) {
   scenario::Scenario sc;
-  std::vector<output::ParameterRow> params;
+  std::vector<ParameterValue> params;
   std::vector<double> values;
   double reserve = -1.0;  // < 0: the reserve that exactly covers the insertion burn
   try {
     sc = scenario::load_scenario(o.common.scenario, o.common.sets);
-    if (!o.params_csv.empty()) params = read_parameters_csv(o.params_csv);
+    if (!o.params_csv.empty()) params = read_parameters_file(o.params_csv);
     if (sc.kind == scenario::Kind::ascent && sc.parameter_mode()) {
       values = mission::nominal_parameters(sc);
-      if (!params.empty()) apply_parameter_rows(sc, params, o.params_csv, values, reserve);
+      if (!params.empty()) apply_parameter_values(sc, params, o.params_csv, values, reserve);
     }
   } catch (const scenario::ScenarioError& e) {
     fmt::print(stderr, "trajopt propagate: {}\n", e.what());

@@ -1,6 +1,6 @@
 #pragma once
 // Pieces shared by the subcommands that write result sets: the output directory, summary.csv
-// sections, and reading parameters.csv back (`propagate --params`).
+// sections.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -49,14 +49,5 @@ void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario&
 output::FileSet result_files(const mission::PropagationReport& rep,
                              const std::vector<output::ParameterRow>& parameter_rows,
                              const output::KeyValueTable& summary, bool with_steps);
-
-// Reads a parameters.csv (as written by run/propagate). Throws std::runtime_error naming the
-// file and line on malformed content.
-std::vector<output::ParameterRow> read_parameters_csv(const std::string& path);
-// Overwrites `values` (seed order) and `reserve` from the rows read from `path`; parameters
-// without a row keep their value. Throws std::runtime_error naming the file, line and parameter
-// for an unknown name, an active parameter outside the scenario's bounds, or a negative reserve.
-void apply_parameter_rows(const scenario::Scenario& s, const std::vector<output::ParameterRow>& rows,
-                          const std::string& path, std::vector<double>& values, double& reserve);
 
 }  // namespace trajopt::app
