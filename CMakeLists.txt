@@ -12,6 +12,11 @@ endif()
 option(TRAJOPT_WERROR "Treat warnings as errors in project code" ON)
 option(TRAJOPT_BUILD_TESTS "Build the test suite" ON)
 option(TRAJOPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(TRAJOPT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+if(TRAJOPT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---- dependencies: Debian packages only (scripts/setup installs them) ----
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
