@@ -12,6 +12,7 @@ endif()
 option(TRAJOPT_WERROR "Treat warnings as errors in project code" ON)
 option(TRAJOPT_BUILD_TESTS "Build the test suite" ON)
 option(TRAJOPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(TRAJOPT_MPI "trajopt sweep splits its cases over MPI ranks (Open MPI); default: MPI-free" OFF)
 
 # ---- dependencies: Debian packages only (scripts/setup installs them) ----
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -23,6 +24,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Threads REQUIRED)
+if(TRAJOPT_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+elseif(TRAJOPT_BUILD_TESTS)
+  find_package(MPI QUIET COMPONENTS CXX)  # only for the mpirun test's twin binary (app/)
+endif()
 # SuiteSparse (SPQR + CHOLMOD) for the sparse least-squares fits of lib/fit. Debian's
 # libsuitesparse-dev 5.x ships no CMake config for them, so find the headers and libraries.
 find_path(SUITESPARSE_INCLUDE_DIR SuiteSparseQR.hpp PATH_SUFFIXES suitesparse REQUIRED)

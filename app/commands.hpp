@@ -64,7 +64,20 @@ struct FitAtmosphereOptions {
   bool quiet = false;
 };
 
+// `trajopt sweep` (docs/sweep.md).
+struct SweepOptions {
+  std::string sweep_file;
+  std::string out_dir;                // empty: results/<sweep name>/
+  int jobs = 0;                       // cases at a time; 0: cores / sweep.threads_per_case
+  bool yes = false;                   // allow more than sweep::confirm_cases_above cases
+  std::string emit;                   // "slurm": write the job-array scripts, run nothing
+  std::string merge_dir;              // --merge DIR: rebuild DIR/cases.csv from the case folders
+  bool array_task = false;            // run the cases of Slurm array task SLURM_ARRAY_TASK_ID
+  bool quiet = false;
+};
+
 int run_check(const CommonOptions& o);
+int run_sweep(const SweepOptions& o);
 int run_fit_atmosphere(const FitAtmosphereOptions& o);
 int run_diff(const DiffOptions& o);
 int run_propagate(const PropagateOptions& o);

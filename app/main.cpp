@@ -56,6 +56,19 @@ int main(int argc, char** argv) {
   check_cmd->add_option("scenario", check.scenario, "scenario file (.yaml or .ini)")->required();
   check_cmd->add_option("--set", check.sets, "override a scenario key (repeatable)");
 
+  SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "run a trade study: every case of a sweep file's axes, in parallel, resumable");
+  sweep_cmd->add_option("sweep", sweep.sweep_file, "sweep file (.yaml)");
+  sweep_cmd->add_option("--out", sweep.out_dir, "sweep directory (default results/<sweep name>/)");
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "cases at a time (default: cores / sweep.threads_per_case)")
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->add_flag("--yes", sweep.yes, "run sweeps of more than 10000 cases");
+  sweep_cmd->add_option("--emit", sweep.emit, "slurm: write the sbatch job-array and merge scripts, run nothing")
+      ->check(CLI::IsMember({"slurm"}));
+  sweep_cmd->add_option("--merge", sweep.merge_dir, "rebuild DIR/cases.csv from its case folders");
+  sweep_cmd->add_flag("--array-task", sweep.array_task, "run the cases of Slurm array task SLURM_ARRAY_TASK_ID");
+  sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "no progress on stderr");
+
   DiffOptions diff;
   auto* diff_cmd = app.add_subcommand("diff", "compare two CSV files cell by cell (golden outputs)");
   diff_cmd->add_option("expected", diff.expected, "expected (golden) CSV")->required();
@@ -121,6 +134,7 @@ int main(int argc, char** argv) {
     if (*prop_cmd) return run_propagate(prop);
     if (*bench_cmd) return run_bench(bench);
     if (*check_cmd) return run_check(check);
+    if (*sweep_cmd) return run_sweep(sweep);
     if (*diff_cmd) return run_diff(diff);
     if (*fit_cmd) return run_fit_atmosphere(fit);
   } catch (const std::exception& e) {
