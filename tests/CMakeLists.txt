@@ -32,3 +32,18 @@ if(TRAJOPT_BUILD_BENCHMARKS)
     target_compile_definitions(bench_${name} PRIVATE TRAJOPT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
 endif()
+
+# `trajopt sweep` under mpirun: against the MPI twin of the binary (app/), when MPI is found.
+if(TARGET test_sweep)
+  set(_mpi_exe "")
+  if(TRAJOPT_MPI)
+    set(_mpi_exe trajopt)
+  elseif(TARGET trajopt_mpi_test)
+    set(_mpi_exe trajopt_mpi_test)
+  endif()
+  if(_mpi_exe)
+    target_compile_definitions(test_sweep PRIVATE TRAJOPT_MPI_EXE="$<TARGET_FILE:${_mpi_exe}>"
+                                                  TRAJOPT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    add_dependencies(test_sweep ${_mpi_exe})
+  endif()
+endif()

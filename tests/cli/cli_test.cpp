@@ -18,6 +18,7 @@
 
 #include "output/csv.hpp"
 #include "output/result_tables.hpp"
+#include "support/sandbox.hpp"
 #include "support/slurp.hpp"
 #include "support/steps_csv.hpp"
 
@@ -27,42 +28,8 @@ namespace {
 
 const std::string src = TRAJOPT_SOURCE_DIR;
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
-class Sandbox {
- public:
-  Sandbox() {
-    static std::atomic<int> n{0};
-    dir_ = fs::temp_directory_path() / ("trajopt_cli_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-    fs::create_directories(dir_);
-  }
-  ~Sandbox() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path path(const std::string& n) const { return dir_ / n; }
-  std::string write(const std::string& n, const std::string& text) const {
-    std::ofstream(dir_ / n, std::ios::binary) << text;
-    return (dir_ / n).string();
-  }
-  Run run(const std::string& args) const {
-    const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
-    const std::string cmd = std::string(TRAJOPT_EXE) + " " + args + " > " + out + " 2> " + err;
-    const int rc = std::system(cmd.c_str());
-    Run r;
-    r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-  static std::string slurp(const fs::path& p) { return trajopt::testing::slurp(p); }
-
- private:
-  fs::path dir_;
-};
+using Run = trajopt::testing::CommandResult;
+using trajopt::testing::Sandbox;
 
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
