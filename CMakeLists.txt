@@ -17,6 +17,7 @@ if(TRAJOPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(TRAJOPT_MPI "trajopt sweep splits its cases over MPI ranks (Open MPI); default: MPI-free" OFF)
 
 # ---- dependencies: Debian packages only (scripts/setup installs them) ----
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -28,6 +29,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Threads REQUIRED)
+if(TRAJOPT_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+elseif(TRAJOPT_BUILD_TESTS)
+  find_package(MPI QUIET COMPONENTS CXX)  # only for the mpirun test's twin binary (app/)
+endif()
 # SuiteSparse (SPQR + CHOLMOD) for the sparse least-squares fits of lib/fit. Debian's
 # libsuitesparse-dev 5.x ships no CMake config for them, so find the headers and libraries.
 find_path(SUITESPARSE_INCLUDE_DIR SuiteSparseQR.hpp PATH_SUFFIXES suitesparse REQUIRED)
