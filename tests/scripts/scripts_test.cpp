@@ -8,7 +8,12 @@
 //     sweep-tolerances, missing scenario file, a list trajopt rejects) exit 2 with a usage
 //     message on stderr and leave no output file;
 //   * scripts/plot turns those CSVs and a propagate run into non-empty PNG files (skipped only if
-//     the system python3 cannot import matplotlib), and exits 2 on bad arguments.
+//     the system python3 cannot import matplotlib), and exits 2 on bad arguments and on invalid
+//     input files (the message names the file; nothing written);
+//   * what its figures show, read back from `--dump` (every line drawn): the ground track breaks
+//     at ±180° with the crossing latitude interpolated, the trajectory panels fit the trajectory
+//     (no Mach or q for orbits), the TSI auto order is labelled "auto", and a `bench --mode run`
+//     table is plotted against |ΔGLOM| per optimisation (the Markdown tables reject it).
 // CPU times are never compared (SPEC §9).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -18,6 +23,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -58,18 +64,19 @@ fs::path temp_dir() {
 
 struct ScriptRun {
   int rc = -1;
-  std::string err;
+  std::string err, out;
 };
 
-// Runs a command line with TRAJOPT set to the built binary; stdout discarded, stderr captured.
+// Runs a command line with TRAJOPT set to the built binary; stdout and stderr captured.
 ScriptRun run(const std::string& args, const std::string& tag) {
-  const fs::path err = temp_dir() / (tag + ".err");
-  const std::string cmd = "cd '" + kSrc + "' && TRAJOPT='" + std::string(TRAJOPT_EXE) + "' " + args + " > /dev/null 2> '" +
-                          err.string() + "'";
+  const fs::path err = temp_dir() / (tag + ".err"), out = temp_dir() / (tag + ".out");
+  const std::string cmd = "cd '" + kSrc + "' && TRAJOPT='" + std::string(TRAJOPT_EXE) + "' " + args + " > '" +
+                          out.string() + "' 2> '" + err.string() + "'";
   const int st = std::system(cmd.c_str());
   ScriptRun r;
   r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   r.err = slurp(err);
+  r.out = slurp(out);
   return r;
 }
 
@@ -298,17 +305,246 @@ TEST(Plot, EqualAccuracyPicksTheCheapestAsAccurateTsiSetting) {  // no matplotli
   EXPECT_NE(text.find("| RKF7(8) | 1e-10 | 0.200 | 1.0e-09 | none |"), std::string::npos) << text;
 }
 
-TEST(Plot, BadArgumentsExit2AndUnplottableInputExit1) {
+TEST(Plot, BadArgumentsExit2) {
   if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
   const fs::path out = temp_dir() / "bad.png";
   EXPECT_EQ(run("scripts/plot", "plot_bad0").rc, 2);
   EXPECT_EQ(run("scripts/plot histogram x.csv --out " + out.string(), "plot_bad1").rc, 2);
   EXPECT_EQ(run("scripts/plot steps x.csv", "plot_bad2").rc, 2);  // no --out
-  // A file that is not a cpu_times table: exit 1, nothing written.
-  const fs::path notbench = temp_dir() / "not_bench.csv";
-  std::ofstream(notbench) << "a,b\n1,2\n";
-  EXPECT_EQ(run("scripts/plot work-precision " + notbench.string() + " --out " + out.string(), "plot_bad3").rc, 1);
+  EXPECT_EQ(run("scripts/plot trajectory x.csv --mu abc --out " + out.string(), "plot_bad3").rc, 2);
   EXPECT_FALSE(fs::exists(out));
+}
+
+const char* const kBenchHeader =
+    "integrator,order,tolerance,step_s,repeats,cpu_s_median,cpu_s_min,steps,rhs_evaluations,position_error_m,"
+    "velocity_error_mps,mass_error_kg\n";
+
+// Invalid input is exit 2 (as trajopt's), with the offending file named, and no PNG.
+TEST(Plot, InvalidInputFilesExit2NamingTheFileAndWriteNothing) {
+  if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  const fs::path d = temp_dir() / "invalid";
+  fs::create_directories(d / "no_trajectory");
+  std::ofstream(d / "not_bench.csv") << "a,b\n1,2\n";
+  std::ofstream(d / "empty.csv");
+  std::ofstream(d / "header_only.csv") << kBenchHeader;
+  std::ofstream(d / "binary.csv", std::ios::binary) << std::string("\xff\xfe\x00\x01\x80\x81", 6);
+  std::ofstream(d / "bad_order.csv") << kBenchHeader << "tsi,x12,1e-8,1,1,1e-4,1e-4,10,10,1e-3,0,0\n";
+  std::ofstream(d / "traj_columns.csv") << "t_s,x_m\n0,1\n";
+  std::string traj_header =
+      "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,mass_kg,altitude_m,latitude_deg,longitude_deg,ground_speed_mps,mach,"
+      "dynamic_pressure_pa,thrust_n,phase\n";
+  std::ofstream(d / "traj_number.csv") << traj_header << "0,4e6,0,0,0,3000,0,100,6e5,0,0,3000,0,0,0,orbit\n"
+                                       << "ten,4e6,1,0,0,3000,0,100,6e5,0,0,3000,0,0,0,orbit\n";
+  const fs::path out = temp_dir() / "invalid.png";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"work-precision", "/nonexistent/cpu_times.csv"},
+      {"work-precision", (d / "not_bench.csv").string()},
+      {"work-precision", (d / "empty.csv").string()},
+      {"steps", (d / "header_only.csv").string()},
+      {"steps", (d / "binary.csv").string()},
+      {"work-precision", (d / "bad_order.csv").string()},
+      {"table", (d / "not_bench.csv").string()},
+      {"equal-accuracy", "/nonexistent/cpu_times.csv"},
+      {"trajectory", (d / "no_trajectory").string()},
+      {"trajectory", (d / "traj_columns.csv").string()},
+      {"trajectory", (d / "traj_number.csv").string()},
+      {"trajectory", "/nonexistent/trajectory.csv"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [cmd, file] = cases[i];
+    const bool png = cmd != "table" && cmd != "equal-accuracy";
+    const ScriptRun r = run("scripts/plot " + cmd + " " + file + (png ? " --out " + out.string() : std::string()),
+                            "invalid" + std::to_string(i));
+    EXPECT_EQ(r.rc, 2) << cmd << " " << file << "\n" << r.err;
+    EXPECT_NE(r.err.find(file), std::string::npos) << "the message must name " << file << ":\n" << r.err;
+    EXPECT_FALSE(fs::exists(out)) << cmd << " " << file;
+  }
+  // bad_order.csv names its line too.
+  EXPECT_NE(run("scripts/plot work-precision " + (d / "bad_order.csv").string() + " --out " + out.string(), "inv_line")
+                .err.find("bad_order.csv:2:"),
+            std::string::npos);
+}
+
+// One RFC 4180 record (quotes, doubled quotes; no embedded line breaks).
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> f(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      f.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      f.emplace_back();
+    } else if (c != '\r') {
+      f.back() += c;
+    }
+  }
+  return f;
+}
+
+// A row of `scripts/plot ... --dump`: one point of one drawn line.
+struct DumpRow {
+  std::string panel, series, x_label, y_label;
+  double x = 0, y = 0;
+};
+
+std::vector<DumpRow> read_dump(const fs::path& p) {
+  std::vector<DumpRow> rows;
+  std::istringstream in(slurp(p));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(csv_fields(line), (std::vector<std::string>{"panel", "series", "x_label", "y_label", "x", "y"}));
+  while (std::getline(in, line)) {
+    const auto f = csv_fields(line);
+    if (f.size() != 6) continue;
+    rows.push_back({f[0], f[1], f[2], f[3], std::strtod(f[4].c_str(), nullptr), std::strtod(f[5].c_str(), nullptr)});
+  }
+  return rows;
+}
+
+std::vector<DumpRow> plot_dump(const std::string& args, const std::string& tag) {
+  const fs::path png = temp_dir() / (tag + ".png"), dump = temp_dir() / (tag + "_dump.csv");
+  const ScriptRun r = run("scripts/plot " + args + " --out " + png.string() + " --dump " + dump.string(), tag);
+  EXPECT_EQ(r.rc, 0) << args << "\n" << r.err;
+  EXPECT_TRUE(non_empty_png(png)) << args;
+  return read_dump(dump);
+}
+
+bool has_panel(const std::vector<DumpRow>& rows, const std::string& word) {
+  for (const auto& r : rows)
+    if (r.panel.find(word) != std::string::npos) return true;
+  return false;
+}
+
+// A track on a rotating body that crosses +180° eastwards between 175° and -178° and -180°
+// westwards between -177° and 176°: three segments, each ending on the edge it crosses at the
+// latitude linear in the unwrapped longitude: 11 + 5/7 and 14 + 3/7.
+TEST(Plot, GroundTrackIsBrokenWhereItCrossesTheAntimeridian) {
+  if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  const double lon[] = {170, 175, -178, -172, -177, 176, 171}, lat[] = {10, 11, 12, 13, 14, 15, 16};
+  const fs::path csv = temp_dir() / "antimeridian.csv";
+  {
+    std::ofstream f(csv);
+    f << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,mass_kg,altitude_m,latitude_deg,longitude_deg,ground_speed_mps,mach,"
+         "dynamic_pressure_pa,thrust_n,phase\n";
+    const double r = 3396.0e3 + 400e3;
+    for (int i = 0; i < 7; ++i) {  // inertial positions on a circle; the longitudes are Mars-fixed
+      const double th = 0.01 * i;
+      f << 10 * i << "," << r * std::cos(th) << "," << r * std::sin(th) << ",0," << -3400 * std::sin(th) << ","
+        << 3400 * std::cos(th) << ",0,100,400000," << lat[i] << "," << lon[i] << ",3200,0,0,0,orbit\n";
+    }
+  }
+  std::vector<std::vector<std::pair<double, double>>> segs;
+  for (const auto& row : plot_dump("trajectory " + csv.string(), "antimeridian")) {
+    if (row.panel.rfind("ground track", 0) != 0 || row.series.rfind("segment ", 0) != 0) continue;
+    const auto k = static_cast<std::size_t>(std::stoi(row.series.substr(8)));
+    if (segs.size() < k) segs.resize(k);
+    segs[k - 1].emplace_back(row.x, row.y);
+  }
+  const std::vector<std::vector<std::pair<double, double>>> expected = {
+      {{170, 10}, {175, 11}, {180, 11 + 5.0 / 7}},
+      {{-180, 11 + 5.0 / 7}, {-178, 12}, {-172, 13}, {-177, 14}, {-180, 14 + 3.0 / 7}},
+      {{180, 14 + 3.0 / 7}, {176, 15}, {171, 16}}};
+  ASSERT_EQ(segs.size(), expected.size()) << "the track must be drawn as 3 segments";
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    ASSERT_EQ(segs[s].size(), expected[s].size()) << "segment " << s + 1;
+    for (std::size_t i = 0; i < segs[s].size(); ++i) {
+      EXPECT_NEAR(segs[s][i].first, expected[s][i].first, 1e-12) << "segment " << s + 1 << " point " << i;
+      EXPECT_NEAR(segs[s][i].second, expected[s][i].second, 1e-12) << "segment " << s + 1 << " point " << i;
+      if (i > 0) {
+        EXPECT_LE(std::abs(segs[s][i].first - segs[s][i - 1].first), 180.0);
+      }
+    }
+  }
+}
+
+// Orbits get orbital elements and no Mach or dynamic pressure; an ascent gets both.
+TEST(Plot, TrajectoryPanelsFitTheTrajectory) {
+  if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  for (const char* name : {"kepler", "lowthrust_tangential_earth", "mav_open_loop"}) {
+    const fs::path dir = temp_dir() / ("panels_" + std::string(name));
+    const ScriptRun p = run(std::string(TRAJOPT_EXE) + " propagate " + scenario(name) + " --quiet --out " + dir.string(),
+                            std::string("panels_prop_") + name);
+    ASSERT_EQ(p.rc, 0) << p.err;
+    const auto rows = plot_dump("trajectory " + dir.string(), std::string("panels_") + name);
+    const bool ascent = std::string(name) == "mav_open_loop";
+    EXPECT_EQ(has_panel(rows, "Mach"), ascent) << name;
+    EXPECT_EQ(has_panel(rows, "dynamic pressure"), ascent) << name;
+    EXPECT_EQ(has_panel(rows, "inclination"), !ascent) << name;
+    EXPECT_EQ(has_panel(rows, "eccentricity"), !ascent) << name;
+    bool lift_off = false;
+    for (const auto& r : rows) lift_off = lift_off || r.x_label.find("lift-off") != std::string::npos;
+    EXPECT_EQ(lift_off, ascent) << name;
+  }
+}
+
+// `integrator.order: auto` rows (order column "auto") are their own series, "TSI auto order".
+TEST(Plot, TsiAutoOrderIsLabelledAuto) {
+  if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  const fs::path csv = temp_dir() / "auto.csv";
+  std::ofstream(csv) << kBenchHeader << "tsi,10,1e-08,1,3,2e-4,2e-4,31,34,2e-3,0,0\n"
+                     << "tsi,10,1e-10,1,3,3e-4,3e-4,45,48,2e-5,0,0\n"
+                     << "tsi,auto,1e-08,1,3,2.2e-4,2.2e-4,29,33,2.5e-3,0,0\n"
+                     << "tsi,auto,1e-10,1,3,3.2e-4,3.2e-4,32,36,2.1e-5,0,0\n";
+  std::set<std::string> series;
+  for (const auto& r : plot_dump("work-precision " + csv.string(), "auto_wp")) series.insert(r.series);
+  EXPECT_EQ(series, (std::set<std::string>{"TSI order 10", "TSI auto order"}));
+  const ScriptRun t = run("scripts/plot table " + csv.string() + " --tolerances 1e-8", "auto_table");
+  ASSERT_EQ(t.rc, 0) << t.err;
+  EXPECT_NE(t.out.find("| 1e-08 | TSI auto order |"), std::string::npos) << t.out;
+  EXPECT_EQ(t.out.find("order 0"), std::string::npos) << t.out;
+}
+
+// A `trajopt bench --mode run` table: steps = propagations, rhs_evaluations = local solves, the
+// errors compare optima (mass_error_kg = |ΔGLOM|). Recognised by the summary.csv beside it or,
+// without one, by fewer local solves than propagations; work-precision then plots CPU per
+// optimisation against |ΔGLOM|, steps the propagations; the Markdown tables reject it.
+TEST(Plot, BenchRunModeTablesArePlottedAsOptimisations) {
+  if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
+  const std::string rows =
+      "rkf45,,1e-08,1,1,0.19,0.19,1874,5,2536796.1,2209.3,0.00086\n"
+      "rkf45,,1e-10,1,1,0.35,0.35,1931,5,2137733.1,1861.7,0.00168\n"
+      "rkf78,,1e-08,1,1,0.18,0.18,1715,5,3851349.6,3354.1,0.00181\n";
+  const fs::path with_summary = temp_dir() / "run_mode", bare = temp_dir() / "run_mode_bare";
+  fs::create_directories(with_summary);
+  fs::create_directories(bare);
+  std::ofstream(with_summary / "cpu_times.csv") << kBenchHeader << rows;
+  std::ofstream(with_summary / "summary.csv") << "key,value\r\nscenario,mav_baseline\r\ncommand,bench\r\nmode,run\r\n";
+  std::ofstream(bare / "cpu_times.csv") << kBenchHeader << rows;
+  for (const fs::path& dir : {with_summary, bare}) {
+    const std::string csv = (dir / "cpu_times.csv").string();
+    const auto wp = plot_dump("work-precision " + csv, "run_wp_" + dir.filename().string());
+    ASSERT_EQ(wp.size(), 3u) << csv;
+    std::multiset<std::pair<double, double>> pts;
+    for (const auto& r : wp) {
+      EXPECT_NE(r.x_label.find("GLOM"), std::string::npos) << r.x_label;
+      EXPECT_NE(r.y_label.find("per optimisation"), std::string::npos) << r.y_label;
+      EXPECT_NE(r.y_label.find("[s]"), std::string::npos) << r.y_label;
+      pts.insert({r.x, r.y});
+    }
+    EXPECT_EQ(pts, (std::multiset<std::pair<double, double>>{{0.00086, 0.19}, {0.00168, 0.35}, {0.00181, 0.18}}));
+    const auto st = plot_dump("steps " + csv, "run_steps_" + dir.filename().string());
+    ASSERT_FALSE(st.empty());
+    EXPECT_EQ(st.front().y_label, "propagations per optimisation");
+    for (const char* md : {"table", "equal-accuracy"}) {
+      const ScriptRun r = run(std::string("scripts/plot ") + md + " " + csv, std::string("run_") + md);
+      EXPECT_EQ(r.rc, 2) << md;
+      EXPECT_NE(r.err.find("--mode run"), std::string::npos) << r.err;
+    }
+  }
+  // A propagate-mode table (summary says so) keeps the position-error axis, CPU in ms.
+  const fs::path prop = temp_dir() / "propagate_mode";
+  fs::create_directories(prop);
+  std::ofstream(prop / "cpu_times.csv") << kBenchHeader << "rkf45,,1e-08,1,3,6e-05,6e-05,45,353,0.0173,6e-05,5e-14\n";
+  std::ofstream(prop / "summary.csv") << "key,value\r\ncommand,bench\r\nmode,propagate\r\n";
+  const auto wp = plot_dump("work-precision " + (prop / "cpu_times.csv").string(), "prop_wp");
+  ASSERT_EQ(wp.size(), 1u);
+  EXPECT_EQ(wp[0].x_label, "final position error vs reference [m]");
+  EXPECT_NEAR(wp[0].x, 0.0173, 1e-15);
+  EXPECT_NEAR(wp[0].y, 0.06, 1e-12);  // ms
 }
 
 }  // namespace
