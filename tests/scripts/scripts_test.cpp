@@ -13,7 +13,9 @@
 //   * what its figures show, read back from `--dump` (every line drawn): the ground track breaks
 //     at ±180° with the crossing latitude interpolated, the trajectory panels fit the trajectory
 //     (no Mach or q for orbits), the TSI auto order is labelled "auto", and a `bench --mode run`
-//     table is plotted against |ΔGLOM| per optimisation (the Markdown tables reject it).
+//     table is plotted against |ΔGLOM| per optimisation (the Markdown tables reject it);
+//   * scripts/compare-heyoka finds heyoka in a venv whatever is first on PATH, or says how to
+//     create one, and aligns its table.
 // CPU times are never compared (SPEC §9).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -545,6 +547,64 @@ TEST(Plot, BenchRunModeTablesArePlottedAsOptimisations) {
   EXPECT_EQ(wp[0].x_label, "final position error vs reference [m]");
   EXPECT_NEAR(wp[0].x, 0.0173, 1e-15);
   EXPECT_NEAR(wp[0].y, 0.06, 1e-12);  // ms
+}
+
+bool system_python_has_heyoka() { return std::system("/usr/bin/python3 -c 'import heyoka' > /dev/null 2>&1") == 0; }
+
+// The venv is found from $VIRTUAL_ENV, $HEYOKA_PYTHON or ~/.venvs/heyoka, whatever PATH holds (a
+// fake venv whose python imports a stub heyoka module); without one the message says how to make
+// it, exit 1. Bad arguments exit 2 before any of that.
+TEST(CompareHeyoka, FindsTheVenvWhateverIsOnPathOrSaysHowToCreateIt) {
+  if (system_python_has_heyoka()) GTEST_SKIP() << "/usr/bin/python3 imports heyoka itself";
+  const fs::path d = temp_dir() / "heyoka";
+  fs::create_directories(d / "venv" / "bin");
+  fs::create_directories(d / "stub");
+  fs::create_directories(d / "home" / ".venvs" / "heyoka" / "bin");
+  std::ofstream(d / "stub" / "heyoka.py") << "__version__ = '0-stub'\n";
+  const std::string wrapper = "#!/bin/sh\nPYTHONPATH='" + (d / "stub").string() + "' exec /usr/bin/python3 \"$@\"\n";
+  for (const fs::path& py : {d / "venv" / "bin" / "python", d / "home" / ".venvs" / "heyoka" / "bin" / "python"}) {
+    std::ofstream(py) << wrapper;
+    fs::permissions(py, fs::perms::owner_all);
+  }
+  const std::string env = "env -u VIRTUAL_ENV -u HEYOKA_PYTHON PATH=/usr/bin:/bin ";
+  const std::string empty_home = "HOME='" + (d / "nohome").string() + "' ";
+  ScriptRun r = run(env + empty_home + "VIRTUAL_ENV='" + (d / "venv").string() + "' scripts/compare-heyoka --which-python",
+                    "heyoka_venv");
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("(heyoka 0-stub)"), std::string::npos) << r.out << r.err;
+  r = run(env + empty_home + "HEYOKA_PYTHON='" + (d / "venv" / "bin" / "python").string() +
+              "' scripts/compare-heyoka --which-python",
+          "heyoka_explicit");
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("(heyoka 0-stub)"), std::string::npos) << r.out << r.err;
+  r = run(env + "HOME='" + (d / "home").string() + "' scripts/compare-heyoka --which-python", "heyoka_home");
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("(heyoka 0-stub)"), std::string::npos) << r.out << r.err;
+
+  r = run(env + empty_home + "scripts/compare-heyoka --which-python", "heyoka_none");
+  EXPECT_EQ(r.rc, 1);
+  for (const char* how : {"python3 -m venv ", "/bin/pip install heyoka==", "HEYOKA_PYTHON"})
+    EXPECT_NE(r.err.find(how), std::string::npos) << how << "\n" << r.err;
+  EXPECT_EQ(run(env + empty_home + "scripts/compare-heyoka --repeat 0", "heyoka_bad").rc, 2);
+}
+
+// Every column as wide as its widest cell: the name column left-aligned, numbers right-aligned.
+TEST(CompareHeyoka, TableColumnsAlign) {
+  const std::string py =
+      "import importlib.machinery as m, importlib.util as u; "
+      "l = m.SourceFileLoader('ch', 'scripts/compare-heyoka'); mod = u.module_from_spec(u.spec_from_loader('ch', l)); "
+      "l.exec_module(mod); "
+      "print(mod.format_table(['method', 'tolerance', 'CPU ms', 'steps', 'error m'], "
+      "[('trajopt DOPRI8(7)', '1e-09', '0.050', '137', '4.970e+02'), "
+      "('trajopt TSI compiled order 15', '3e-09', '0.046', '79', '6.500e+02')]))";
+  const ScriptRun r = run("/usr/bin/python3 -B -c \"" + py + "\"", "heyoka_table");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string pad = "  ";
+  const std::string expected = "method" + std::string(23, ' ') + pad + "tolerance" + pad + "CPU ms" + pad + "steps" +
+                               pad + "  error m\n" + "trajopt DOPRI8(7)" + std::string(12, ' ') + pad + "    1e-09" + pad +
+                               " 0.050" + pad + "  137" + pad + "4.970e+02\n" + "trajopt TSI compiled order 15" + pad +
+                               "    3e-09" + pad + " 0.046" + pad + "   79" + pad + "6.500e+02\n";
+  EXPECT_EQ(r.out, expected);
 }
 
 }  // namespace
