@@ -1,6 +1,6 @@
 // `trajopt bench SCENARIO [--integrators L] [--orders L] [--tolerances L] [--steps L] [--repeat N]
 //                         [--mode propagate|run] [--out DIR] [--set K=V]... [--quiet]`
-// CPU time and final-state accuracy per integrator setting (SPEC §2, §3, §9); the work is done by
+// CPU time and final-state accuracy per integrator setting (docs/performance.md); the work is done by
 // mission::run_bench (lib/mission/bench.hpp). Writes cpu_times.csv and summary.csv atomically.
 // Exit codes: 0 done (individual settings may have failed: NaN errors in their rows, listed in
 // summary.csv); 1 no usable reference solution (files still written); 2 invalid input/usage;

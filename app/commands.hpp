@@ -1,6 +1,6 @@
 #pragma once
 // One function per subcommand; main.cpp only parses the command line (CLI11) and dispatches.
-// Exit codes (SPEC §2): 0 success, 1 run finished but failed, 2 invalid input/usage, 130 interrupted.
+// Exit codes: 0 success, 1 run finished but failed, 2 invalid input/usage, 130 interrupted.
 #include <string>
 #include <vector>
 
@@ -43,7 +43,7 @@ struct DiffOptions {
   double atol = 0.0;
 };
 
-// `trajopt fit-atmosphere TABLE.csv` (issue 8): fit a tabulated atmosphere into a scenario
+// `trajopt fit-atmosphere TABLE.csv`: fit a tabulated atmosphere into a scenario
 // atmosphere block. Exit 0 criteria met (or unchecked), 1 files written but criteria not met,
 // 2 invalid input (nothing written).
 struct FitAtmosphereOptions {

@@ -1,5 +1,5 @@
 // `trajopt fit-atmosphere TABLE.csv [--out atmosphere.yaml] [--model polynomial|bspline] ...`
-// (issue 8): reads a tabulated atmosphere, fits the seed-000 model family (or cubic B-splines)
+// reads a tabulated atmosphere, fits the Petrovic-T model family (or cubic B-splines)
 // under the seed's criteria and writes a scenario atmosphere block, the fit report CSV and, for
 // B-splines, the sampled table and the spline coefficients. Summary on stdout.
 #include <fmt/format.h>

@@ -31,7 +31,7 @@ namespace trajopt::app {
 
 // A parameter-mode ascent that stops with the insertion burn: did the ascent do what it is for?
 // Not reaching the insertion (impact, end time first, target out of reach) or lacking the
-// propellant for it makes the command fail (exit 1, SPEC §2), files still written; whether the
+// propellant for it makes the command fail (exit 1), files still written; whether the
 // inserted orbit meets the target within tolerance is `feasible` / `constraint_violation`.
 const char* ascent_status(const scenario::Scenario& sc, const mission::AscentEvaluation& ev) {
   if (sc.propagation.stop_at != scenario::StopAt::insertion || !ev.propagated) return nullptr;
@@ -57,7 +57,7 @@ std::optional<optimise::Assessment> assess_point(const scenario::Scenario& sc, c
   }
 }
 
-// Progress of a long propagation (SPEC §2: anything longer than a second): the first line after
+// Progress of a long propagation (anything longer than a second): the first line after
 // one second, then at most one per second — simulated time reached, elapsed, ETA by the
 // simulated-time rate so far. Empty with --quiet.
 std::function<void(double)> progress_printer(const PropagateOptions& o, const std::string& name, double t_end,

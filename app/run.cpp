@@ -1,5 +1,5 @@
 // `trajopt run SCENARIO [--out DIR] [--set K=V]... [--seed N] [--threads N] [--quiet]`: the
-// lowest-GLOM ascent of SPEC §6 by monotonic basin hopping (lib/optimise/mbh) around NLopt
+// lowest-GLOM ascent of docs/formulation.md by monotonic basin hopping (lib/optimise/mbh) around NLopt
 // SLSQP (default) or Ipopt (optimiser.local: ipopt) on mission::AscentProblem.
 //
 // Reproducibility: the result depends on the scenario, optimiser.seed (or --seed) and
@@ -7,7 +7,7 @@
 // chains are merged in index order (mbh.hpp). Only the wall-time budget (optimiser.max_wall_s)
 // and an interruption can make a run timing-dependent.
 //
-// Writes every SPEC §3 file of `run` (summary, parameters, trajectory, events, final_state,
+// Writes every result file of `run` (summary, parameters, trajectory, events, final_state,
 // mbh_log), the best solution re-propagated with its trajectory rows. Exit codes: 0 feasible
 // optimum; 1 no feasible solution (status infeasible, files still written); 2 invalid input
 // (nothing written); 130 SIGINT/SIGTERM (the best so far is written, status interrupted).
@@ -66,7 +66,7 @@ int run_optimise(const RunOptions& o) {
   mission::OptimisationControl control;
   control.threads = o.common.threads;
   control.stop_flag = &stop_flag();
-  // Progress for anything longer than a second (SPEC §2): at most one line per second of the
+  // Progress for anything longer than a second: at most one line per second of the
   // run, the first after one second (the progress callback is serialised by MBH).
   double next_progress_s = 1.0;
   if (!o.common.quiet)

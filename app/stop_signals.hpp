@@ -2,7 +2,7 @@
 // SIGINT/SIGTERM for the commands that run long (run, propagate, bench): while a StopSignals
 // object lives, either signal raises stop_flag() instead of killing the process; the work polls
 // it, stops early, and the command writes what it has with status `interrupted` and exits 130
-// (SPEC §2). The previous handlers come back when the object goes.
+// The previous handlers come back when the object goes.
 #include <signal.h>
 
 #include <atomic>

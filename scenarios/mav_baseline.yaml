@@ -1,5 +1,5 @@
-# Baseline lowest-GLOM MAV ascent (SPEC §6): Trinidad et al. 2012 two-stage liquid MAV
-# (seed-001 digest §1.1, Table 3.9) from Nili Fossae into a 460 x 580 km, 45 deg orbit.
+# Baseline lowest-GLOM MAV ascent (docs/formulation.md §6): Trinidad et al. 2012 two-stage liquid MAV
+# (Petrovic-LS Table 3.9; docs/model.md §9) from Nili Fossae into a 460 x 580 km, 45 deg orbit.
 # Twin: mav_baseline.ini (must resolve to the identical scenario).
 name: mav_baseline
 kind: ascent
@@ -10,14 +10,14 @@ include:
   - ../configs/integrators/rkf78.yaml
   - ../configs/optimiser/mbh_slsqp.yaml
 
-launch:                       # Nili Fossae (seed-000 §7.2.1), on the pad (V_G = 0) at t = 0
+launch:                       # Nili Fossae (Petrovic-T §7.2.1), on the pad (V_G = 0) at t = 0
   latitude_deg: 21.0
   longitude_deg: 74.5
   altitude_m: -600.0          # MOLA
 
 vehicle:
-  payload_kg: 5.0             # sample container (seed-001 §1.2)
-  # ASSUMPTION (the seeds give no stage masses): stage-1 inert 25 kg as in SPEC §7 V2, stage-2
+  payload_kg: 5.0             # sample container (Petrovic-LS Table 3.9)
+  # ASSUMPTION (the sources give no stage masses): stage-1 inert 25 kg as in V2, stage-2
   # inert 20 kg. With the loaded propellant (burn times x mass flow + insertion reserve) this
   # gives a GLOM near the 227 kg of Trinidad et al. for burn times around 70 s + 70 s.
   stages:
@@ -30,11 +30,11 @@ vehicle:
       thrust_n: 2700.0
       isp_s: 328.6
 
-# The seed's 14 ascent parameters (seed-001 §2.7, SPEC §6); a, e, i are left fixed at the
+# The 14 ascent parameters (Petrovic-LS §2.7, docs/formulation.md §1); a, e, i are left fixed at the
 # target orbit (defaults). The nominal values are a feasible-ish start found by hand (coast
 # apoapsis near 460 km, inclination near 45 deg); the bounds are the design space MBH samples:
 # - eps_T1 at most 35 deg (the launch constraint; the problem also caps it there);
-# - psi_T1 around the 49.2 deg launch heading that 45 deg needs from 21 deg N (seed-001 §2.3);
+# - psi_T1 around the 49.2 deg launch heading that 45 deg needs from 21 deg N (Petrovic-LS eq. 6.9);
 # - t_1 >= 40 s: with fixed inert masses a shorter first stage always saves GLOM (its 25 kg
 #   inert mass is dropped earlier), so this bound is a design choice and is active at the optimum;
 # - t_c1 long enough to coast up to near the stage-1 apoapsis, where stage 2 burns horizontally.

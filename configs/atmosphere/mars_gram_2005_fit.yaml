@@ -1,6 +1,6 @@
-# Mars-GRAM 2005 fit of seed 000 (§7.2.1, App. B) at Nili Fossae (21.0 N, 74.5 E), epoch
+# Mars-GRAM 2005 fit of Petrovic-T (§7.2.1, App. B) at Nili Fossae (21.0 N, 74.5 E), epoch
 # 2025-02-28 12:00 UTC, with the FULL-PRECISION coefficients of the author's celestialBody.h
-# (seed-000 digest §8.4-8.5). The 3-decimal tables printed in the seed are unusable (digest §15 E9).
+# (docs/model.md §4.1). The 3-decimal tables printed in the thesis are unusable (erratum PT-E9).
 # Polynomials are in h = altitude above the MOLA sphere in KILOMETRES:
 #   T(h)     = sum_i coefficients_k[i] * h^i            [K], per section [lower, upper)
 #   ln rho(h) = sum_i log_density_coefficients[i] * h^i  [rho in kg/m^3], one fit on -0.6..320 km
@@ -35,9 +35,9 @@ atmosphere:
                                -2.883775814622154e-8, 2.145912177247706e-10,
                                -9.620258504409526e-13, 2.558809216119519e-15,
                                -3.724118893425651e-18, 2.287447109373264e-21]
-    upper_density_scale_height_m: 25.0e3   # SPEC §5 default H above 320 km
+    upper_density_scale_height_m: 25.0e3   # default H above 320 km (docs/model.md §4.1)
     upper_temperature_k: 136.5             # seed §7.2.1 constant above 170.05 km
-  gas:                                     # seed-000 code values (digest §3.3)
+  gas:                                     # values of the Petrovic-T author's code (docs/model.md §4.5)
     adiabatic_index: 1.35
     molar_mass_kgpmol: 0.04334
     universal_gas_constant_jpmolk: 8.3144598

@@ -3,7 +3,7 @@ integrator:
   method: tsi
   order: auto
   tolerance: 1.0e-10
-  step_s: 0.2            # initial step (seed-000 code default, digest §10.4)
+  step_s: 0.2            # initial step (default of the Petrovic-T author's code)
   atol_position_m: 1.0e-6
   atol_velocity_mps: 1.0e-9
   atol_mass_kg: 1.0e-9

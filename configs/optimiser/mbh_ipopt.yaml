@@ -1,4 +1,4 @@
-# Monotonic basin hopping around Ipopt (limited-memory Hessian) (SPEC §6).
+# Monotonic basin hopping around Ipopt (limited-memory Hessian) (docs/formulation.md §4–§5).
 optimiser:
   local: ipopt
   seed: 1

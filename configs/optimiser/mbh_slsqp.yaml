@@ -1,4 +1,4 @@
-# Monotonic basin hopping around NLopt SLSQP (SPEC §6).
+# Monotonic basin hopping around NLopt SLSQP (docs/formulation.md §4–§5).
 optimiser:
   local: slsqp
   seed: 1

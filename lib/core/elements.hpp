@@ -1,6 +1,6 @@
 #pragma once
 // Orbital elements and coordinate conversions, with the corrected seed formulas
-// (seed-001 digest §5.3–5.4 and §13 errata 12–14; seed-001 §2.5 errata for eqs. 6.11/6.14).
+// (docs/model.md §11; errata PL-1, PL-2, PL-12…PL-14 of docs/model.md §12).
 //
 // Angles in radians. Kepler elements are for elliptic orbits (0 ≤ e < 1). Conversions from a
 // state are double-only (they branch on values); the flight-path/heading helpers are
@@ -30,7 +30,7 @@ struct CartesianState {
 // ---- anomalies -------------------------------------------------------------------------------
 
 // Kepler's equation M = E − e sin E by Newton's method with the corrected step
-// E_{i+1} = E_i + (M − E_i + e sin E_i)/(1 − e cos E_i) (seed-001 eq. 8.12, erratum 13).
+// E_{i+1} = E_i + (M − E_i + e sin E_i)/(1 − e cos E_i) (Petrovic-LS eq. 8.12, erratum PL-13).
 // The start E_0 = M (seed) is replaced by π for e > 0.8, which keeps Newton monotone.
 inline double solve_kepler(double mean_anomaly, double e, double tol = 1e-15, int max_iter = 50) {
   const double M = std::remainder(mean_anomaly, constants::two_pi);  // in [−π, π]
@@ -53,7 +53,7 @@ inline double eccentric_from_true_anomaly(double theta, double e) {
 }
 inline double mean_from_eccentric_anomaly(double E, double e) { return E - e * std::sin(E); }
 
-// ---- Kepler ↔ Cartesian (seed-001 eqs. 8.14–8.23, n2 = cos ω sin i per erratum 14) ----------
+// ---- Kepler ↔ Cartesian (Petrovic-LS eqs. 8.14–8.23, n2 = cos ω sin i per erratum PL-14) -----
 
 inline CartesianState cartesian_from_kepler(const KeplerElements& el, double mu) {
   const double a = el.semi_major_axis_m, e = el.eccentricity, th = el.true_anomaly_rad;
@@ -72,7 +72,7 @@ inline CartesianState cartesian_from_kepler(const KeplerElements& el, double mu)
           {l1 * vxi + l2 * veta, m1 * vxi + m2 * veta, n1 * vxi + n2 * veta}};
 }
 
-// Inverse (eqs. 8.20–8.23). ω and θ use atan2 of the seed's sign tests, which is the same
+// Inverse (eqs. 8.20–8.23). ω and θ use atan2 of the study's sign tests, which is the same
 // quadrant rule without the arccos precision loss. Degenerate cases: for an equatorial orbit
 // (|N| = 0) the node is taken along +x (Ω = 0); for a circular orbit (e = 0) the periapsis is
 // taken at the node (ω = 0).
@@ -112,7 +112,7 @@ inline Apsides apsides_from_state(const Vec3<double>& r, const Vec3<double>& v, 
   return {a * (1.0 - e), a * (1.0 + e)};
 }
 
-// Seed-001 eq. 6.11 with the corrected sign assignment (digest §2.5 erratum): for a bound arc
+// Petrovic-LS eq. 6.11 with the corrected sign assignment (erratum PL-1): for a bound arc
 // (r V² − 2μ < 0) the "+" root is the pericentre and the "−" root the apocentre.
 // γ is the (inertial) flight-path angle.
 inline Apsides apsides_from_flight_state(double r, double V, double gamma, double mu) {
@@ -122,20 +122,20 @@ inline Apsides apsides_from_flight_state(double r, double V, double gamma, doubl
   return {(-mu * r + disc) / den, (-mu * r - disc) / den};
 }
 
-// Seed-001 eq. 6.13: speed at radius r_a on the conic through (r, V).
+// Petrovic-LS eq. 6.13: speed at radius r_a on the conic through (r, V).
 inline double speed_at_radius(double r, double V, double r_target, double mu) {
   return std::sqrt(V * V - 2.0 * mu * (1.0 / r - 1.0 / r_target));
 }
 // Vis-viva speed at radius r on an orbit of semi-major axis a.
 inline double vis_viva_speed(double r, double a, double mu) { return std::sqrt(mu * (2.0 / r - 1.0 / a)); }
 
-// Seed-001 eq. 6.14 with the corrected sign: ΔV = sqrt(μ (2/r_a − 1/a_target)) − V_a > 0 when
+// Petrovic-LS eq. 6.14 with the corrected sign (PL-2): ΔV = sqrt(μ (2/r_a − 1/a_target)) − V_a > 0 when
 // the burn raises the speed at apocentre.
 inline double insertion_delta_v(double r_a, double V_a, double a_target, double mu) {
   return vis_viva_speed(r_a, a_target, mu) - V_a;
 }
 
-// ---- spherical state (seed-001 §5.3, errata 12) ---------------------------------------------
+// ---- spherical state (Petrovic-LS §8.3.1, erratum PL-12) ------------------------------------
 // Position (r, δ, λ) and velocity (V, γ, χ) in the frame the Cartesian state is given in
 // (inertial velocity in I; for ground-relative values pass the Mars-fixed state).
 struct SphericalState {
@@ -193,7 +193,7 @@ S ground_speed(const Vec3<S>& r, const Vec3<S>& v, double omega) {
   return norm(frames::ground_velocity(r, v, omega));
 }
 
-// Launch azimuth for inclination i from latitude δ_0 (seed-001 eq. 6.9): χ_0 = asin(cos i / cos δ_0).
+// Launch azimuth for inclination i from latitude δ_0 (Petrovic-LS eq. 6.9): χ_0 = asin(cos i / cos δ_0).
 inline double launch_heading_for_inclination(double inclination_rad, double latitude_rad) {
   return std::asin(std::cos(inclination_rad) / std::cos(latitude_rad));
 }

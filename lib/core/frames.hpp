@@ -1,14 +1,14 @@
 #pragma once
-// Reference frames (SPEC §3, §5; seed-000 digest §2, seed-001 digest §5).
+// Reference frames (docs/model.md §1).
 //
 //   I  Mars-centred inertial; coincides with the Mars-fixed frame R at t = 0 (Ω_P = t_O = 0,
-//      which removes the seed's Ω_P sign ambiguity, seed-001 digest §5.2 caveat).
+//      which removes the sources' Ω_P sign ambiguity, erratum PL-11 of docs/model.md §12).
 //   R  Mars-fixed, rotating with Ω about +z.
 //   local north-east-up (NEU) at a position r: Up = r/|r|, East ∝ ẑ × Up, North = Up × East.
-//      (N, E, U) is left-handed; (N, E, −U) is the seeds' right-handed vertical frame V.
+//      (N, E, U) is left-handed; (N, E, −U) is the sources' right-handed vertical frame V.
 //
 // Templates over the scalar type S use only smooth operations (no branches on S). The local
-// frame is singular on the polar axis (x = y = 0), as the seeds' frame is (digest W5).
+// frame is singular on the polar axis (x = y = 0), as the sources' frame is (PT-W5).
 #include "core/constants.hpp"
 #include "core/vec3.hpp"
 
@@ -43,7 +43,7 @@ Vec3<S> rotation_velocity(const Vec3<S>& r, double omega) {
   return {-omega * r.y, omega * r.x, S(0.0)};
 }
 
-// Ground-relative velocity expressed in I: V_G = V − Ω × r (seed-000 eq. 6.41).
+// Ground-relative velocity expressed in I: V_G = V − Ω × r (Petrovic-T eq. 6.41).
 template <class S>
 Vec3<S> ground_velocity(const Vec3<S>& r, const Vec3<S>& v, double omega) {
   return {v.x + omega * r.y, v.y - omega * r.x, v.z};

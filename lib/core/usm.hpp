@@ -1,13 +1,13 @@
 #pragma once
-// Unified State Model, 7 elements (USM7; seed-002 ch. 3 and App. A, digest §2):
+// Unified State Model, 7 elements (USM7; VandenBroeck ch. 3 and App. A; docs/model.md §10.3):
 //   x = [C, R_f1, R_f2, ε1, ε2, ε3, η]
 // C = μ/h (velocity-hodograph radius), (R_f1, R_f2) the hodograph offset (|R| = e C), and the
 // unit quaternion (ε1, ε2, ε3, η) of the orbital frame F_e (ê1 radial, ê2 transverse, ê3 along
 // +h) relative to the inertial frame. Conversions Kepler ↔ USM7 ↔ Cartesian, and the
-// scalar-generic auxiliary quantities that the equations of variation use (digest §2.2).
+// scalar-generic auxiliary quantities that the equations of variation use.
 //
 // Singularity: a pure retrograde orbit (i = 180°) has ε3 = η = 0, which zeroes the
-// denominator ε3² + η² of λ and l (digest §2.4, A.4 step 1). Every conversion into or out of
+// denominator ε3² + η² of λ and l (VandenBroeck A.4 step 1). Every conversion into or out of
 // USM7 throws UsmSingularity there (it derives from std::invalid_argument, which the app
 // reports as invalid input, exit 2) — never a silent NaN.
 #include <cmath>
@@ -45,7 +45,7 @@ inline void check_not_retrograde(double e3, double eta, const char* where) {
                          std::to_string(s) + "); use the cartesian state representation");
 }
 
-// ---- auxiliary quantities (digest §2.2), scalar-generic and branch-free -----------------------
+// ---- auxiliary quantities (docs/model.md §10.3), scalar-generic and branch-free -------------
 template <class S>
 struct UsmAux {
   S cos_lambda, sin_lambda;  // true longitude λ = Ω + ω + θ (3.13/3.14)
@@ -65,7 +65,7 @@ UsmAux<S> usm_aux(const S& C, const S& Rf1, const S& Rf2, const S& e1, const S& 
   return a;
 }
 
-// Columns ê1, ê2, ê3 of the active rotation of the (normalised) quaternion (digest §2.5 Rq).
+// Columns ê1, ê2, ê3 of the active rotation of the (normalised) quaternion.
 template <class S>
 struct OrbitalFrame {
   Vec3<S> e1, e2, e3;
@@ -82,7 +82,7 @@ OrbitalFrame<S> orbital_frame(const S& q1, const S& q2, const S& q3, const S& q4
   return f;
 }
 
-// ---- USM7 → Cartesian (digest §2.5 supplement: r = μ/(C v_e2) ê1, v = v_e1 ê1 + v_e2 ê2) -------
+// ---- USM7 → Cartesian (r = μ/(C v_e2) ê1, v = v_e1 ê1 + v_e2 ê2) --------------------------
 inline elements::CartesianState cartesian_from_usm(const UsmElements& u, double mu) {
   check_not_retrograde(u.e3, u.eta, "cartesian_from_usm");
   const auto a = usm_aux(u.C, u.Rf1, u.Rf2, u.e1, u.e2, u.e3, u.eta);

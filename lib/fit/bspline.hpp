@@ -1,7 +1,7 @@
 #pragma once
-// Clamped B-splines in altitude [km] (issue 8, model family b). A cubic spline with simple
+// Clamped B-splines in altitude [km] (model family b). A cubic spline with simple
 // interior breaks is C2: its third derivative jumps at the breaks, so every break is a switching
-// surface of the integrators (SPEC §5: never step across a kink).
+// surface of the integrators (docs/model.md §8: never step across a kink).
 #include <algorithm>
 #include <array>
 #include <stdexcept>

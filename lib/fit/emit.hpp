@@ -1,5 +1,5 @@
 #pragma once
-// Text products of a fit (issue 8): the scenario atmosphere block, the fit report (CSV and the
+// Text products of a fit: the scenario atmosphere block, the fit report (CSV and the
 // stdout summary in the layout of seed Tables 7.1 and 7.3) and, for the B-spline family, the
 // dense table and the spline coefficients. Strings only; the app writes them atomically.
 //

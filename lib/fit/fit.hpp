@@ -1,10 +1,10 @@
 #pragma once
 // Fitting a tabulated atmosphere (launch-site curve T(h), ρ(h), plus neighbouring latitude/
-// longitude curves) into smooth models the integrators — TSI above all — can use (issue 8;
-// seed-000 §7.2.1, App. B, digest §8.3–8.5).
+// longitude curves) into smooth models the integrators — TSI above all — can use (Petrovic-T
+// §7.2.1, App. B; docs/model.md §4.1).
 //
 // (a) polynomial: T in sections of polynomials of order ≤ max_order (8), ln ρ one polynomial of
-//     order ≤ max_density_order (10) — exactly the seed's model and the scenario schema's
+//     order ≤ max_density_order (10) — exactly the thesis's model and the scenario schema's
 //     `mars_gram_2005_fit`. Sections and orders are chosen automatically: the bottom section is
 //     extended upwards as far as an order-max_order fit passes the criteria (bisection on the
 //     end row), then the lowest passing order is taken; the next section starts at that end.

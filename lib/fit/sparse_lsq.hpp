@@ -1,5 +1,5 @@
 #pragma once
-// Sparse linear least squares  min ‖A x − b‖₂  for the atmosphere fits (issue 8).
+// Sparse linear least squares  min ‖A x − b‖₂  for the atmosphere fits.
 //
 //   spqr     SuiteSparseQR: multifrontal Householder QR of A (cholmod_sparse input, COLAMD
 //            ordering), C = Qᵀb, then x = E·R⁻¹·C by back substitution on the sparse R. Backward
@@ -10,7 +10,7 @@
 //
 // With `leverage` (SPQR only) the solver also returns h_i = a_iᵀ(AᵀA)⁻¹a_i for every row, from
 // Rᵀz = Eᵀa_i (‖z‖² = h_i): the quantity MATLAB's polyval uses for its per-point prediction
-// standard deviation δ_i = s·sqrt(1 + h_i), s = ‖r‖/sqrt(m − n) (seed-000 §7.2.1, App. B).
+// standard deviation δ_i = s·sqrt(1 + h_i), s = ‖r‖/sqrt(m − n) (Petrovic-T §7.2.1, App. B).
 // Meant for systems with few columns (polynomial sections): its cost is rows × nnz(R).
 #include <cstdint>
 #include <stdexcept>

@@ -1,5 +1,5 @@
 #pragma once
-// Tabulated atmosphere profiles for `trajopt fit-atmosphere` (issue 8; seed-000 §7.1.6, §7.2.1).
+// Tabulated atmosphere profiles for `trajopt fit-atmosphere` (Petrovic-T §7.1.6, §7.2.1).
 //
 // CSV, RFC 4180-like: `,` separator, `.` decimals, blank lines and lines starting with `#`
 // ignored, one HEADER row naming the columns (case-insensitive, any order, extra columns such
@@ -12,7 +12,7 @@
 // per run); each curve's altitude must increase strictly in file order, without gaps (a step
 // larger than `max_gap_factor` × the curve's median step), every value finite, T > 0, ρ > 0.
 // The launch-site curve is the reference; every other curve must use the same altitude grid
-// and serves for the seed's "maximum data-curves difference" criteria.
+// and serves for the thesis's "maximum data-curves difference" criteria.
 //
 // Every problem throws FitInputError with "FILE:LINE: message" (line 0: the whole file).
 #include <optional>
@@ -78,7 +78,7 @@ struct FitData {
 
 // Selects the launch curve: the one at (latitude, longitude) when given (both or neither), the
 // only curve of a single-curve table, otherwise the curve nearest the centre (mean latitude and
-// longitude) of all curves — Mars-GRAM grids of seed 000 are ±10° around the site.
+// longitude) of all curves — the Mars-GRAM grids of Petrovic-T are ±10° around the site.
 FitData select_launch_curve(const AtmosphereTable& table, std::optional<double> latitude_deg = std::nullopt,
                             std::optional<double> longitude_deg = std::nullopt);
 

@@ -1,5 +1,5 @@
 #pragma once
-// One evaluation of the parameterised MAV ascent (SPEC §6): parameters + insertion reserve →
+// One evaluation of the parameterised MAV ascent (docs/formulation.md §3): parameters + insertion reserve →
 // lift-off mass (GLOM), propagation to the coast apoapsis, impulsive insertion burn, and every
 // quantity the optimisation problem constrains. Shared by `propagate` and the optimiser.
 #include <atomic>

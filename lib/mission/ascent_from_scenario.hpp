@@ -2,13 +2,13 @@
 // Scenario (validated plain structs) → AscentConfig (the ODE's plain configuration).
 //
 // Explicit mode (burns + guidance.phases in the scenario) maps one to one.
-// Parameter mode (the seed's 14 ascent parameters, seed-001 digest §2) builds the SPEC §6 phase
+// Parameter mode (the 14 ascent parameters of docs/formulation.md §1) builds the phase
 // structure from a parameter vector (values in ascent_parameter_names() order):
 //   vertical_rise  [0, t_v)              thrust along Up
 //   control_1      [t_v, t_v + t_T1)     thrust at ε_T1 off the vertical, azimuth ψ_T1 from north,
 //                                        thrust T_T1. During the rise V_G is vertical, so the
-//                                        seed's gimbal angles relative to V_G (with χ_G := 0,
-//                                        seed-000 §15 W5) are exactly these local angles:
+//                                        sources' gimbal angles relative to V_G (with χ_G := 0,
+//                                        PT-W5 of docs/model.md §12) are exactly these local angles:
 //                                        elevation = 90° − ε_T1, azimuth = ψ_T1.
 //   gravity_turn   [t_v + t_T1, …)       thrust along V_G (stage 1, coast, stage 2)
 //   control_2      [t_2s + t_T2, t_2s + t_2)  gimbal ε_T2 relative to V_G (ψ = 0), thrust T_T2,

@@ -1,5 +1,5 @@
 #pragma once
-// The lowest-GLOM MAV ascent of SPEC §6 as an optimise::Problem (seed-001 digest §2, §2.7).
+// The lowest-GLOM MAV ascent as an optimise::Problem (docs/formulation.md §2–§3).
 //
 // Variables x: the ACTIVE ascent parameters (scenario ascent_parameters with active: true, in
 // seed order, ascent_parameter_names()) followed by the insertion reserve [kg] (stage-2
@@ -13,7 +13,7 @@
 // unless the dynamic-pressure constraint needs them) and returns, normalised to O(1) in each
 // quantity's own unit:
 //   objective   GLOM / objective_scale_kg (100 kg)
-//   eq[0]       (coast apoapsis radius − a(1 − e)) / 1 km      (seed-001 eq. 6.12; target
+//   eq[0]       (coast apoapsis radius − a(1 − e)) / 1 km      (Petrovic-LS eq. 6.12; target
 //               periapsis radius of the parameters a, e)
 //   ineq[0]     insertion propellant needed − reserve  [kg]    (eq. 6.15 with corrected 6.14)
 //   ineq[1]     (i − i_target) − tolerance  [deg]              |i − i_target| ≤ tolerance as

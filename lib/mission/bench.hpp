@@ -1,5 +1,5 @@
 #pragma once
-// `trajopt bench` core (SPEC §2, §3 cpu_times.csv, §9): CPU time and final-state accuracy of one
+// `trajopt bench` core (cpu_times.csv; docs/performance.md): CPU time and final-state accuracy of one
 // scenario's propagation per integrator setting, against a reference solution of the same ODE.
 //
 //   settings = bench_settings(lists, scenario.integrator);     // throws BenchInputError

@@ -1,6 +1,6 @@
 #pragma once
 // `trajopt bench --mode run`: complete optimisations (mission::optimise_ascent) timed per
-// integrator setting. cpu_times.csv keeps its SPEC §3 columns with these meanings in run mode
+// integrator setting. cpu_times.csv keeps its columns with these meanings in run mode
 // (written to summary.csv too): cpu_s_* = process CPU time of one whole optimisation (all MBH
 // threads); steps = propagations (problem evaluations) of the warm-up optimisation;
 // rhs_evaluations = its local solves; position/velocity_error = distance between the final

@@ -1,5 +1,5 @@
 #pragma once
-// Scenario kind `lowthrust` → ode::LowThrustConfig (seed 002). Degrees → radians; the thrust
+// Scenario kind `lowthrust` → ode::LowThrustConfig (docs/model.md §10.3). Degrees → radians; the thrust
 // table rows become one natural cubic spline per velocity-frame component.
 #include <array>
 #include <vector>

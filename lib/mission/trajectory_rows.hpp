@@ -1,5 +1,5 @@
 #pragma once
-// One trajectory.csv row (SPEC §3) per system kind: the raw state plus derived columns.
+// One trajectory.csv row per system kind: the raw state plus derived columns.
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
@@ -83,10 +83,10 @@ inline output::TrajectoryRow trajectory_row(const ode::TwoBodySystem& sys, doubl
   return r;
 }
 
-// Low-thrust (seed 002): Cartesian state (converted from USM7 where that is the
+// Low-thrust (docs/model.md §10.3): Cartesian state (converted from USM7 where that is the
 // representation), altitude above the body's reference sphere, inertial flight-path angle and
 // heading, thrust_n = |F(t)| of the interpolated velocity-frame thrust. The USM7 elements are
-// not columns of SPEC §3 trajectory.csv (output::TrajectoryRow has no place for them).
+// not columns of trajectory.csv (output::TrajectoryRow has no place for them).
 namespace detail {
 template <class Sys, class X>
 output::TrajectoryRow lowthrust_row(const Sys& sys, double t, const X& x,

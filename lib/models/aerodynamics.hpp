@@ -1,5 +1,5 @@
 #pragma once
-// Aerodynamics (SPEC §5; seed-000 digest §9): drag coefficient C_D(M) as a piecewise-linear
+// Aerodynamics (docs/model.md §5): drag coefficient C_D(M) as a piecewise-linear
 // table, constant outside, and the drag acceleration along −V_G.
 //
 // Segments of a table with knots M_0 < … < M_{n−1}: segment 0 is M < M_0 (C_D = C_0),
@@ -15,14 +15,14 @@
 namespace trajopt::models {
 
 struct DragCoefficientTable {
-  // Default: the seed curve (Whitehead 2004; seed-000 digest §9 breakpoints, SPEC §5).
+  // Default: the Whitehead (2004) curve as used by Petrovic-T (docs/model.md §5).
   std::vector<double> mach{0.5, 1.0, 1.3, 2.5, 4.0};
   std::vector<double> cd{0.2, 0.4, 0.57, 0.4, 0.3};
 };
 
 struct AerodynamicsConfig {
   DragCoefficientTable drag_coefficient;
-  double reference_area_m2 = 0.091;  // Trinidad et al. 2012 (seed-000 digest §3.3)
+  double reference_area_m2 = 0.091;  // Trinidad et al. 2012 (docs/model.md §9)
 };
 
 class DragCoefficient {

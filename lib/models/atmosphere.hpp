@@ -1,13 +1,13 @@
 #pragma once
-// Atmospheres (SPEC §5; seed-000 digest §8): temperature T(h) and density ρ(h) as piecewise
+// Atmospheres (docs/model.md §4): temperature T(h) and density ρ(h) as piecewise
 // smooth functions of the altitude h = |r| − R [m], split into *sections*. Inside a section
 // both are smooth (polynomials in a scaled altitude, density as exp(polynomial)); the section is
 // chosen outside the traced code (the ODE's Mode) and every section boundary is a switching
 // surface h = b_k.
 //
 //   mars_gram_2005_fit  T: 5 sections (boundaries 5.04, 35.53, 75.07, 170.05 km MOLA), density
-//                       exp(poly10) — FULL-precision coefficients (seed-000 digest §8.4–8.5,
-//                       erratum E9: the seed's 3-decimal tables are unusable). The fit is only
+//                       exp(poly10) — FULL-precision coefficients (docs/model.md §4.1,
+//                       erratum PT-E9: the thesis's 3-decimal tables are unusable). The fit is only
 //                       valid up to 320 km (ln ρ has its minimum at 320.3 km); above 320 km
 //                       ρ = ρ(320)·exp(−(h − 320)/H), H = 25 km, T = 136.5 K. Six sections.
 //   exponential         ρ = ρ0 exp(−(h − h_ref)/H), constant T; one section.
@@ -15,7 +15,7 @@
 //                       ln ρ, C1 in h; each knot is a boundary. Outside the table T is held at
 //                       the end value and ln ρ continues linearly with the end slope.
 //
-// All polynomials are evaluated with Horner's rule in S (erratum W2: no pow of a base that can
+// All polynomials are evaluated with Horner's rule in S (erratum PT-W2: no pow of a base that can
 // be zero, h passes through 0 km MOLA during the ascent).
 #include <cmath>
 #include <limits>
@@ -30,7 +30,7 @@ namespace trajopt::models {
 
 enum class AtmosphereKind { mars_gram_2005_fit, exponential, tabulated };
 
-// Coefficients of the seed-000 fit: h in km MOLA, T in K, ρ in kg/m³; p0 first.
+// Coefficients of the Petrovic-T fit: h in km MOLA, T in K, ρ in kg/m³; p0 first.
 struct MarsGramFitCoefficients {
   std::vector<double> temperature_boundaries_km;            // n−1 section boundaries
   std::vector<std::vector<double>> temperature_coefficients;  // n sections, p0, p1, ...
@@ -39,7 +39,7 @@ struct MarsGramFitCoefficients {
   double scale_height_above_km = 25.0;  // continuation above the limit
   double temperature_above_k = 136.5;
 
-  // Full-precision values from the author's celestialBody.h (seed-000 digest §8.4–8.5, [EXT]).
+  // Full-precision values from the author's celestialBody.h (docs/model.md §4.1).
   static MarsGramFitCoefficients seed000() {
     MarsGramFitCoefficients c;
     c.temperature_boundaries_km = {5.04, 35.53, 75.07, 170.05};
@@ -63,7 +63,7 @@ struct MarsGramFitCoefficients {
 
 struct ExponentialAtmosphereParams {
   double density_kgpm3 = 0.020;     // at the reference altitude (fact-sheet surface value)
-  double scale_height_m = 11.1e3;   // seed-001 §3.2
+  double scale_height_m = 11.1e3;   // Petrovic-LS §3.2
   double reference_altitude_m = 0.0;
   double temperature_k = 210.0;     // constant; used for the speed of sound only
 };
@@ -138,7 +138,7 @@ class Atmosphere {
   S density(const S& h_m, int sec) const {
     return sm::exp(log_density(h_m, sec));
   }
-  // a² = γ R* T and a = sqrt(γ R* T) (seed-000 eq. 6.20).
+  // a² = γ R* T and a = sqrt(γ R* T) (docs/model.md §4.5).
   template <class S>
   S speed_of_sound_squared(const S& h_m, int sec) const {
     return gamma_r_ * temperature(h_m, sec);

@@ -1,5 +1,5 @@
 #pragma once
-// Central gravity with optional J2 (SPEC §5; seed-000 eq. 6.6, seed-001 §3.2 J2 = 1960.45e-6).
+// Central gravity with optional J2 (docs/model.md §3; J2 = 1960.45e-6 of Petrovic-LS §3.2).
 #include "core/constants.hpp"
 #include "core/vec3.hpp"
 

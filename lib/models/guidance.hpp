@@ -1,5 +1,5 @@
 #pragma once
-// Guidance: steering laws giving the unit thrust direction in frame I (SPEC §5–§6).
+// Guidance: steering laws giving the unit thrust direction in frame I (docs/model.md §7).
 //
 //   vertical               thrust along Up = r/|r| (vertical rise; safe at V_G = 0)
 //   angles                 elevation θ above the local horizontal and azimuth ψ clockwise from
@@ -7,8 +7,8 @@
 //   along_ground_velocity  gravity turn, û = V_G/|V_G| (undefined at V_G = 0: the phase
 //                          sequence must put a vertical or angles phase first — the ODE's
 //                          configuration check enforces it)
-//   gimbal                 the seeds' ε_T, ψ_T relative to the body frame along V_G
-//                          (seed-000 eqs. 6.25/6.27 with erratum E4): x_B = V̂_G,
+//   gimbal                 the gimbal angles ε_T, ψ_T relative to the body frame along V_G
+//                          (Petrovic-T eqs. 6.25/6.27 with erratum PT-E4): x_B = V̂_G,
 //                          y_B ∝ V_G × r, z_B = x_B × y_B (down at γ_G = 0), and the thrust in B
 //                          (cψ cε, sψ cε, −sε).
 //
@@ -86,7 +86,7 @@ template <class S>
 struct BodyFrame {
   Vec3<S> x, y, z;
 };
-// Body frame of seed-000 case 2 with erratum E4: y_B ∝ V_G × r (not r × V_G).
+// Body frame of Petrovic-T case 2 with erratum PT-E4 (docs/model.md §12): y_B ∝ V_G × r (not r × V_G).
 template <class S>
 BodyFrame<S> body_frame(const Vec3<S>& r, const Vec3<S>& ground_velocity, const S& ground_speed) {
   const Vec3<S> xb = ground_velocity / ground_speed;
@@ -100,7 +100,7 @@ Vec3<S> thrust_direction_gimbal(const Vec3<S>& r, const Vec3<S>& ground_velocity
                                 const S& epsilon_rad, const S& psi_rad) {
   const auto b = body_frame(r, ground_velocity, ground_speed);
   const S ce = sm::cos(epsilon_rad);
-  // T_BP (1, 0, 0)ᵀ = (cψ cε, sψ cε, −sε) (seed-000 eqs. 6.25, 6.27).
+  // T_BP (1, 0, 0)ᵀ = (cψ cε, sψ cε, −sε) (Petrovic-T eqs. 6.25, 6.27).
   return b.x * (sm::cos(psi_rad) * ce) + b.y * (sm::sin(psi_rad) * ce) - b.z * sm::sin(epsilon_rad);
 }
 

@@ -1,13 +1,13 @@
 #pragma once
-// Low-thrust force laws in the velocity frame (VF, seed-002 Table 2.2: x̂ tangential along v,
+// Low-thrust force laws in the velocity frame (VF, docs/model.md §10.3: x̂ tangential along v,
 // ŷ normal in the orbital plane toward the concave side, ẑ binormal along +h), and the
-// General Discrete Force Model (GDFM, seed-002 §5.5, digest §4): a table t → (F_x, F_y, F_z)
-// interpolated by one natural cubic spline per component (digest §4.3, erratum 13: a standard
-// C² natural spline), |F| = ‖interpolated vector‖ (the §5.5 / digest §4.6 fix: never negative).
+// General Discrete Force Model (GDFM, VandenBroeck §5.5): a table t → (F_x, F_y, F_z)
+// interpolated by one natural cubic spline per component (erratum VB-13, docs/model.md §12: a standard
+// C² natural spline), |F| = ‖interpolated vector‖ (VandenBroeck §5.5: never negative).
 //
 // Between two knots each component is an exact cubic in t, selected by its segment index (the
 // system's Mode), so the traced right-hand side is polynomial in t there and the knots are time
-// events (digest §4.7 note: end each step at the knot). Outside [t_0, t_n] the end values are
+// events (no step crosses a knot). Outside [t_0, t_n] the end values are
 // held (segment −1 before the first knot, n−1 after the last).
 #include <array>
 #include <cmath>
@@ -139,7 +139,7 @@ class VfThrust {
   VfThrustLaw law() const { return law_; }
   bool thrusting() const { return law_ != VfThrustLaw::none; }
   // Only the tangential component is non-zero in every segment (then the VF needs no ŷ, ẑ —
-  // which matters where r × v = 0, e.g. the no-gravity straight line of seed-002 Table 6.1).
+  // which matters where r × v = 0, e.g. the no-gravity straight line of VandenBroeck Table 6.1).
   bool tangential_only() const {
     if (law_ == VfThrustLaw::constant) return constant_.y == 0 && constant_.z == 0;
     if (law_ == VfThrustLaw::none) return true;
@@ -174,7 +174,7 @@ class VfThrust {
         return {spline_[0].piece(k).eval(t), spline_[1].piece(k).eval(t), spline_[2].piece(k).eval(t)};
     }
   }
-  // |F| = ‖(F_x, F_y, F_z)‖ (digest §4.6). For a constant law or a constant segment the norm is
+  // |F| = ‖(F_x, F_y, F_z)‖ (docs/model.md §10.3). For a constant law or a constant segment the norm is
   // folded into a double (no √ in the tape).
   template <class S>
   S magnitude(const S& t, int k) const {

@@ -1,5 +1,5 @@
 #pragma once
-// Propulsion (SPEC §5): stages with constant thrust/Isp or a thrust table (time since
+// Propulsion (docs/model.md §6): stages with constant thrust/Isp or a thrust table (time since
 // ignition → thrust [, Isp], linear interpolation), ṁ = −T/(g0 Isp), a burn schedule (any
 // number of burns per stage: restartable stage 2), instantaneous separation of a stage's inert
 // mass, coasts between burns, and the rocket equation for the impulsive insertion burn.
@@ -43,12 +43,12 @@ struct Separation {
   double time_s = 0;   // ... instantly at this time
 };
 
-// ṁ = T/(g0 Isp) [kg/s] (seed-000 eq. 6.2 with g0 = 9.80665).
+// ṁ = T/(g0 Isp) [kg/s] (Petrovic-T eq. 6.2 with g0 = 9.80665).
 template <class S>
 S mass_flow(const S& thrust_n, const S& isp_s) {
   return thrust_n / (constants::g0 * isp_s);
 }
-// Tsiolkovsky: propellant Δm = m0 (1 − exp(−|ΔV|/(g0 Isp))) (seed-001 eq. 6.15).
+// Tsiolkovsky: propellant Δm = m0 (1 − exp(−|ΔV|/(g0 Isp))) (Petrovic-LS eq. 6.15).
 inline double propellant_for_delta_v(double initial_mass_kg, double delta_v_mps, double isp_s) {
   return initial_mass_kg * (1.0 - std::exp(-std::abs(delta_v_mps) / (constants::g0 * isp_s)));
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The MAV ascent ODE (SPEC §5–§6) as a trajopt::ode::HybridSystem.
+// The MAV ascent ODE (docs/model.md §2–§8) as a trajopt::ode::HybridSystem.
 //
 // State (frame I, Mars-centred inertial, coincides with Mars-fixed at t = 0):
 //   x = (r_x, r_y, r_z, v_x, v_y, v_z, m)  [m, m/s, kg]
@@ -11,7 +11,7 @@
 //   * atmosphere section (temperature sections, above-320-km continuation), C_D(M) segment,
 //     impact, apoapsis in the final coast → changed at zero crossings of switching functions.
 // After an altitude-section event the Mach number is re-evaluated with the new section's
-// temperature before the C_D segment is re-selected (T jumps at the fit boundaries, SPEC §5).
+// temperature before the C_D segment is re-selected (T jumps at the fit boundaries, docs/model.md §4.1).
 //
 // Switching functions, in this order, present only where meaningful for the mode:
 //   altitude lower / upper section boundary  g = (h − b)/1000 m
@@ -57,7 +57,7 @@ struct AscentMode {
 
 enum class AscentSwitch { altitude_lower, altitude_upper, mach_lower, mach_upper, impact, apoapsis };
 
-// Every trajectory.csv column of SPEC §3 that is not the raw state.
+// Every trajectory.csv column that is not the raw state.
 struct AscentDiagnostics {
   double altitude_m = 0;
   double latitude_deg = 0;   // Mars-fixed, spherical (planetocentric)
@@ -78,7 +78,7 @@ inline constexpr std::string_view insertion_event_name = "apoapsis+insertion";
 
 struct InsertionResult {
   bool feasible = false;       // 2/r − 1/a_target > 0
-  double delta_v_mps = 0;      // sqrt(μ (2/r − 1/a_target)) − |v| (seed-001 eq. 6.14, corrected)
+  double delta_v_mps = 0;      // sqrt(μ (2/r − 1/a_target)) − |v| (Petrovic-LS eq. 6.14, corrected: PL-2)
   double propellant_kg = 0;    // m (1 − exp(−|ΔV|/(g0 Isp))): what the burn needs
   // The burn is made from the propellant on board (above InsertionBurn::dry_mass_kg): with too
   // little, all of it is burned, for a smaller ΔV, and shortfall_kg says how much was missing.
@@ -335,7 +335,7 @@ class AscentSystem {
       d.flight_path_angle_deg = elements::flight_path_angle(r, vg) / constants::deg;
       d.heading_deg = elements::heading(r, vg) / constants::deg;
     } else {
-      d.flight_path_angle_deg = 90.0;  // on the pad: vertical rise convention (seed-001 §2.1)
+      d.flight_path_angle_deg = 90.0;  // on the pad: vertical rise convention (Petrovic-LS §6.3.1)
       d.heading_deg = 0.0;
     }
     const double rho = atm_.density(d.altitude_m, m.atmosphere_section);

@@ -1,5 +1,5 @@
 #pragma once
-// Plain configuration of the MAV ascent ODE (SPEC §5–§6). The scenario layer maps the
+// Plain configuration of the MAV ascent ODE (docs/model.md). The scenario layer maps the
 // validated scenario onto this struct; AscentSystem checks consistency and throws
 // std::invalid_argument with a message naming the offending field.
 //
@@ -25,12 +25,12 @@ struct BodyConfig {
 };
 
 struct LaunchSite {
-  double latitude_deg = 21.0;   // Nili Fossae (seed-000 §3.1)
+  double latitude_deg = 21.0;   // Nili Fossae (docs/model.md §9)
   double longitude_deg = 74.5;  // east positive, Mars-fixed
   double altitude_m = -600.0;   // MOLA
 };
 
-// Impulsive insertion burn at the apoapsis of the final coast (seed-001 §2.5, corrected eqs.
+// Impulsive insertion burn at the apoapsis of the final coast (docs/model.md §6, corrected eqs.
 // 6.11/6.14): ΔV = sqrt(μ (2/r_a − 1/a_target)) − V_a along the velocity, mass from the rocket
 // equation with the Isp of `stage`. The propagation ends just after the burn.
 struct InsertionBurn {

@@ -1,5 +1,5 @@
 #pragma once
-// Verification system "falling_body" (SPEC §7; seed-000 Table 8.1): constant gravity g along
+// Verification system "falling_body" (docs/model.md §9; Petrovic-T Table 8.1): constant gravity g along
 // −z, no drag. State (x, y, z, v_x, v_y, v_z). Analytic: v_z(t) = v_z0 − g t.
 #include <array>
 #include <cmath>

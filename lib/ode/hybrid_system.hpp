@@ -3,7 +3,7 @@
 //
 // A system is smooth inside a *mode* (the selected temperature section, C_D segment, guidance
 // phase, burning stage, ...). Mode changes happen only at events, on which every integrator
-// stops exactly (SPEC §5: never step across a kink):
+// stops exactly (docs/model.md §8: never step across a kink):
 //   * time events   — known instants (guidance nodes, ignition, burnout, staging, end time);
 //   * state events  — zero crossings of switching functions g_i(t, x) (altitude or Mach section
 //                     boundaries, apoapsis r·v = 0, ...), located by root finding on the dense

@@ -1,15 +1,15 @@
 #pragma once
-// Low-thrust propagation about a point-mass central body (seed 002, the GTOC3-like model of
-// digest §1.2): gravity −μ r/r³ plus a thrust given in the velocity frame (models/
+// Low-thrust propagation about a point-mass central body (docs/model.md §10.3, the GTOC3-like
+// model of VandenBroeck): gravity −μ r/r³ plus a thrust given in the velocity frame (models/
 // lowthrust_thrust.hpp), ṁ = −|F|/(g0 Isp). Two state representations, both HybridSystems:
-//   * LowThrustCartesianSystem, N = 7: r, v, m (seed eq. 6.2, errata 1 and 15 avoided);
+//   * LowThrustCartesianSystem, N = 7: r, v, m (VandenBroeck eq. 6.2, errata VB-1 and VB-15 avoided);
 //   * LowThrustUsmSystem, N = 8: USM7 (C, R_f1, R_f2, ε1, ε2, ε3, η) + m, with the equations of
 //     variation (3.8a–g) and the perturbing acceleration in RTN from the VF by (3.16):
 //       f_e1 = f_x sinγ − f_y cosγ,  f_e2 = f_x cosγ + f_y sinγ,  f_e3 = f_z,
-//     sinγ = v_e1/v, cosγ = v_e2/v (no trig, digest §1.3; NOT the Z(γ) of eqs. 2.25–2.27, erratum 3).
+//     sinγ = v_e1/v, cosγ = v_e2/v (no trig; NOT the Z(γ) of eqs. 2.25–2.27, erratum VB-3).
 // The right-hand sides use only sm:: functions and Vec3 and never branch on scalar values
 // (branches are on the configuration only), so the automatic Taylor engine traces them whole:
-// no truncation of the thrust derivatives (the seed's eq. 5.29, the cause its digest §7 names).
+// no truncation of the thrust derivatives (the thesis's eq. 5.29, erratum VB-10/11 of docs/model.md §12).
 // Mode = the thrust-table segment; the knots and the end time are time events, so no step of
 // any integrator straddles a knot.
 #include <algorithm>
@@ -28,12 +28,12 @@
 namespace trajopt::ode {
 
 struct LowThrustConfig {
-  double mu = 1.32712440018e20;  // central body [m³/s²] (seed-002 digest §1.1, the Sun)
+  double mu = 1.32712440018e20;  // central body [m³/s²] (the Sun, GTOC3 value; docs/model.md §10.3)
   double body_radius_m = 6.957e8; // reference sphere for the altitude output only (IAU nominal R_sun)
-  bool gravity = true;            // false: thrust only (seed-002 Table 6.1 test)
+  bool gravity = true;            // false: thrust only (VandenBroeck Table 6.1 test)
   double initial_mass_kg = 2000.0;
   double isp_s = 3000.0;
-  bool constant_mass = false;     // ṁ = 0 (seed-002 Table 6.1 assumes a constant 2000 kg)
+  bool constant_mass = false;     // ṁ = 0 (VandenBroeck Table 6.1 assumes a constant 2000 kg)
   models::VfThrust thrust;
   // Initial state: Kepler elements (use_elements) or a Cartesian state.
   bool use_elements = true;

@@ -1,5 +1,5 @@
 #pragma once
-// Verification system "kepler" (SPEC §7): unperturbed two-body motion, optional J2, state
+// Verification system "kepler" (docs/model.md §10.2): unperturbed two-body motion, optional J2, state
 // (r, v) in frame I. Analytic reference: core/elements.hpp (Kepler's equation).
 #include <array>
 #include <cmath>

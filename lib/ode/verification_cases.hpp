@@ -1,7 +1,7 @@
 #pragma once
-// Configuration builders for the SPEC §7 verification cases, shared by tests, scenarios and
+// Configuration builders for the verification cases of docs/model.md §9, shared by tests, scenarios and
 // benchmarks. Both fly from the pad at Nili Fossae (21.0° N, 74.5° E, −0.6 km MOLA) with the
-// SPEC §5 default model (mars_gram_2005_fit, seed C_D(M), S = 0.091 m², no J2).
+// default model (mars_gram_2005_fit, the Whitehead C_D(M), S = 0.091 m², no J2).
 #include "models/guidance.hpp"
 #include "ode/ascent_config.hpp"
 #include "ode/falling_body.hpp"
@@ -82,7 +82,7 @@ inline AscentConfig mav_two_stage_gravity_turn() {
   return c;
 }
 
-// Falling body of seed-000 Table 8.1: g = 9.81 m/s², from rest, to 25 s.
+// Falling body of Petrovic-T Table 8.1: g = 9.81 m/s², from rest, to 25 s.
 inline FallingBodyConfig falling_body() {
   FallingBodyConfig c;
   c.gravity_mps2 = 9.81;

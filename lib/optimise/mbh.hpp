@@ -1,5 +1,5 @@
 #pragma once
-// Monotonic Basin Hopping (Leary 2000; seed 001 digest §7.6, pseudo-code after Englander &
+// Monotonic Basin Hopping (Leary 2000; docs/formulation.md §4, pseudo-code after Englander &
 // Englander 2014), pagmo-style: an algorithm object with options, evolve() on a problem.
 //
 // A chain: local solve from a random point → the funnel's current point; then repeatedly
@@ -50,7 +50,7 @@ struct MbhOptions {
   const std::atomic<bool>* stop_flag = nullptr;  // raised (e.g. by SIGINT) → "interrupted"
 };
 
-// One row per local solve (SPEC §3 mbh_log.csv columns, plus funnel/accepted/status).
+// One row per local solve (the mbh_log.csv columns, plus funnel/accepted/status).
 struct MbhLogRow {
   std::size_t hop = 0;          // per chain, from 1
   unsigned chain = 0;

@@ -1,7 +1,7 @@
 #pragma once
 // Atomic file output: content goes to a temporary file in the same directory, is flushed, and
 // is renamed over the target only when complete, so an interrupted or failed run never leaves
-// a half-written CSV (SPEC §2).
+// a half-written CSV.
 #include <filesystem>
 #include <string_view>
 

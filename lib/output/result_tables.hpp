@@ -1,5 +1,5 @@
 #pragma once
-// The result files of SPEC §3 as tables: plain rows in, CsvTable out. Column names are the
+// The result files as tables: plain rows in, CsvTable out. Column names are the
 // contract with users' scripts and golden files; they are defined here and nowhere else.
 #include <string>
 #include <vector>

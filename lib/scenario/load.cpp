@@ -840,7 +840,7 @@ std::array<double, 3> read_vec3(const Section& s, std::string_view k) {
   return {v[0], v[1], v[2]};
 }
 
-// propagation.lowthrust (kind lowthrust, seed 002).
+// propagation.lowthrust (kind lowthrust, docs/model.md §10.3).
 LowThrust read_lowthrust(const Section& s) {
   s.allow({"state", "gravity", "initial_orbit", "initial_state", "spacecraft", "thrust"});
   LowThrust lt;
@@ -1090,7 +1090,7 @@ Scenario scenario_from_tree(const Node& root) {
       fail(r.pos_of("name"), "name",
            "'" + sc.name + "' may contain only letters, digits, '_', '-' and '.' (it names the output folder)");
   // "." and ".." pass the character check but are not a folder of their own: results/.. is the
-  // current directory (SPEC §4: one plain path component).
+  // current directory (one plain path component).
   if (sc.name == "." || sc.name == "..")
     fail(r.pos_of("name"), "name",
          "'" + sc.name + "' is not a plain folder name (it names the output folder results/<name>/)");
@@ -1195,7 +1195,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   } catch (const ScenarioError&) {
     throw;
   } catch (const std::exception& e) {
-    // Safety net: a scenario never crashes the program (SPEC §4); report instead of aborting.
+    // Safety net: a scenario never crashes the program; report instead of aborting.
     throw ScenarioError(path, 0, "", std::string("cannot load scenario: ") + e.what());
   }
 }

@@ -33,7 +33,7 @@ struct TemperatureSection {
   friend bool operator==(const TemperatureSection&, const TemperatureSection&) = default;
 };
 
-// seed-000 §7.2.1 fit: ln ρ(h) = Σ log_density_coefficients[i] · h_km^i, h in km MOLA, valid up
+// Petrovic-T §7.2.1 fit (docs/model.md §4.1): ln ρ(h) = Σ log_density_coefficients[i] · h_km^i, h in km MOLA, valid up
 // to the top of the last temperature section; above it ρ = ρ(top)·exp(−(h − top)/H), T = const.
 struct MarsGramFit {
   std::vector<TemperatureSection> temperature_sections;
@@ -162,7 +162,7 @@ struct Guidance {
   friend bool operator==(const Guidance&, const Guidance&) = default;
 };
 
-// One of the seed's 14 ascent parameters (seed-001 digest §2.7).
+// One of the 14 ascent parameters (docs/formulation.md §1).
 struct Parameter {
   std::string name;  // t_v t_T1 T_T1 eps_T1 psi_T1 t_1 t_c1 t_2 t_T2 eps_T2 T_T2 a e i
   double value = 0;
@@ -204,11 +204,11 @@ struct FallingBody {
   friend bool operator==(const FallingBody&, const FallingBody&) = default;
 };
 
-// kind lowthrust (seed 002): heliocentric / any-body low-thrust propagation.
+// kind lowthrust (docs/model.md §10.3): heliocentric / any-body low-thrust propagation.
 enum class StateRepresentation { usm7, cartesian };
 enum class ThrustLaw { none, constant, table };
 
-// One row of a velocity-frame thrust table [N] (seed-002 Table 5.1): tangential (along v),
+// One row of a velocity-frame thrust table [N] (VandenBroeck Table 5.1): tangential (along v),
 // normal (in-plane, toward the concave side), binormal (along +h).
 struct VfThrustRow {
   double time_s = 0;
@@ -233,7 +233,7 @@ struct LowThrust {
   std::array<double, 3> velocity_mps{};
   double initial_mass_kg = 0;
   double isp_s = 0;
-  bool constant_mass = false;  // ṁ = 0 (seed-002 Table 6.1 test)
+  bool constant_mass = false;  // ṁ = 0 (VandenBroeck Table 6.1 test)
   ThrustLaw thrust_law = ThrustLaw::none;
   double tangential_n = 0, normal_n = 0, binormal_n = 0;  // law constant
   std::vector<VfThrustRow> thrust_table;                   // law table (natural cubic splines)
@@ -323,8 +323,8 @@ struct Scenario {
   Optimiser optimiser;
   Output output;
 
-  // Explicit mode: burns + guidance.phases given; parameter mode: SPEC §6 phase structure
-  // driven by ascent_parameters.
+  // Explicit mode: burns + guidance.phases given; parameter mode: the phase structure of
+  // docs/formulation.md §1, driven by ascent_parameters.
   bool parameter_mode() const { return !ascent_parameters.empty(); }
   const Parameter* parameter(const std::string& n) const {
     for (const auto& p : ascent_parameters)

@@ -319,7 +319,7 @@ int ini_handler(void* user, const char* section, const char* name, const char* v
   try {
     const std::string raw = section ? section : "";
     std::string sec = raw;
-    // SPEC §4 writes the stage arrays as [vehicle.stage.N]; the tree key is `stages`.
+    // The alias [vehicle.stage.N] of the stage arrays is accepted; the tree key is `stages`.
     if (sec.rfind("vehicle.stage.", 0) == 0 && sec.size() > 14 &&
         sec.find_first_not_of("0123456789", 14) == std::string::npos)
       sec = "vehicle.stages." + sec.substr(14);

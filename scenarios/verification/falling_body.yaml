@@ -1,5 +1,5 @@
-# SPEC §7 falling_body: constant g = 9.81 m/s^2, no drag, from rest; v = -9.81, -49.05, -147.15,
-# -245.25 m/s at 1, 5, 15, 25 s (seed-000 Table 8.1, Tudat "falling body" tutorial).
+# falling_body (docs/model.md §9): constant g = 9.81 m/s^2, no drag, from rest; v = -9.81, -49.05, -147.15,
+# -245.25 m/s at 1, 5, 15, 25 s (Petrovic-T Table 8.1, Tudat "falling body" tutorial).
 name: falling_body
 kind: falling_body
 include: ../../configs/integrators/rk4.yaml

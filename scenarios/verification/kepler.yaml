@@ -1,4 +1,4 @@
-# SPEC §7 kepler: unperturbed two-body orbit about Mars (no J2, no drag, no thrust), one period.
+# kepler (docs/model.md §9): unperturbed two-body orbit about Mars (no J2, no drag, no thrust), one period.
 # The 100-period variant is kepler_100.yaml (or --set propagation.kepler.periods=100).
 name: kepler
 kind: kepler

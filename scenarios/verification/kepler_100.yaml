@@ -1,4 +1,4 @@
-# SPEC §7 kepler over 100 periods (same orbit as kepler.yaml).
+# kepler over 100 periods (same orbit as kepler.yaml).
 name: kepler_100
 include: kepler.yaml
 propagation:

@@ -1,4 +1,4 @@
-# Seed-002 §6.1 (Table 6.1): thrust without gravity. Constant 0.15 N along the initial velocity
+# VandenBroeck §6.1 (Table 6.1): thrust without gravity. Constant 0.15 N along the initial velocity
 # (tangential, so a fixed inertial direction), constant mass 2000 kg (a = 7.5e-5 m/s^2),
 # v0 = 1000 m/s, d0 = 0, 10 years: v = 24668.2 m/s, d = 4 050 133 941 600 m.
 # With --set propagation.lowthrust.spacecraft.constant_mass=false the mass flows (rocket equation).
@@ -6,7 +6,7 @@ name: lowthrust_no_gravity
 kind: lowthrust
 body:
   name: sun
-  mu_m3ps2: 1.32712440018e20   # GTOC3 value (seed-002 digest §1.1); the 1.3271244e20 of its §6.8.2 is wrong
+  mu_m3ps2: 1.32712440018e20   # GTOC3 value; the 1.3271244e20 of VandenBroeck §6.8.2 is wrong (docs/model.md §12)
   radius_m: 6.957e8            # IAU nominal solar radius: only for the altitude column
   rotation_rate_radps: 0.0
 propagation:
@@ -26,7 +26,7 @@ propagation:
       tangential_n: 0.15
 integrator:
   method: tsi
-  order: 20                    # seed-002 default K = 20 (digest §3.6)
+  order: 20                    # the thesis's default K = 20
   tolerance: 1.0e-13
   step_s: 100.0
   atol_position_m: 1.0e-6

@@ -1,32 +1,32 @@
-# Seed-002 §6.6 / Fig. 6.6: the Asteroid orbit (e = 0.6, i = 169 deg) without thrust, 10 years; analytic Kepler reference.
-# State representation usm7 (the seed's TSI-USM); --set propagation.lowthrust.state=cartesian
+# VandenBroeck §6.6 / Fig. 6.6: the Asteroid orbit (e = 0.6, i = 169 deg) without thrust, 10 years; analytic Kepler reference.
+# State representation usm7 (the thesis's TSI-USM); --set propagation.lowthrust.state=cartesian
 # for the Cartesian form, --set integrator.method=dopri87 for RK8(7).
 name: lowthrust_zero_thrust_asteroid
 kind: lowthrust
 body:
   name: sun
-  mu_m3ps2: 1.32712440018e20   # GTOC3 value (seed-002 digest §1.1); the 1.3271244e20 of its §6.8.2 is wrong
+  mu_m3ps2: 1.32712440018e20   # GTOC3 value; the 1.3271244e20 of VandenBroeck §6.8.2 is wrong (docs/model.md §12)
   radius_m: 6.957e8            # IAU nominal solar radius: only for the altitude column
   rotation_rate_radps: 0.0
 propagation:
-  end_time_s: 315576000.0      # 10 Julian years, 10 x 365.25 x 86400 s (seed-002 §7.3.3)
+  end_time_s: 315576000.0      # 10 Julian years, 10 x 365.25 x 86400 s (VandenBroeck §7.3.3)
   lowthrust:
     state: usm7
-    initial_orbit:             # the thesis's "Asteroid orbit" (seed-002 Table 7.1, digest §2.6)
+    initial_orbit:             # the thesis's "Asteroid orbit" (VandenBroeck Table 7.1)
       semi_major_axis_m: 1.495960829265199e+11
       eccentricity: 0.6
       inclination_deg: 169.0
       raan_deg: 80.0
       arg_periapsis_deg: 45.0
       true_anomaly_deg: 15.0
-    spacecraft:                # GTOC3 SC01/SC02 (seed-002 Table 2.1)
+    spacecraft:                # GTOC3 SC01/SC02 (VandenBroeck Table 2.1)
       initial_mass_kg: 2000.0
       isp_s: 3000.0
     thrust:
       law: none
 integrator:
   method: tsi
-  order: 20                    # seed-002 default K = 20 (digest §3.6)
+  order: 20                    # the thesis's default K = 20
   tolerance: 1.0e-13
   step_s: 100.0
   atol_position_m: 1.0e-6

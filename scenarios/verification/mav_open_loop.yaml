@@ -1,4 +1,4 @@
-# SPEC §7 V1 mav_open_loop: the §5 model (Mars, Mars-GRAM 2005 fit, Whitehead C_D, S = 0.091 m^2),
+# V1 mav_open_loop (docs/model.md §9): the model (Mars, Mars-GRAM 2005 fit, Whitehead C_D, S = 0.091 m^2),
 # one engine 5300 N, Isp 328.6 s, m0 = 227 kg, from the pad at Nili Fossae.
 # theta = 90 deg for t < 10 s; 90 - 1.5 deg/s (t - 10 s) for 10 <= t < 30 s; 60 deg after;
 # psi = 45 deg. Propagate to t = 60 s.

@@ -1,4 +1,4 @@
-# SPEC §7 V2 mav_two_stage_gravity_turn: as V1 until 10 s; theta = 90 - 1.5 deg/s (t - 10 s),
+# V2 mav_two_stage_gravity_turn (docs/model.md §9): as V1 until 10 s; theta = 90 - 1.5 deg/s (t - 10 s),
 # psi = 45 deg for 10 <= t < 70 s (theta reaches 0 at burnout). Stage 1 (5300 N, Isp 328.6 s)
 # burns 0-70 s; at 70 s the mass drops by the 25 kg stage-1 inert mass; coast 70-480 s; stage 2
 # (2700 N, Isp 328.6 s) burns 480-530 s along V_G (gravity turn); coast to t = 600 s.

@@ -1,5 +1,5 @@
-// `trajopt bench` (SPEC §2, §3 cpu_times.csv, issue 6 item 1) on small cases:
-//   * the real binary writes a well-formed cpu_times.csv (SPEC columns, one row per setting in
+// `trajopt bench` (cpu_times.csv) on small cases:
+//   * the real binary writes a well-formed cpu_times.csv (documented columns, one row per setting in
 //     list order, finite CPU times with min ≤ median) and a summary.csv naming the reference and
 //     the disagreement of the two reference candidates;
 //   * final-state error falls monotonically as the tolerance tightens, for every adaptive method
@@ -10,7 +10,7 @@
 //     agree far below the smallest error in the table, on an independent check: the analytic
 //     Kepler solution;
 //   * bad lists exit 2 with a clear message and write nothing.
-// CPU times are never asserted beyond being finite and non-negative (SPEC §9).
+// CPU times are never asserted beyond being finite and non-negative.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

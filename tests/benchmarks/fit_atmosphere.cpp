@@ -1,5 +1,5 @@
-// Fitting the 32 061-row seed table (issue 8): the final sparse least-squares solves and the
-// whole automatic fit. Measurements, not tests (SPEC §9). Run: bench_fit_atmosphere.
+// Fitting the 32 061-row Mars-GRAM table of Petrovic-T: the final sparse least-squares solves and the
+// whole automatic fit. Measurements, not tests (docs/performance.md §7). Run: bench_fit_atmosphere.
 #include <benchmark/benchmark.h>
 
 #include "../fit/fit_test_util.hpp"

@@ -1,4 +1,4 @@
-// Seed-002's efficiency comparison (§7.5.2, Tables 7.13/7.14; digest §6.5) redone: constant
+// VandenBroeck's efficiency comparison (§7.5.2, Tables 7.13/7.14) redone (docs/performance.md §3): constant
 // tangential 0.15 N from the Asteroid orbit (scenarios/verification/lowthrust_tangential_asteroid),
 // 10 years, variable step. CPU time per propagation vs the final-state error for
 //   TSI (orders 10–25, automatic Taylor engine) and DOPRI8(7) (RK8(7)13M), in USM7 and Cartesian,

@@ -1,5 +1,5 @@
-// Cost of one evaluation of the ascent right-hand side, AscentSystem::rhs<double> (SPEC §9,
-// issue 3 item 6), in the mode mix of V2 (mav_two_stage_gravity_turn): the (t, x, mode) of every
+// Cost of one evaluation of the ascent right-hand side, AscentSystem::rhs<double> (docs/performance.md §6),
+// in the mode mix of V2 (mav_two_stage_gravity_turn): the (t, x, mode) of every
 // RHS call of an RKF7(8) propagation at rtol 1e-10 is recorded once (a recording wrapper around
 // the system), then replayed in a loop. Also per kind of mode, and Kepler's two-body RHS as the
 // cheapest baseline. Reports ns per call.

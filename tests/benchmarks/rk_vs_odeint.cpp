@@ -1,8 +1,8 @@
 // Our RKF7(8) (rk::RKF78Stepper through the event-aware driver) against Boost.odeint's
-// controlled runge_kutta_fehlberg78 on the SAME right-hand side, in one process (SPEC §9,
-// issue 3 item 6). Cases:
+// controlled runge_kutta_fehlberg78 on the SAME right-hand side, in one process
+// (docs/performance.md §6). Cases:
 //   kepler_100  ode::TwoBodySystem of scenarios/verification/kepler_100.yaml (100 periods)
-//   v2          ode::AscentSystem of mav_two_stage_gravity_turn (SPEC §7 V2, 600 s)
+//   v2          ode::AscentSystem of mav_two_stage_gravity_turn (V2, 600 s)
 // at rtol 1e-10 and 1e-12, every absolute tolerance 1e-9 (position, velocity and mass alike,
 // because odeint has a single eps_abs; at these magnitudes the relative part dominates).
 //

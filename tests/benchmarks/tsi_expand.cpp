@@ -1,5 +1,5 @@
 // Cost of one TSI expansion on V2 (mav_two_stage_gravity_turn) in RHS-evaluation equivalents
-// (issue 4 "must show"): every mode's tape is taken from a TSI order-20 propagation (the
+// (docs/performance.md §2): every mode's tape is taken from a TSI order-20 propagation (the
 // stepper's own TaylorSystem, so the tapes of exactly the modes flown), then for each order the
 // expansion at the first step of the mode (one mode per row: the mode's live operations, µs per
 // expansion, µs per double RHS in that mode, ratio), and the cost of recording a tape (tracing

@@ -1,4 +1,4 @@
-// The seeds' research question, measured (issue 4 item 5, SPEC §9): on V2
+// The sources' research question, measured (docs/performance.md §2): on V2
 // (mav_two_stage_gravity_turn) CPU time and final-state error of TSI (orders 10–30) against
 // RKF4(5), RKF7(8) and DOPRI8(7) over tolerances 1e-6…1e-14, through the mission layer exactly as
 // `trajopt propagate` runs it (stepper built per propagation, no trajectory sampling).

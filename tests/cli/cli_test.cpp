@@ -1,6 +1,6 @@
-// The real binary, as users and scripts drive it: exit codes (SPEC §2), messages on stderr that
+// The real binary, as users and scripts drive it: exit codes, messages on stderr that
 // name file, line and key, nothing written on invalid input, stdout/stderr discipline, the
-// result files and their columns (SPEC §3), and the falling-body check of seed-000 Table 8.1
+// result files and their columns, and the falling-body check of Petrovic-T Table 8.1
 // read back from trajectory.csv.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -128,7 +128,7 @@ TEST(Cli, UnknownCommandIsNamed) {
 }
 
 TEST(Cli, ShortRunsPrintNoProgressLines) {
-  // SPEC §2: progress for anything longer than a second, at most one line per second; a
+  // Progress for anything longer than a second, at most one line per second; a
   // two-hop run prints only its closing lines.
   Sandbox sb;
   const auto r = sb.run("run " + src + "/scenarios/mav_baseline.yaml --set optimiser.hops=2 --out " + sb.path("r").string());
@@ -138,7 +138,7 @@ TEST(Cli, ShortRunsPrintNoProgressLines) {
 }
 
 TEST(Cli, LongPropagationsShowProgress) {
-  // SPEC §2: progress on stderr for anything longer than a second. Kepler over 100 periods with
+  // Progress on stderr for anything longer than a second. Kepler over 100 periods with
   // RK4 at 0.02 s (37 M steps, several seconds): at least one "t = … of …" line, none with --quiet.
   Sandbox sb;
   const std::string args = "propagate " + src + "/scenarios/verification/kepler_100.yaml --set integrator.method=rk4 "
@@ -221,7 +221,7 @@ TEST(Cli, PropagateWritesTheSpecFilesWithTheirColumns) {
 }
 
 TEST(Cli, PropagateOfAnAscentSaysWhetherItInserted) {
-  // SPEC §2: exit 1 when the run finished but failed, files still written. An ascent that
+  // Exit 1 when the run finished but failed, files still written. An ascent that
   // stops with the insertion burn fails when it never gets there, or when the burn needs more
   // propellant than it carries (it then burns what there is); the target constraints are
   // reported as `feasible` / `constraint_violation`, as `run` reports them.
@@ -338,7 +338,7 @@ TEST(Cli, FallingBodyReproducesSeedTable81) {
                           out.string() + " --set integrator.method=" + method);
     ASSERT_EQ(r.code, 0) << method << ": " << r.err;
     const auto traj = trajopt::output::parse_csv(Sandbox::slurp(out / "trajectory.csv"));
-    // seed-000 Table 8.1: v = −9.81, −49.05, −147.15, −245.25 m/s at 1, 5, 15, 25 s.
+    // Petrovic-T Table 8.1: v = −9.81, −49.05, −147.15, −245.25 m/s at 1, 5, 15, 25 s.
     const std::vector<std::pair<double, double>> table{{1, -9.81}, {5, -49.05}, {15, -147.15}, {25, -245.25}};
     for (const auto& [t, v] : table) {
       bool found = false;
@@ -370,7 +370,7 @@ TEST(Cli, OutputTimesAreSampledBesideTheGrid) {
     std::vector<double> expected{0, 1, 5, 15, 25};
     if (std::string(grid) == "7") expected = {0, 1, 5, 7, 14, 15, 21, 25};
     EXPECT_EQ(t, expected) << "grid " << grid;
-    // seed-000 Table 8.1 velocities at the requested instants
+    // Petrovic-T Table 8.1 velocities at the requested instants
     const std::vector<std::pair<double, double>> table{{1, -9.81}, {5, -49.05}, {15, -147.15}, {25, -245.25}};
     for (const auto& [tt, v] : table)
       for (const auto& row : traj.rows)

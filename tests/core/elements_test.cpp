@@ -14,7 +14,7 @@ void expect_rel(double a, double b, double rel) { EXPECT_NEAR(a, b, rel * std::m
 
 TEST(Kepler, EquationSolverResidualIsTinyForAllEccentricities) {
   // The seed's printed Newton numerator (M − E − e sinE) does not converge to a root; the
-  // corrected step must give E − e sinE = M to machine precision (seed-001 erratum 13).
+  // corrected step must give E − e sinE = M to machine precision (erratum PL-13).
   for (double e : {0.0, 0.01, 0.3, 0.7, 0.9, 0.99}) {
     for (double M : {-3.0, -1.0, 0.0, 0.1, 1.0, 2.5, 3.1, 10.0}) {
       const double E = elements::solve_kepler(M, e);
@@ -35,7 +35,7 @@ TEST(Kepler, AnomalyConversionsRoundTrip) {
 }
 
 TEST(Kepler, CartesianRoundTripTo1e12) {
-  // The digest's sample orbit (seed-001 §5.5) and a few others.
+  // A sample orbit of Petrovic-LS §8.3 and a few others.
   const elements::KeplerElements cases[] = {
       {3909.5e3, 0.05, 45 * deg, 30 * deg, 40 * deg, 25 * deg},
       {3909.5e3, 0.015347, 45 * deg, -100 * deg, 170 * deg, -120 * deg},
@@ -114,9 +114,9 @@ TEST(Spherical, HeadingUsesAtan2AndRoundTrips) {
 }
 
 TEST(Spherical, LaunchHeadingWorkedValue) {
-  // Seed-001 digest §2.3: i = 45° at δ_0 = 21° gives χ_0 = 49.237°.
+  // Petrovic-LS eq. 6.9: i = 45° at δ_0 = 21° gives χ_0 = 49.237°.
   EXPECT_NEAR(elements::launch_heading_for_inclination(45 * deg, 21 * deg) / deg, 49.237, 5e-4);
-  // And the inclination it produces: i = acos(cos δ sin χ) (seed-001 eq. 8.25).
+  // And the inclination it produces: i = acos(cos δ sin χ) (Petrovic-LS eq. 8.25).
   const double chi = elements::launch_heading_for_inclination(45 * deg, 21 * deg);
   EXPECT_NEAR(std::acos(std::cos(21 * deg) * std::sin(chi)), 45 * deg, 1e-14);
   // Numerically: launch due along χ_0 at 21° N, inertial frame, and read i from the state.
@@ -126,7 +126,7 @@ TEST(Spherical, LaunchHeadingWorkedValue) {
 }
 
 TEST(Apsides, Seed001TestVectorWithCorrectedSigns) {
-  // Seed-001 digest §2.5 formula test vector: μ = 4.283e13, R_M = 3389.5 km.
+  // Petrovic-LS eqs. 6.11–6.15 formula test vector: μ = 4.283e13, R_M = 3389.5 km.
   const double mu_s = 4.283e13, RM = 3389.5e3;
   const double r = RM + 100e3, V = 3300.0, gam = 10 * deg, a_t = 3909.5e3;
   const auto ap = elements::apsides_from_flight_state(r, V, gam, mu_s);
@@ -137,7 +137,7 @@ TEST(Apsides, Seed001TestVectorWithCorrectedSigns) {
   EXPECT_NEAR(elements::vis_viva_speed(ap.apoapsis_m, a_t, mu_s), 3419.42, 0.01);
   const double dv = elements::insertion_delta_v(ap.apoapsis_m, Va, a_t, mu_s);
   EXPECT_NEAR(dv, 421.11, 0.01);  // positive: the burn raises the speed (eq. 6.14 sign erratum)
-  // The element route a(1 ∓ e) gives the same apsides (the safer method of the digest).
+  // The element route a(1 ∓ e) gives the same apsides (the safer method, docs/model.md §11).
   const Vec3<double> rv{r, 0, 0}, vv{V * std::sin(gam), V * std::cos(gam), 0};
   const auto ae = elements::apsides_from_state(rv, vv, mu_s);
   EXPECT_NEAR(ae.periapsis_m, ap.periapsis_m, 1e-6);

@@ -44,7 +44,7 @@ TEST(Frames, LocalNeuIsOrthonormalWithNorthTowardThePole) {
 TEST(Frames, PadVelocityIsEastwardSurfaceSpeedAndZeroGroundVelocity) {
   const Vec3<double> r = site(21.0, 74.5, -600.0);
   const Vec3<double> v = frames::rotation_velocity(r, W);
-  // Independent value: eastward surface speed Ω (R + h) cos δ (seed-001 eqs. 6.16–6.17).
+  // Independent value: eastward surface speed Ω (R + h) cos δ (Petrovic-LS eqs. 6.16–6.17).
   const double expected = W * (R - 600.0) * std::cos(21.0 * deg);
   EXPECT_NEAR(norm(v), expected, 1e-12 * expected);
   EXPECT_NEAR(expected, 7.088e-5 * 3395.4e3 * 0.9335804264972017, 1e-9);  // ≈ 224.68 m/s

@@ -1,7 +1,7 @@
 #pragma once
 // Test-only forward-mode dual number (value + one derivative). It proves that every model
 // template compiles for a non-double scalar and lets tests compare exact derivatives with
-// central finite differences. Supports exactly the operations models may use (DESIGN.md).
+// central finite differences. Supports exactly the operations models may use.
 #include <cmath>
 
 namespace trajopt::testing {

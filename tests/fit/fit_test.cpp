@@ -1,4 +1,4 @@
-// Atmosphere fitting (issue 8): the sparse solvers against dense Eigen, the seed-000 model
+// Atmosphere fitting: the sparse solvers against dense Eigen, the Petrovic-T model
 // recovered from a noisy table sampled from it, continuity at joins, B-spline smoothness.
 #include <gtest/gtest.h>
 

@@ -128,7 +128,7 @@ void check_kepler(double rtol, double periods, double max_pos_rel,
   }
 }
 
-// SPEC §7 / issue 3: RKF7(8) at 1e-13 keeps the position within 1e-6 relative after 100 periods.
+// RKF7(8) at 1e-13 keeps the position within 1e-6 relative after 100 periods.
 TEST(Adaptive, KeplerRKF78_1e13_100Periods) {
   check_kepler<RKF78>(1e-13, 1.0, 1e-10);
   check_kepler<RKF78>(1e-13, 100.0, 1e-6);
@@ -248,7 +248,7 @@ TEST(Adaptive, NeverExceedsHmaxAndRespectsMaxStep) {
 
 
 // ---------------------------------------------------------------------------------------------
-// Per-block absolute tolerances (SPEC §8: |e_i| ≤ atol_i + rtol·max(|x_i|, |x_new_i|), atol_i by
+// Per-block absolute tolerances (docs/model.md §14: |e_i| ≤ atol_i + rtol·max(|x_i|, |x_new_i|), atol_i by
 // the block of component i). An 8-state system in the ascent's layout (r: 0–2, v: 3–5, m: 6) plus
 // one `other` component (7): only component D moves,
 //   x_D' = −λ x_D + A ω cos ωt,   x_D(0) = 0,
@@ -567,7 +567,7 @@ TEST(AdaptiveControl, StepBelowMinStepIsUnderflow) {
 
 // Exponent of the 8(7) pair: on x' = t⁷ DOPRI8(7)'s estimate is C·h⁸ (the 8th-order weights
 // integrate t⁷ exactly, the 7th-order ones every degree ≤ 6, so only the h⁸ term survives; C is
-// not needed). With the exponent 1/8 (seed 002 digest §5.5, erratum 14) the proposal
+// not needed). With the exponent 1/8 (erratum VB-14 of docs/model.md §12) the proposal
 // h0·safety·(atol/(C h0⁸))^{1/8} = safety·(atol/C)^{1/8} does not depend on h0: two accepted
 // first steps of different size must propose the same next step. An exponent 1/9 (1/(order+1))
 // would make them differ by 2^{1/9} (8 %), 1/7 by 2^{−1/7}.

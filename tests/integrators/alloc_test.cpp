@@ -1,4 +1,4 @@
-// No heap allocation per integration step (SPEC §9). This file replaces the global operator
+// No heap allocation per integration step. This file replaces the global operator
 // new/delete of the whole test_integrators executable with counting versions (forwarding to
 // malloc/free); counting is enabled only inside the measured regions.
 #include <gtest/gtest.h>

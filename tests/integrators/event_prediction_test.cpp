@@ -135,7 +135,7 @@ TEST(EventPrediction, AcceleratingLevelCrossingsAfterModeChanges) {
   EXPECT_LE(r.counters.steps, 2 * 12 + 1);
 }
 
-// ---- V2 (SPEC §7): every atmosphere / C_D section crossing located -------------------------
+// ---- V2 (docs/model.md §9): every atmosphere / C_D section crossing located -------------------------
 struct V2 {
   ode::AscentSystem sys;
   Eigen::Matrix<double, 7, 1> x0;

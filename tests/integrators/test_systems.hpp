@@ -87,7 +87,7 @@ struct Kepler {
       StateKind::position, StateKind::position, StateKind::position,
       StateKind::velocity, StateKind::velocity, StateKind::velocity};
   using Mode = NoMode;
-  double mu = 4.2828314e13;  // Mars (SPEC §5)
+  double mu = 4.2828314e13;  // Mars (docs/model.md §3)
   Mode initial_mode(double, const double*) const { return {}; }
   template <class S>
   void rhs(const S&, const S* x, S* dx, const Mode&) const {

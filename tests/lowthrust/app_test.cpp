@@ -1,4 +1,4 @@
-// `trajopt propagate` on the lowthrust scenarios: the SPEC §3 output files, and the pure
+// `trajopt propagate` on the lowthrust scenarios: the output files, and the pure
 // retrograde USM7 singularity reported as invalid input (exit 2, a message, nothing written).
 // The runs use DOPRI8(7): these tests are about the kind's files and errors, not the integrator.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Seed-002 verification cases (digest §6) from the real scenario files, through the
+// VandenBroeck verification cases (docs/verification.md) from the real scenario files, through the
 // `trajopt propagate` path: thrust without gravity against the analytic solutions (constant mass:
 // the seed's Table 6.1 numbers; flowing mass: the rocket equation), zero-thrust Earth and
 // Asteroid orbits against Kepler's equation, and the four propagators TSI-USM, TSI-Cartesian,

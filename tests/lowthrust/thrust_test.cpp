@@ -18,7 +18,7 @@ namespace {
 using namespace trajopt;
 using models::NaturalCubicSpline;
 
-// Seed-002 Table 7.10 (= 6.7): rows [t, F_x, F_y, F_z].
+// VandenBroeck Table 7.10 (= 6.7): rows [t, F_x, F_y, F_z].
 const std::vector<std::array<double, 4>> table_7_10{
     {0.0000000e+00, 1.3416408e-01, 0.0000000e+00, 6.7082039e-02}, {3.1557600e+07, 7.1754731e-02, 3.5877365e-03, 2.1526419e-02},
     {6.3115200e+07, 1.0502101e-01, 2.1004201e-02, 1.0502101e-01}, {9.4672800e+07, 1.2247449e-01, 6.1237244e-02, 6.1237244e-02},
@@ -95,7 +95,7 @@ TEST(VfThrust, MagnitudeIsNormOfInterpolatedVectorNeverNegative) {
     EXPECT_NEAR(f.magnitude(t, k), std::sqrt(F.x * F.x + F.y * F.y + F.z * F.z), 1e-17);
   }
   // The spline overshoots below zero between the zero rows (seed Fig. 5.8): a |F| spline would
-  // make ṁ > 0 there; the norm of the vector does not (digest §4.6).
+  // make ṁ > 0 there; the norm of the vector does not (VandenBroeck §5.5).
   EXPECT_TRUE(some_component_negative);
   // knot values are the table's
   for (std::size_t i = 0; i < table_7_10.size(); ++i) {

@@ -1,5 +1,5 @@
-// USM7 elements and conversions (seed-002 ch. 3, App. A; digest §2): published/derived reference
-// values of the digest §2.6 test orbits, round trips Kepler ↔ USM7 ↔ Cartesian to 1e-14
+// USM7 elements and conversions (VandenBroeck ch. 3, App. A): published/derived reference
+// values of the thesis's test orbits (Tables 6.8/7.1), round trips Kepler ↔ USM7 ↔ Cartesian to 1e-14
 // relative (near-circular and near-equatorial included), the direct USM7 → Cartesian map against
 // the independent Kepler → Cartesian route of core/elements.hpp, and the retrograde singularity.
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@ using trajopt::elements::KeplerElements;
 namespace usm = trajopt::usm;
 namespace el = trajopt::elements;
 
-constexpr double mu_sun = 1.32712440018e20;  // seed-002 digest §1.1
+constexpr double mu_sun = 1.32712440018e20;  // GTOC3 value (docs/model.md §10.3)
 constexpr double a_earth = 1.495960829265199e+11;
 
 KeplerElements earth() { return {a_earth, 1.671681163160e-2, 0.8854353079654e-3 * deg, 175.40647696473 * deg, 287.61577546182 * deg, 0.0}; }
@@ -52,7 +52,7 @@ void expect_state_near(const el::CartesianState& a, const el::CartesianState& b,
 }
 
 TEST(Usm, EarthOrbitMatchesDigestValues) {
-  // digest §2.6 [DERIVED] values (A.3 with μ_S); compared to 1e-13 relative.
+  // values derived by A.3 with μ_S from the thesis's elements; compared to 1e-13 relative.
   const auto u = usm::usm_from_kepler(earth(), mu_sun);
   const usm::UsmElements ref{2.9789032394743044e4, -4.8517096555566388e2, -1.1220903412487546e2, 4.3091095004290079e-6,
                              -6.4137556044169628e-6, -7.8272902760141749e-1, -6.2236265094431453e-1};
@@ -95,7 +95,7 @@ std::vector<Case> cases() {
 }
 
 TEST(Usm, DirectUsmToCartesianAgreesWithKeplerRoute) {
-  // Two independent maps from the same elements: A.3 then the digest's direct map, and the
+  // Two independent maps from the same elements: A.3 then the direct map, and the
   // perifocal route of core/elements.hpp (A.2).
   for (const auto& c : cases()) {
     SCOPED_TRACE(c.name);

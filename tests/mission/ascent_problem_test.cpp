@@ -1,5 +1,5 @@
-// mission::AscentProblem against hand-computed values: the GLOM bookkeeping of SPEC §6, the
-// insertion burn of seed-001 §2.5 (test vector, errata for eqs. 6.11/6.14), the apoapsis
+// mission::AscentProblem against hand-computed values: the GLOM bookkeeping of docs/formulation.md §3, the
+// insertion burn of Petrovic-LS §6.3.4 (test vector, errata PL-1/PL-2 for eqs. 6.11/6.14), the apoapsis
 // equality measured by Kepler's elements from the burnout state, finite failures instead of
 // exceptions, forward vs central differences, and SLSQP from the scenario's start.
 #include <gtest/gtest.h>
@@ -35,9 +35,9 @@ std::size_t seed_index(const std::string& name) {
   return static_cast<std::size_t>(std::find(n.begin(), n.end(), name) - n.begin());
 }
 
-// ---- seed-001 digest §2.5 test vector through the elements::/models:: functions -----------
+// ---- Petrovic-LS eqs. 6.11–6.15 test vector through the elements::/models:: functions -----
 TEST(InsertionBurn, Seed001TestVector) {
-  // Inputs of the digest (μ_M = 4.283e13, R_M = 3389.5 km, g0 = 9.80665, Isp = 328.6 s).
+  // Inputs of the test vector (μ_M = 4.283e13, R_M = 3389.5 km, g0 = 9.80665, Isp = 328.6 s).
   const double mu = 4.283e13, R = 3389.5e3, r = R + 100e3, V = 3300.0, gamma = 10.0 * M_PI / 180.0;
   const double a_target = 3909.5e3, m2 = 100.0, isp = 328.6;
   const auto ap = trajopt::elements::apsides_from_flight_state(r, V, gamma, mu);
@@ -58,12 +58,12 @@ TEST(AscentProblem, GlomIsPayloadInertsBurnedPropellantAndReserve) {
   x.back() = 1.75;  // any reserve inside its bounds
   const auto params = p.parameters(x.data());
   const double t1 = params[seed_index("t_1")], t2 = params[seed_index("t_2")];
-  // Typed from SPEC §6 / the scenario: 5300 N and 2700 N at Isp 328.6 s, g0 = 9.80665.
+  // Typed from docs/model.md §9 / the scenario: 5300 N and 2700 N at Isp 328.6 s, g0 = 9.80665.
   const double mdot1 = 5300.0 / (9.80665 * 328.6), mdot2 = 2700.0 / (9.80665 * 328.6);
   const double glom = 5.0 + 25.0 + 20.0 + mdot1 * t1 + mdot2 * t2 + 1.75;
   const opt::Evaluation e = p.evaluate(x.data());
   EXPECT_NEAR(e.objective * AscentProblem::objective_scale_kg, glom, 1e-9);
-  EXPECT_NEAR(mdot1, 1.6447, 1e-4);  // seed-001 digest §1.1 [DERIVED]
+  EXPECT_NEAR(mdot1, 1.6447, 1e-4);  // docs/model.md §9 (derived)
   EXPECT_NEAR(mdot2, 0.8379, 1e-4);
   const auto ev = p.ascent(x.data(), false);
   EXPECT_NEAR(ev.stage_propellant_kg[0], mdot1 * t1, 1e-9);
@@ -135,7 +135,7 @@ TEST(AscentProblem, CoastAtTheTargetApoapsisGivesZeroEqualityViolation) {
 // ---- the insertion burn is made from the propellant on board --------------------------------
 TEST(AscentProblem, SelfConsistentReserveCoversTheInsertionBurn) {
   // reserve < 0 asks evaluate_ascent for the reserve that exactly covers the burn; the burn then
-  // leaves exactly the dry mass (payload 5 kg + stage-2 inert 20 kg, SPEC §6 / the scenario).
+  // leaves exactly the dry mass (payload 5 kg + stage-2 inert 20 kg, the scenario).
   const auto s = load();
   const auto ev = trajopt::mission::evaluate_ascent(s, trajopt::mission::nominal_parameters(s), -1.0, false);
   ASSERT_TRUE(ev.reached_insertion) << ev.failure;
@@ -198,7 +198,7 @@ TEST(AscentProblem, UnreachableTargetGivesTheApoapsisMissAndAContinuedBurn) {
   ASSERT_TRUE(e.ok) << e.reason;
   EXPECT_NEAR(e.eq[0], (ev.coast_apoapsis_radius_m - ev.target_periapsis_radius_m) / 1000.0, 1e-9);  // the miss, km
   EXPECT_GT(e.eq[0], a_target * (1.0 + p.scenario().parameter("e")->value) / 1000.0);
-  // The continued burn, by hand from the state at the apoapsis (SPEC §5: ṁ from Isp 328.6 s).
+  // The continued burn, by hand from the state at the apoapsis (docs/formulation.md §3; Isp 328.6 s).
   const auto& xa = ev.propagation.pre_event_x;
   ASSERT_EQ(xa.size(), 7u);
   const double r = std::hypot(xa[0], xa[1], xa[2]), v = std::hypot(xa[3], xa[4], xa[5]);

@@ -1,4 +1,4 @@
-// `trajopt run` as users drive it (SPEC §2, §3, §6): the baseline reaches the target orbit with a
+// `trajopt run` as users drive it (docs/formulation.md): the baseline reaches the target orbit with a
 // small fixed-seed budget, results are bit-identical across runs and thread counts, SIGINT
 // writes the best so far and exits 130, an unreachable target exits 1 with status infeasible.
 #include <gtest/gtest.h>
@@ -108,7 +108,7 @@ TEST(RunCli, BaselineReachesTheTargetOrbit) {
   auto kv = summary(out);
   EXPECT_EQ(kv["status"], "ok");
   EXPECT_EQ(kv["feasible"], "true");
-  // SPEC §6 target: 460 × 580 km within 1 km, 45° ± 0.2°.
+  // The baseline target: 460 × 580 km within 1 km, 45° ± 0.2°.
   EXPECT_NEAR(std::stod(kv["final_periapsis_altitude_m"]), 460e3, 1e3);
   EXPECT_NEAR(std::stod(kv["final_apoapsis_altitude_m"]), 580e3, 1e3);
   EXPECT_NEAR(std::stod(kv["final_inclination_deg"]), 45.0, 0.2 + 1e-3);

@@ -14,8 +14,8 @@ using testing::Dual;
 
 TEST(DragCoefficient, SeedCurveKnotsSegmentsAndEnds) {
   const DragCoefficient cd;
-  EXPECT_EQ(cd.num_segments(), 6);  // the seed's 6 sections (seed-000 eq. 6.21)
-  // Knots of SPEC §5 / seed-000 digest §9.
+  EXPECT_EQ(cd.num_segments(), 6);  // the thesis's 6 sections (Petrovic-T eq. 6.21)
+  // Knots of docs/model.md §5.
   EXPECT_DOUBLE_EQ(cd.value(0.5), 0.2);
   EXPECT_DOUBLE_EQ(cd.value(1.0), 0.4);
   EXPECT_DOUBLE_EQ(cd.value(1.3), 0.57);
@@ -76,7 +76,7 @@ TEST(Drag, ZeroAtZeroGroundVelocityAndOpposesMotion) {
 TEST(Propulsion, MassFlowAndRocketEquation) {
   // ṁ = T/(g0 Isp) for the baseline stage 1 (5300 N, 328.6 s).
   EXPECT_NEAR(mass_flow(5300.0, 328.6), 5300.0 / (9.80665 * 328.6), 1e-15);
-  // Seed-001 digest §2.5 test vector: ΔV = 421.11 m/s, m2 = 100 kg → Δm_b = 12.250 kg.
+  // Petrovic-LS eq. 6.15 test vector: ΔV = 421.11 m/s, m2 = 100 kg → Δm_b = 12.250 kg.
   EXPECT_NEAR(propellant_for_delta_v(100.0, 421.11, 328.6), 12.250, 5e-4);
   // The inverse relation.
   const double m1 = 100.0 - propellant_for_delta_v(100.0, 421.11, 328.6);
@@ -137,7 +137,7 @@ TEST(Gravity, PointMassAndJ2AgainstPotentialGradient) {
 }
 
 TEST(Gravity, J2AccelerationMatchesClosedFormPointwise) {
-  // Closed form written out here (seed-001 digest §3.2 J2 = 1960.45e-6; SPEC §5 μ = 4.2828314e13,
+  // Closed form written out here (Petrovic-LS §3.2 J2 = 1960.45e-6; docs/model.md §3 μ = 4.2828314e13,
   // R = 3396.0 km), symmetric about +z:
   //   a_J2 = −(3/2) J2 μ R²/r⁵ · (x(1 − 5z²/r²), y(1 − 5z²/r²), z(3 − 5z²/r²)).
   // Catches: a wrong J2 value or reference radius in the defaults, a wrong sign, a wrong power of r,

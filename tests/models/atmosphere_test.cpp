@@ -38,12 +38,12 @@ TEST(MarsGramFit, SectionsAndBoundaries) {
 }
 
 TEST(MarsGramFit, TemperatureBoundaryValuesOfDigestTable) {
-  // Seed-000 digest §8.4 "Boundary values" (full precision), each side of every boundary.
+  // Boundary values of the full-precision fit (docs/model.md §4.1), each side of every boundary.
   struct Case { int sec; double h_km, T; };
   const Case cases[] = {{0, -0.6, 192.116}, {0, 5.04, 211.377},  {1, 5.04, 211.466},  {1, 35.53, 153.682},
                         {2, 35.53, 153.058}, {2, 75.07, 139.624}, {3, 75.07, 142.731}, {3, 170.05, 136.152},
                         {4, 200.0, 136.5},   {5, 400.0, 136.5}};
-  // Tolerance 1e-3 K: the digest prints 3 decimals, and its "153.058" at 35.53 km is a
+  // Tolerance 1e-3 K: the reference prints 3 decimals, and its "153.058" at 35.53 km is a
   // double-rounded 153.0575 (exact rational evaluation of the coefficients: 153.0574867).
   for (const auto& c : cases) EXPECT_NEAR(fit().temperature(c.h_km * 1e3, c.sec), c.T, 1e-3) << c.sec << " " << c.h_km;
   // Second method at tight tolerance: the naive power sum in long double, against Horner in double.
@@ -66,7 +66,7 @@ TEST(MarsGramFit, TemperatureBoundaryValuesOfDigestTable) {
 }
 
 TEST(MarsGramFit, SanityValuesOfDigest) {
-  // Seed-000 digest §3.4, each to half a unit of its last printed digit.
+  // docs/model.md §4.5 sanity values, each to half a unit of its last printed digit.
   EXPECT_NEAR(T_at(-0.6), 192.12, 0.005);
   EXPECT_NEAR(T_at(0.0), 194.17, 0.005);
   EXPECT_NEAR(T_at(10.0), 201.33, 0.005);
@@ -86,7 +86,7 @@ TEST(MarsGramFit, SanityValuesOfDigest) {
 }
 
 TEST(MarsGramFit, ContinuationAbove320km) {
-  // Density continuous at 320 km, then exp(−(h − 320)/25 km) with T = 136.5 K (SPEC §5).
+  // Density continuous at 320 km, then exp(−(h − 320)/25 km) with T = 136.5 K (docs/model.md §4.1).
   const double r320 = fit().density(320e3, 4);
   EXPECT_NEAR(fit().density(320e3, 5), r320, 1e-14 * r320);
   EXPECT_NEAR(fit().density(345e3, 5), r320 * std::exp(-1.0), 1e-14 * r320);

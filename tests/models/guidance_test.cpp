@@ -37,7 +37,7 @@ TEST(Guidance, AnglesLawInLocalFrame) {
 }
 
 TEST(Guidance, AngleProgramPiecewiseLinear) {
-  // SPEC §7 V1: θ = 90° for t < 10 s; 90° − 1.5°/s (t − 10 s) until 30 s; 60° after.
+  // V1 (docs/model.md §9): θ = 90° for t < 10 s; 90° − 1.5°/s (t − 10 s) until 30 s; 60° after.
   const AngleProgram p{{10.0, 30.0}, {90.0, 60.0}};
   p.validate("test");
   EXPECT_EQ(p.segment_at(5.0), 0);
@@ -52,7 +52,7 @@ TEST(Guidance, AngleProgramPiecewiseLinear) {
   EXPECT_THROW((AngleProgram{{1.0, 1.0}, {0.0, 1.0}}.validate("x")), std::invalid_argument);
 }
 
-// Seed-000 eq. 6.26: T_IB = T_z(−λ) T_y(π/2 + δ) T_z(−χ) T_y(−γ), written out.
+// Petrovic-T eq. 6.26: T_IB = T_z(−λ) T_y(π/2 + δ) T_z(−χ) T_y(−γ), written out.
 Vec3<double> seed_T_IB_times(double lam, double del, double chi, double gam, const Vec3<double>& b) {
   const double cl = std::cos(lam), sl = std::sin(lam), cd = std::cos(del), sd = std::sin(del);
   const double cx = std::cos(chi), sx = std::sin(chi), cg = std::cos(gam), sg = std::sin(gam);
@@ -65,7 +65,7 @@ Vec3<double> seed_T_IB_times(double lam, double del, double chi, double gam, con
 }
 
 TEST(Guidance, GimbalLawEqualsSeedEulerChain) {
-  // Case 2 with erratum E4 (y_B ∝ V_G × r) must agree with case 1's T_IB T_BP (seed-000 §15).
+  // Case 2 with erratum PT-E4 (y_B ∝ V_G × r) must agree with case 1's T_IB T_BP (docs/model.md §12).
   for (double lat : {-30.0, 21.0, 50.0}) {
     for (double lon : {10.0, 74.5, 200.0}) {
       for (double chi : {-120.0, 0.0, 49.237, 170.0}) {

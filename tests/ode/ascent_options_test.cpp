@@ -21,7 +21,7 @@
 #include "support/counting_allocator.hpp"
 
 // Counting global allocator for this test binary (tests/support/counting_allocator.hpp): proves the
-// RHS and switching functions do not allocate (DESIGN: no heap in the inner loop).
+// RHS and switching functions do not allocate (no heap in the inner loop).
 
 namespace trajopt::ode {
 namespace {
@@ -161,9 +161,9 @@ TEST(AscentOptions, TapeKeyIgnoresTimeEventBookkeeping) {
   EXPECT_TRUE(sys.above_fit_limit(a));
 }
 
-// ---- propagations checked against formulas typed from SPEC §5 and the seed digests ------------
+// ---- propagations checked against formulas typed from docs/model.md -----------------------
 
-// Seed-000 digest §8.5, full precision P0 … P10 of ln ρ = Σ P_i h^i (h in km MOLA, ρ in kg/m³).
+// docs/model.md §4.1, full precision P0 … P10 of ln ρ = Σ P_i h^i (h in km MOLA, ρ in kg/m³).
 constexpr long double kLogDensityP[11] = {-4.172119763435839L,     -0.096179484326282L,     1.413771036602e-3L,
                                           -9.603504536940288e-5L,  2.272923177465556e-6L,   -2.883775814622154e-8L,
                                           2.145912177247706e-10L,  -9.620258504409526e-13L, 2.558809216119519e-15L,
@@ -182,14 +182,14 @@ long double abs_log_density_terms(long double h_km) {  // Σ|P_i h^i|
 TEST(AscentPropagation, BaselineNominalAbove320kmUsesTheExponentialContinuation) {
   // scenarios/mav_baseline.yaml at its nominal parameters coasts to an apoapsis of ~430 km
   // (measured 429.6 km, 686 one-second rows above 320 km), through the end of the density fit.
-  // SPEC §5: above 320 km (an altitude event) ρ = ρ(320 km)·exp(−(h − 320 km)/25 km), T = 136.5 K. Catches: no section change at 320 km (the raw fit gives ~1e108 kg/m³ at
+  // docs/model.md §4.1: above 320 km (an altitude event) ρ = ρ(320 km)·exp(−(h − 320 km)/25 km), T = 136.5 K. Catches: no section change at 320 km (the raw fit gives ~1e108 kg/m³ at
   // 400 km), a boundary crossed inside a step or at the wrong altitude, a wrong scale height, a
   // ρ(320 km) not continuous with the fit, a temperature other than 136.5 K above the fit.
   const auto s = scenario::load_scenario(std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/mav_baseline.yaml");
   const auto ev = mission::evaluate_ascent(s, mission::nominal_parameters(s), 2.0, true);
   ASSERT_TRUE(ev.propagated) << ev.failure;
   const auto& rep = ev.propagation;
-  constexpr double R = 3396.0e3;  // SPEC §5 MOLA sphere
+  constexpr double R = 3396.0e3;  // MOLA sphere (docs/model.md §3)
   auto alt = [&](const output::TrajectoryRow& r) { return std::sqrt(r.x_m * r.x_m + r.y_m * r.y_m + r.z_m * r.z_m) - R; };
 
   // Exactly one rising crossing of 320 km, located on the boundary (altitude recomputed from x, y, z).
@@ -210,10 +210,10 @@ TEST(AscentPropagation, BaselineNominalAbove320kmUsesTheExponentialContinuation)
   }
   EXPECT_GE(rows_at_event, 1);
 
-  // ρ(320 km) from the digest polynomial (long double Horner, independent of lib's coefficients).
+  // ρ(320 km) from the published polynomial (long double Horner, independent of lib's coefficients).
   const double ln320 = static_cast<double>(log_density_poly10(320.0L));
   const double rho320 = std::exp(ln320);
-  EXPECT_NEAR(rho320, 2.66e-15, 0.005e-15);  // SPEC §5 / seed-000 digest §3.4 sanity value
+  EXPECT_NEAR(rho320, 2.66e-15, 0.005e-15);  // sanity value of docs/model.md §4.5
   // A double evaluation of ln ρ(320 km) carries rounding up to Higham's Horner bound
   // γ_2n Σ|P_i h^i| (n = 11; the terms reach 1e5 and cancel to −33.6): 2.7e-9 here. Measured for
   // lib's ρ(320 km): 4.6e-11 relative (a double Horner of the same coefficients), so the absolute
@@ -249,7 +249,7 @@ TEST(AscentPropagation, BaselineNominalAbove320kmUsesTheExponentialContinuation)
     const double a = vg / r.mach;
     const double T = a * a / (gamma * Rstar);
     EXPECT_NEAR(T, 136.5, 1e-9) << "t = " << r.t_s;  // measured ≤ 5.7e-14 K
-    // Mach ≈ 16 here: C_D = 0.3 (constant above M = 4, SPEC §5), S = 0.091 m².
+    // Mach ≈ 16 here: C_D = 0.3 (constant above M = 4, docs/model.md §5), S = 0.091 m².
     ASSERT_GT(r.mach, 4.0);
     EXPECT_NEAR(r.drag_n, r.dynamic_pressure_pa * 0.3 * 0.091, 1e-12 * r.drag_n);
   }
@@ -259,7 +259,7 @@ TEST(AscentPropagation, BaselineNominalAbove320kmUsesTheExponentialContinuation)
 
 TEST(AscentPropagation, ThrustTableWithLinearThrustAndIspBurnsTheClosedFormPropellant) {
   // No gravity (μ = 0), no drag: only the mass equation ṁ = −T(τ)/(g0 Isp(τ)) matters, with T and
-  // Isp both piecewise linear in τ (SPEC §5, thrust table with Isp column). On a segment of length
+  // Isp both piecewise linear in τ (docs/model.md §6, thrust table with Isp column). On a segment of length
   // L with T = T0 + a u, Isp = I0 + b u (u ∈ [0, s]):
   //   ∫ T/Isp du = (a/b) s + (T0 − a I0/b)/b · ln((I0 + b s)/I0)   (b ≠ 0)
   //              = (T0 s + a s²/2)/I0                              (b = 0).
@@ -351,7 +351,7 @@ TEST(AscentPropagation, J2CoastConservesEnergyAndPolarAngularMomentum) {
   // Coast (no burns, no drag) with J2 on, from an inclined 400 × ~700 km orbit, 3 revolutions.
   // J2 is a conservative, axisymmetric (about +z), time-independent field in frame I, so
   //   E = ½v² − μ/r + (μ J2 R²/(2 r³))(3z²/r² − 1)   and   h_z = x v_y − y v_x
-  // are constants of motion. Constants typed from SPEC §5 / seed-001 digest §3.2.
+  // are constants of motion. Constants typed from docs/model.md §3.
   // Catches: a J2 acceleration that is not the gradient of this potential (wrong sign, factor,
   // axis, power of r, R or J2 value), and a non-conservative integration of the coast. Teeth:
   // the point-mass energy and |h| (the J2 force is not central) are NOT conserved.

@@ -207,7 +207,7 @@ TEST(Ascent, AltitudeSectionSelectionAtEveryBoundaryBothDirections) {
 }
 
 TEST(Ascent, MachIsReevaluatedWithTheNewTemperatureAfterAnAltitudeEvent) {
-  // At 35.53 km T jumps 153.682 → 153.058 K (digest §8.4), so a_new < a_old. Choose V_G with
+  // At 35.53 km T jumps 153.682 → 153.058 K (docs/model.md §4.1), so a_new < a_old. Choose V_G with
   // M_old < 1.3 < M_new: crossing the boundary upward must move C_D to the [1.3, 2.5) segment.
   const AscentSystem sys(verification::mav_open_loop());
   const auto& atm = sys.atmosphere();
@@ -356,7 +356,7 @@ TEST(Ascent, TwoStageV2EndsInAClosedOrbitBelow320km) {
   EXPECT_LT(energy, 0.0);  // closed
   const auto ap = elements::apsides_from_state(r, v, constants::mars::mu);
   EXPECT_GT(ap.periapsis_m - R, 0.0);  // an orbit, not a suborbital arc
-  // SPEC §7: it stays below 320 km, inside the validity of the density fit.
+  // docs/model.md §9: it stays below 320 km, inside the validity of the density fit.
   EXPECT_LT(sys.altitude(res.x.data()), 320e3);
   for (const auto& e : res.events) EXPECT_EQ(e.detail.find("h=320 km"), std::string::npos) << e.detail;
   EXPECT_LT(res.mode.atmosphere_section, 5);

@@ -10,7 +10,7 @@ namespace {
 
 TEST(FallingBody, Seed000Table81) {
   const FallingBodySystem sys(verification::falling_body());
-  // Seed 000 Table 8.1: v = −9.81, −49.05, −147.15, −245.25 m/s at 1, 5, 15, 25 s.
+  // Petrovic-T Table 8.1: v = −9.81, −49.05, −147.15, −245.25 m/s at 1, 5, 15, 25 s.
   const double times[] = {1, 5, 15, 25}, v[] = {-9.81, -49.05, -147.15, -245.25};
   for (int i = 0; i < 4; ++i) {
     const auto res = testing::propagate_rk4(sys, sys.initial_state(), 0.1, times[i]);

@@ -138,7 +138,7 @@ TEST(AtomicFile, FailureNamesThePath) {
 
 namespace trajopt::output {
 TEST(ResultTables, TrajectoryColumnsAreTheSpecColumns) {
-  // SPEC §3, trajectory.csv, verbatim.
+  // trajectory.csv columns, verbatim.
   const std::string spec =
       "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,mass_kg,altitude_m,latitude_deg,longitude_deg,"
       "ground_speed_mps,flight_path_angle_deg,heading_deg,mach,dynamic_pressure_pa,drag_n,"

@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
-# Independent reference for SPEC §7 V1 (mav_open_loop) and V2 (mav_two_stage_gravity_turn).
+# Independent reference for V1 (mav_open_loop) and V2 (mav_two_stage_gravity_turn), docs/verification.md §3.
 #
-# What it is: a pure-Python re-implementation of the SPEC §5 MAV ascent model, written from
-# the project SPEC (SPEC.md §5/§7) and reference/seed-000-digest.md §3.3, §8.4-8.5, §9 ONLY. It imports
+# What it is: a pure-Python re-implementation of the MAV ascent model, written from
+# the published model description (docs/model.md §3-§5, §9: constants, fit coefficients, C_D) ONLY. It imports
 # nothing from trajopt and reads no trajopt file (no scenario, no config, no output): every
-# constant below is typed in from the SPEC/digest. It was first written by an auditor (fixed-step
+# constant below is typed in from that description. It was first written by an auditor (fixed-step
 # RK4 that stepped straight across the model's kinks, evaluating the sections from the state at
 # every RHS call); this copy keeps that physics unchanged and adds its own event location
 # (bisection on a re-taken RK4 step) so the sections are frozen within a step and switched exactly
-# on the switching surfaces, as SPEC §5 asks — this makes the reference converge at 4th order
+# on the switching surfaces, as docs/model.md §8 asks — this makes the reference converge at 4th order
 # instead of O(h) (a jump in T, hence in Mach and C_D, stepped across costs O(h) per crossing).
 #   --no-events reproduces the auditor's original stepping (sections from the state at every call);
 #   --no-kahan drops the compensated summation of the state (see COMP below).

@@ -1,5 +1,5 @@
 // Bad-input tests: every invalid scenario gives ONE ScenarioError naming the file, the line
-// and the dotted key (SPEC §4). Each case writes its files into a fresh temp dir.
+// and the dotted key. Each case writes its files into a fresh temp dir.
 #include <gtest/gtest.h>
 
 #include <iostream>

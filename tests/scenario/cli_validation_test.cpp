@@ -1,4 +1,4 @@
-// The loader's checks seen through the binary (SPEC §4): a scenario the loader rejects gives
+// The loader's checks seen through the binary: a scenario the loader rejects gives
 // exit 2, one "FILE[:LINE]: KEY: message" on stderr, and nothing written — neither the --out
 // folder nor, without --out, anything in the current directory (results/<name>/ with name ".."
 // would be the current directory itself).

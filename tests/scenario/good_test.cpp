@@ -49,7 +49,7 @@ TEST(ScenarioGood, BaselineMatchesSpec) {
   const Scenario s = load_scenario(scen("mav_baseline.yaml"));
   EXPECT_EQ(s.name, "mav_baseline");
   EXPECT_EQ(s.kind, Kind::ascent);
-  // SPEC §5/§6 inputs, typed here from the SPEC text.
+  // Model and problem inputs, typed here from docs/model.md and docs/formulation.md.
   EXPECT_EQ(s.body.mu_m3ps2, 4.2828314e13);
   EXPECT_EQ(s.body.radius_m, 3396.0e3);
   EXPECT_EQ(s.body.rotation_rate_radps, 7.088e-5);
@@ -89,7 +89,7 @@ TEST(ScenarioGood, BaselineMatchesSpec) {
   EXPECT_EQ(s.parameter("t_1")->scale, 60.0);  // default scale = upper − lower
 }
 
-// seed-000 digest §8.4–8.5 full-precision coefficients, typed here independently of the config.
+// Full-precision coefficients of docs/model.md §4.1, typed here independently of the config.
 TEST(ScenarioGood, FullPrecisionAtmosphereCoefficientsLoadExactly) {
   const Scenario s = load_scenario(scen("mav_baseline.yaml"));
   ASSERT_EQ(s.atmosphere.model, AtmosphereModel::mars_gram_2005_fit);
@@ -121,7 +121,7 @@ TEST(ScenarioGood, FullPrecisionAtmosphereCoefficientsLoadExactly) {
   EXPECT_EQ(m.upper_temperature_k, 136.5);
   EXPECT_EQ(s.atmosphere.gas.adiabatic_index, 1.35);
   EXPECT_EQ(s.atmosphere.gas.molar_mass_kgpmol, 0.04334);
-  // Independent sanity check against the digest's derived values (§3.4): T(-0.6 km) = 192.12 K
+  // Independent sanity check against derived values (docs/model.md §4.5): T(-0.6 km) = 192.12 K
   // and rho(0) = 1.5420e-2 kg/m^3 from these coefficients.
   auto poly = [](const std::vector<double>& c, double h) {
     double v = 0;
@@ -130,7 +130,7 @@ TEST(ScenarioGood, FullPrecisionAtmosphereCoefficientsLoadExactly) {
   };
   EXPECT_NEAR(poly(t[0], -0.6), 192.12, 0.005);
   EXPECT_NEAR(std::exp(poly(p, 0.0)), 1.5420e-2, 1e-6);
-  // Whitehead C_D curve (SPEC §5).
+  // Whitehead C_D curve (docs/model.md §5).
   const std::vector<CdPoint> cd = {{0.5, 0.2}, {1.0, 0.4}, {1.3, 0.57}, {2.5, 0.4}, {4.0, 0.3}};
   EXPECT_EQ(s.aerodynamics.cd_mach, cd);
 }
@@ -316,7 +316,7 @@ TEST(ScenarioGood, ToYamlDoublesRoundTripBitForBit) {
 }
 
 TEST(ScenarioGood, IniStageSectionsInTheSpecSpellingAreAccepted) {
-  // SPEC §4 writes stage arrays as [vehicle.stage.N]; the shipped twin uses [vehicle.stages.N].
+  // [vehicle.stage.N] is accepted as an alias; the shipped twin uses [vehicle.stages.N].
   std::ifstream in(scen("mav_baseline.ini"));
   std::stringstream ss;
   ss << in.rdbuf();

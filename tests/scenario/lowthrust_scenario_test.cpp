@@ -1,4 +1,4 @@
-// Scenario kind `lowthrust` (seed 002): the shipped verification files load, round-trip through
+// Scenario kind `lowthrust` (docs/model.md §10.3): the shipped verification files load, round-trip through
 // to_yaml, and every bad input gives one ScenarioError naming file, line, key and the problem.
 #include <gtest/gtest.h>
 

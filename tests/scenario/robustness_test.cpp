@@ -1,4 +1,4 @@
-// "A scenario never crashes the program" (SPEC §4): every truncation and many random byte
+// "A scenario never crashes the program": every truncation and many random byte
 // corruptions of the shipped baseline either load or raise ScenarioError — nothing else.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
-// scripts/sweep-steps, scripts/sweep-orders, scripts/sweep-tolerances and scripts/plot (issue 6
-// items 2-3) run on tiny cases with the real binary (TRAJOPT=TRAJOPT_EXE):
-//   * each sweep writes ONE merged CSV: the header once (`scenario` + the SPEC §3 cpu_times.csv
+// scripts/sweep-steps, scripts/sweep-orders, scripts/sweep-tolerances and scripts/plot run on
+// tiny cases with the real binary (TRAJOPT=TRAJOPT_EXE):
+//   * each sweep writes ONE merged CSV: the header once (`scenario` + the cpu_times.csv
 //     columns), one row per setting per scenario in list order, the scenario name in column 1,
 //     the swept value in its column, finite CPU times and errors;
 //   * two scenarios in one sweep merge into one table (header not repeated);
@@ -9,7 +9,7 @@
 //     message on stderr and leave no output file;
 //   * scripts/plot turns those CSVs and a propagate run into non-empty PNG files (skipped only if
 //     the system python3 cannot import matplotlib), and exits 2 on bad arguments.
-// CPU times are never compared (SPEC §9).
+// CPU times are never compared.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

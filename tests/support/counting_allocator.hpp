@@ -1,5 +1,5 @@
 #pragma once
-// Counting global allocator for the "no heap allocation in the inner loop" tests (SPEC §9).
+// Counting global allocator for the "no heap allocation in the inner loop" tests.
 // Include this header in exactly ONE .cpp of a test executable: it replaces the global
 // operator new/delete of that executable with malloc/free versions that count allocations
 // while a CountAllocations scope is alive on the calling thread.

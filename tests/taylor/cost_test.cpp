@@ -1,4 +1,4 @@
-// Per-step cost of TSI in RHS-evaluation equivalents (issue 4 "must show"). A measurement, not
+// Per-step cost of TSI in RHS-evaluation equivalents. A measurement, not
 // a test: disabled by default; run with --gtest_also_run_disabled_tests --gtest_filter='*Cost*'.
 #include <gtest/gtest.h>
 

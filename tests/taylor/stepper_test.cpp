@@ -1,5 +1,5 @@
 // The TSI stepper against exact solutions: decay, harmonic oscillator, two-body Kepler over 100
-// periods (issue 4 §4), order sweep, monotone convergence with tolerance, dense output, tape
+// periods, order sweep, monotone convergence with tolerance, dense output, tape
 // caching per mode, and the explicit failure on √0 at the expansion point.
 #include <gtest/gtest.h>
 
@@ -120,7 +120,7 @@ KeplerResult kepler_run(int order, double tol, double periods, StepSizeRule rule
 }
 
 TEST(TaylorStepper, KeplerHundredPeriodsToOneInTenToTheTwelve) {
-  // issue 4 §4: energy and the analytic Kepler solution < 1e-12 relative after 100 periods,
+  // Energy and the analytic Kepler solution < 1e-12 relative after 100 periods,
   // order 20–25, tolerance 1e-15.
   for (const int order : {20, 25}) {
     const KeplerResult r = kepler_run(order, 1e-15, 100);
@@ -403,7 +403,7 @@ TEST(TaylorStepper, StartFromRestIsExactWithTheOneSidedSeries) {
 // Step-size rules pinned to their formulas on systems whose Taylor coefficients are closed-form.
 // Expected values are computed here from those coefficients (long double), never from the tape:
 //   Jorba & Zou (2005, §3.3):  h = safety · min_b min( (tol_b/|X_b(K−1)|)^{1/(K−1)}, (tol_b/|X_b(K)|)^{1/K} )
-//   Scott & Martini (seed-002 digest §3.5 eq. 6.1, seed-000 digest §10.4 method B): per block the
+//   Scott & Martini (VandenBroeck eq. 6.1, docs/model.md §14): per block the
 //     root of |X_b(K−1)| h^{K−1} + |X_b(K)| h^K = tol_b (fixed point of (6.1)), h = safety · min_b.
 //   tol_b = atol_b + rtol·‖x_b‖∞ (a zero coefficient sets no limit).
 // Catches: a wrong exponent (1/K for K−1 or the reverse), the wrong coefficient pair (K−2, K−1),
@@ -496,7 +496,7 @@ TEST(TaylorStepRule, JorbaZouAndScottMartiniOnSquareGrowth) {
     const double h_sm = first_step(sm, sys, x);
     const long double root = scott_martini_root(tol_b, a, b, K);
     const double e_sm = static_cast<double>(0.9L * root);
-    // The rule stops its fixed-point iteration at a relative change < 1e-6 (seed-002 §3.5); the
+    // The rule stops its fixed-point iteration at a relative change < 1e-6 (VandenBroeck §6.2.1); the
     // map's contraction factor there is c = (1/(K−1))·b h/(a + b h), so the iterate is within
     // c/(1−c)·1e-6 of the root.
     const long double c = (b * root / (a + b * root)) / (K - 1);

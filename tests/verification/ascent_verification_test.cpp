@@ -1,4 +1,4 @@
-// SPEC §7 verification cases V1 (mav_open_loop) and V2 (mav_two_stage_gravity_turn), loaded from
+// Verification cases V1 (mav_open_loop) and V2 (mav_two_stage_gravity_turn), loaded from
 // the real scenario files and propagated through the same mission layer as `trajopt propagate`:
 //   * every adaptive method agrees with every other at tolerance 1e-12 (< 1 m, < 1 mm/s);
 //   * RK4 converges at 4th order as the step halves (error ratio ≈ 16 against DOPRI8(7) 1e-13);
@@ -13,7 +13,7 @@
 //     TSI, and the expected crossings all happen;
 //   * V2 ends in a closed orbit below 320 km, having raised the 5.04/35.53/75.07/170.05 km events;
 //   * final states and event times match tests/reference/independent_ascent.py, an independent
-//     pure-Python implementation of the SPEC §5 model.
+//     pure-Python implementation of the model (docs/verification.md §3).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -153,22 +153,22 @@ TEST(MavTwoStage, EndsInAClosedOrbitHavingStayedBelow320Km) {
 }
 
 
-// ---- Independent physics helpers (typed from SPEC §5 and reference/seed-000-digest.md, not read
-// from lib/): Mars constants, the Mars-GRAM 2005 temperature fit (§8.4), R* and γ (§3.3). --------
+// ---- Independent physics helpers (typed from the published model, docs/model.md, not read
+// from lib/): Mars constants, the Mars-GRAM 2005 temperature fit (§4.1), R* and γ (§4.5). --------
 namespace spec {
-constexpr double mu = 4.2828314e13;      // SPEC §5 [m^3/s^2]
-constexpr double radius = 3396.0e3;      // SPEC §5, MOLA sphere [m]
-constexpr double omega = 7.088e-5;       // SPEC §5 [rad/s] about +z
-constexpr double gamma = 1.35;           // digest §3.3
-constexpr double r_star = 8.3144598 / 0.04334;  // digest §3.3 [J/(kg K)]
-// Temperature-section boundaries [km MOLA], digest §8.4 Table 7.1, and the 320 km validity limit of
-// the density fit (SPEC §5), above which trajopt switches to the exponential tail (an event).
+constexpr double mu = 4.2828314e13;      // docs/model.md §3 [m^3/s^2]
+constexpr double radius = 3396.0e3;      // docs/model.md §3, MOLA sphere [m]
+constexpr double omega = 7.088e-5;       // docs/model.md §3 [rad/s] about +z
+constexpr double gamma = 1.35;           // docs/model.md §4.5
+constexpr double r_star = 8.3144598 / 0.04334;  // docs/model.md §4.5 [J/(kg K)]
+// Temperature-section boundaries [km MOLA], Petrovic-T Table 7.1, and the 320 km validity limit of
+// the density fit (docs/model.md §4.1), above which trajopt switches to the exponential tail (an event).
 constexpr std::array<double, 4> t_boundaries_km{5.04, 35.53, 75.07, 170.05};
 constexpr double fit_limit_km = 320.0;
-// C_D knots (SPEC §5, digest §9).
+// C_D knots (docs/model.md §5).
 constexpr std::array<double, 5> cd_knots{0.5, 1.0, 1.3, 2.5, 4.0};
 
-double temperature(double h_m) {  // digest §8.4 full-precision coefficients, p0, p1, ...
+double temperature(double h_m) {  // docs/model.md §4.1 full-precision coefficients, p0, p1, ...
   static const std::vector<std::vector<double>> tc{
       {1.941652034325321e2, 3.415126502921027},
       {2.220519114287426e2, -2.129543575042308, 5.776725906697e-3},
@@ -190,7 +190,7 @@ double temperature(double h_m) {  // digest §8.4 full-precision coefficients, p
 
 double altitude(const double* x) { return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) - radius; }
 
-double mach(const double* x) {  // |V − Ω×r| / sqrt(γ R* T(h)), SPEC §5
+double mach(const double* x) {  // |V − Ω×r| / sqrt(γ R* T(h)), docs/model.md §4.5
   const double gx = x[3] + omega * x[1], gy = x[4] - omega * x[0], gz = x[5];
   return std::sqrt(gx * gx + gy * gy + gz * gz) / std::sqrt(gamma * r_star * temperature(altitude(x)));
 }
@@ -231,10 +231,10 @@ std::string label(const std::vector<std::string>& sets) {
   return l;
 }
 
-// SPEC §5: a state event must be stopped on exactly, never stepped across. At every
+// docs/model.md §8: a state event must be stopped on exactly, never stepped across. At every
 // altitude_section event the altitude equals the section boundary; at every mach_section event
 // the Mach number equals the C_D knot — both recomputed here from the row's Cartesian state with
-// the SPEC/digest constants, not taken from trajopt's derived columns alone. The sequence of
+// the published constants, not taken from trajopt's derived columns alone. The sequence of
 // crossings is also the expected one (rising through every boundary the ascent reaches, in order),
 // so a run that raised no events at all cannot pass.
 TEST_P(AscentCase, StateEventsLieOnTheirSwitchingSurfaces) {
@@ -252,7 +252,7 @@ TEST_P(AscentCase, StateEventsLieOnTheirSwitchingSurfaces) {
       ASSERT_NE(row, nullptr) << label(sets) << ev.event << " at " << ev.t_s << " has no trajectory row";
       const double x[7] = {row->x_m, row->y_m, row->z_m, row->vx_mps, row->vy_mps, row->vz_mps, row->mass_kg};
       if (ev.event == "altitude_section") {
-        // the nearest digest boundary (or the 320 km limit) is the surface it must lie on
+        // the nearest fit boundary (or the 320 km limit) is the surface it must lie on
         double b = spec::fit_limit_km;
         for (double bk : spec::t_boundaries_km)
           if (std::abs(spec::altitude(x) - bk * 1e3) < std::abs(spec::altitude(x) - b * 1e3)) b = bk;
@@ -282,9 +282,9 @@ TEST_P(AscentCase, StateEventsLieOnTheirSwitchingSurfaces) {
               GetParam().c_str(), worst_dh, worst_dm, worst_dm_col);
 }
 
-// SPEC §7 V2 "ends in a closed orbit below 320 km", for every method: energy < 0 at 600 s,
+// V2 "ends in a closed orbit below 320 km" (docs/model.md §9), for every method: energy < 0 at 600 s,
 // periapsis above the surface, altitude at 600 s below 320 km, and the altitude events at the
-// digest's section boundaries (§8.4: 5.04, 35.53, 75.07, 170.05 km) DID occur, each once and
+// fit's section boundaries (5.04, 35.53, 75.07, 170.05 km) DID occur, each once and
 // rising, so "no event at 320 km" means the ascent really stayed below the fit's limit.
 TEST(MavTwoStage, ClosedOrbitBelow320KmWithEveryAltitudeEventRaised) {
   for (const auto& sets : all_methods()) {
@@ -372,9 +372,9 @@ TEST_P(AscentCase, AllIntegratorsAgreeTightlyOnTheFinalState) {
   EXPECT_LT(velocity_diff(finals[2], finals[3]), v2 ? PAIR_V_V2 : PAIR_V_V1);
 }
 
-// Final state against an independent pure-Python re-implementation of the SPEC §5 model
+// Final state against an independent pure-Python re-implementation of the model
 // (tests/reference/independent_ascent.py: RK4 with its own event location, constants typed from
-// SPEC/digest, nothing read from trajopt). Numbers below are its output for
+// the published model, nothing read from trajopt). Numbers below are its output for
 //   python3 tests/reference/independent_ascent.py v1 0.005
 //   python3 tests/reference/independent_ascent.py v2 0.005
 // Trajopt side: DOPRI8(7) at 1e-14 and TSI order 25 at 1e-15, absolute tolerances 1e-10 m,

@@ -1,4 +1,4 @@
-// SPEC §7 `kepler` from the real scenario files: after one and 100 periods the propagated state
+// `kepler` (docs/model.md §9) from the real scenario files: after one and 100 periods the propagated state
 // matches the analytic Kepler solution, and the orbital energy is conserved.
 #include <gtest/gtest.h>
 
@@ -40,7 +40,7 @@ TEST(KeplerScenario, OnePeriodRkf78) {
 }
 
 TEST(KeplerScenario, HundredPeriodsRkf78At1e13) {
-  // Issue 3: position error < 1e-6 relative after 100 periods with RKF7(8) at 1e-13.
+  // Position error < 1e-6 relative after 100 periods with RKF7(8) at 1e-13.
   const auto o = run("kepler_100.yaml", {"integrator.method=rkf78", "integrator.tolerance=1e-13"});
   std::printf("  kepler 100 periods RKF7(8) 1e-13: position %.3e, velocity %.3e, energy %.3e (relative)\n",
               o.position_rel_error, o.velocity_rel_error, o.energy_rel_error);

@@ -1,12 +1,12 @@
-// ORACLE (issue 4 item 4): the seeds' hand-derived recurrence set for Cartesian case 2
-// (seed-000 digest §4–§5, eqs. 6.1–6.51, Table D.2) with its errata corrected —
+// ORACLE: the hand-derived recurrence set of Petrovic-T for Cartesian case 2
+// (eqs. 6.1–6.51, Table D.2) with its errata corrected (docs/model.md §12) —
 //   E4  ĵ = (V_G × r)/‖V_G × r‖ (w_{4,16..18} = V_G × r), k̂ = î × ĵ;
 //   E5  C_7 = C_2 C_6 − C_3 C_5 (w_{4,14}, not w_{4,16});
 //   E6  drag numerator w_{4,35} = w_{27,19}/x_7;
 //   E13 every product of series is a Cauchy product, constants enter at order 0 only
 //       (w_{27,1}(0) = h = r − R_MOLA, in km, W1);
 //   W2  the powers h^n by repeated Cauchy products (no power recurrence at h = 0)
-// — coded directly with the elementary Jorba–Zou formulas (digest §7.2, eqs. 6.82–6.88),
+// — coded directly with the elementary Jorba–Zou formulas (Petrovic-T eqs. 6.82–6.88),
 // including the seeds' auxiliary equations x_8 = |r|², x_9 = x_8^{3/2} for gravity, must give the
 // same Taylor coefficients as the tape traced from the model code, to round-off, up to order 30.
 // Case: drag in one fixed C_D section (1.3 ≤ M < 2.5, linear) and temperature section 2 (5.04–
@@ -32,7 +32,7 @@ namespace {
 constexpr int K = 30;
 using Ser = std::array<double, K + 1>;
 
-// ---- the elementary rules, at order k only (digest §7.2) ----
+// ---- the elementary rules, at order k only (Petrovic-T eqs. 6.82–6.88) ----
 double mul(const Ser& f, const Ser& g, int k) {  // eq. 6.83
   double s = 0;
   for (int j = 0; j <= k; ++j) s += f[j] * g[k - j];

@@ -1,5 +1,5 @@
 // TSI verification from the real scenario files, through the same mission layer as
-// `trajopt propagate` (issue 4 item 4):
+// `trajopt propagate`:
 //   * kepler / kepler_100: energy and the analytic Kepler solution after 1 and 100 periods;
 //   * V1 (mav_open_loop) and V2 (mav_two_stage_gravity_turn): TSI of orders 10…30 agrees with
 //     DOPRI8(7) at 1e-13 to < 1 m / < 1 mm/s, with and without drag; the start from rest is exact
@@ -94,7 +94,7 @@ KeplerErrors kepler_errors(const std::string& file, int order, double tol) {
 }
 
 TEST(TsiKepler, OnePeriodAndHundredPeriodsToOneInTenToTheTwelve) {
-  // issue 4 §4: energy and the analytic solution < 1e-12 relative after 1 and 100 periods at
+  // Energy and the analytic solution < 1e-12 relative after 1 and 100 periods at
   // orders 20–25 (rtol 1e-16, so the step size is set by round-off, not by truncation).
   // Measured 2026-12-13 with the extended low orders (TaylorOptions::extended_low_orders, auto at
   // this tolerance): 100 periods, orders 20/22/25: position 3.4e-13 / 3.8e-13 / 1.5e-15.

@@ -313,11 +313,11 @@ class FixedStepper : public detail::RkBase<Sys, Tableau> {
   double step_s_;
 };
 
-// Adaptive embedded pair. Error test per component (SPEC §8, stepper.hpp):
+// Adaptive embedded pair. Error test per component (docs/model.md §14, stepper.hpp):
 //   |e_i| ≤ atol_i + rtol·max(|x_i|, |x_new_i|),  e = h Σ (b_j − bhat_j) k_j,
 // atol_i from ToleranceSettings by Sys::state_kinds[i]. Controller (elementary, on the max-norm
 // ratio r = max_i |e_i|/tol_i):  h_new = h·clamp(safety·r^(−1/(q+1)), min_shrink, max_growth),
-// q = T::order_low (the estimate is O(h^(q+1)); seed 002 digest §5.5 / erratum 14: 1/8 for
+// q = T::order_low (the estimate is O(h^(q+1)); erratum VB-14 of docs/model.md §12: 1/8 for
 // 8(7)); no growth right after a rejection; h clamped to [min_step_s, max_step_s]. The first
 // rejection after reset() may shrink below min_shrink (down to 0.01, see reject_factor()).
 // Failures: h below min_step_s needed → step_underflow; NaN/Inf in k1 or (after shrinking to

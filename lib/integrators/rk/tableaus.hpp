@@ -1,5 +1,5 @@
 #pragma once
-// Butcher tableaus of the explicit Runge–Kutta methods of SPEC §8.
+// Butcher tableaus of the explicit Runge–Kutta methods of docs/model.md §14.
 //
 // Every tableau is a type with static constexpr members, so a stepper can unroll its stage
 // loops at compile time and skip the zero coefficients (`if constexpr (a[i][j] != 0)`):
@@ -18,7 +18,7 @@ namespace trajopt::integrators::rk {
 // (the error estimate |x_high − x_low| is then a pessimistic bound of the actual local error).
 enum class Propagated { high, low };
 
-// Classical RK4 (seed 002 digest §5.6, seed 001 digest §8.4). No embedded solution.
+// Classical RK4. No embedded solution.
 struct RK4 {
   static constexpr std::string_view name = "rk4";
   static constexpr int stages = 4;
@@ -36,7 +36,7 @@ struct RK4 {
   static constexpr double bhat[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
 };
 
-// Fehlberg 4(5), NASA TR R-316 (1969); coefficients as in seed 001 digest §8.4.
+// Fehlberg 4(5), NASA TR R-316 (1969).
 // b = 5th-order weights, bhat = 4th-order weights. Fehlberg tuned the pair to propagate the
 // 4th-order solution; we propagate the 5th by default (local extrapolation: more accurate per
 // step at no cost); Propagated::low gives the classical scheme.
@@ -102,7 +102,7 @@ struct RKF78 {
                                       0.0};
 };
 
-// RK8(7)13M, Prince & Dormand, J. Comput. Appl. Math. 7 (1981) 67–75 (seed 002 digest §5.5;
+// RK8(7)13M, Prince & Dormand, J. Comput. Appl. Math. 7 (1981) 67–75 (as in VandenBroeck;
 // Tudat's rungeKutta87DormandPrince; NOT Hairer's DOP853). The published coefficients are
 // rational approximations (≈18 digits) of the optimised irrational values; the order
 // conditions therefore hold to ~1e-18, which the tableau test checks. b = 8th order (the

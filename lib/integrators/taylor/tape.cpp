@@ -432,7 +432,7 @@ Var acos(const Var& a) {
 Var pow(const Var& a, double e) {
   if (a.is_constant()) return std::pow(a.constant_value(), e);
   // Small integer exponents as products: exact at a zero base, where the general power
-  // recurrence (which divides by a[0]) fails — seed-000 digest erratum W2.
+  // recurrence (which divides by a[0]) fails — erratum PT-W2 of docs/model.md §12.
   if (e == 0.0) return Var(1.0);
   if (e == 1.0) return a;
   if (e == 2.0) return square(a);

@@ -1,5 +1,5 @@
 #pragma once
-// Tracing scalar and expression tape for Taylor series integration (DESIGN.md, "the one idea").
+// Tracing scalar and expression tape for Taylor series integration (docs/model.md §14).
 //
 // Evaluating a model template with S = taylor::Var inside a `Recording` appends one node per
 // elementary operation to the active `Tape`. The tape is a flat, topologically ordered array:
@@ -22,7 +22,7 @@
 //    asin, acos record their derivative denominators (1 + x², x² + y², √(1 − x²)) before them.
 //  * pow(x, n) for integer |n| ≤ 4 is expanded into squares/products (and one reciprocal for
 //    n < 0), pow(x, ±0.5) into sqrt: the general power recurrence divides by the base, so a base
-//    that is exactly 0 (an altitude crossing 0 km, seed-000 digest erratum W2) must not use it.
+//    that is exactly 0 (an altitude crossing 0 km, erratum PT-W2 of docs/model.md §12) must not use it.
 //  * No comparisons exist on Var: piecewise models choose their piece through the Mode, outside
 //    the traced code (ode/hybrid_system.hpp).
 //

@@ -16,10 +16,10 @@
 // force tiny steps; block_norms = false gives tol_i = atol_i + rtol·|x_i| per component):
 //   * jorba_zou (default; Jorba & Zou 2005 §3.3):
 //       h = safety · min_b min( (tol_b/|X_b(K−1)|)^{1/(K−1)}, (tol_b/|X_b(K)|)^{1/K} )
-//   * scott_martini (the seeds' rule; seed-000 digest §10.4 method B, seed-002 digest §3.5
-//     eq. 6.1): per block, the fixed point h = (tol_b / (|X_b(K−1)| + h|X_b(K)|))^{1/(K−1)}
+//   * scott_martini (the rule of Petrovic-T's code and VandenBroeck eq. 6.1, docs/model.md §14):
+//     per block, the fixed point h = (tol_b / (|X_b(K−1)| + h|X_b(K)|))^{1/(K−1)}
 //     (relative change < 1e-6), then h = safety · min_b h_b.
-//   The estimate is a-priori (as in the seeds); safety = StepControl::safety; h is capped by
+//   The estimate is a-priori (as in the sources); safety = StepControl::safety; h is capped by
 //   h_max and StepControl::max_step_s.
 // Optional a-posteriori check (TaylorOptions::step_check = defect): the defect of the step's
 // polynomial p at its end, δ = p'(h) − f(t + h, p(h)) (one double RHS call), estimates the local

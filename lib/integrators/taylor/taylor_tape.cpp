@@ -593,7 +593,7 @@ template <class T, int KC>
       case Op::shift:
       case Op::rsub: y[k] = post(n, k, unary(n.op, n.c, k, a[k])); break;
       case Op::mul: {
-        // Cauchy product (seed-000 digest eq. 6.83).
+        // Cauchy product (Petrovic-T eq. 6.83).
         y[k] = post(n, k, conv<KC, 0, KC>(a, b, k, std::max(0, k - n.db), std::min(k, n.da)));
         break;
       }

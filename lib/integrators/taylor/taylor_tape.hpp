@@ -1,6 +1,6 @@
 #pragma once
 // Taylor coefficients over a recorded tape (tape.hpp), order by order (Jorba & Zou 2005;
-// seed-002 digest §3.9, seed-000 digest §7). Notation a[k] = a^(k)(t0)/k!.
+// docs/model.md §14). Notation a[k] = a^(k)(t0)/k!.
 //
 // The tape's inputs are t, x_0, …, x_{N−1}; its first N outputs are dx/dt, the remaining ones
 // are "observed" functions (switching functions g_i, or anything a test wants to expand).
