@@ -21,7 +21,7 @@ foreach(dir ${TEST_DIRS})
 endforeach()
 
 # Benchmarks (Google Benchmark): every tests/benchmarks/<name>.cpp is one program bench_<name>.
-# They are measurements, not tests: ctest does not run them (see README, "Benchmarks").
+# They are measurements, not tests: ctest does not run them (docs/performance.md).
 if(TRAJOPT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)

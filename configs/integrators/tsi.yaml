@@ -8,4 +8,4 @@ integrator:
   atol_velocity_mps: 1.0e-9
   atol_mass_kg: 1.0e-9
   tsi_step_rule: jorba_zou
-  tsi_step_check: none   # or defect: a-posteriori check of every step (README)
+  tsi_step_check: none   # or defect: a-posteriori check of every step (docs/model.md §14)

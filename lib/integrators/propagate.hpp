@@ -620,15 +620,15 @@ class Propagator {
   // Result: 12 + 3 RHS calls per event located from a re-step, ~0–5 from a step end, instead of
   // ~40. Anything unusual
   // (guess outside the step, flat or non-finite g, correction too large) returns 0 and the
-  // caller falls back to bracket_root() on state_at() — the previous, slower path. Steppers
+  // caller falls back to bracket_root() on state_at(), the slower path. Steppers
   // whose state_at() is cheap (TSI: its Taylor polynomial; no `stages`) always use that path.
   static constexpr bool costly_state_at = requires { St::stages; };
   // Longest RK4 hop of the Newton location, as a fraction of the step h it starts from. The
   // hop's local error is ~|x|(d/T)^5/120 for a solution with time scale T, while the step's own
   // is ~|x|·rtol with h/T ≈ rtol^(1/8) for an 8(7) pair (0.056 at 1e-10, 0.032 at 1e-12): at
   // d = 0.01·h that is 5e-19·|x| (1e-10) and 3e-20·|x| (1e-12), far below the step's error
-  // for rtol ≥ 1e-15. (The earlier 1e-3·h limit made a prediction that landed 0.007 s short
-  // of a crossing cost another full step.)
+  // for rtol ≥ 1e-15; a smaller limit makes a prediction that lands just short of a crossing
+  // cost another full step.
   static constexpr double hop_fraction = 1e-2;
   // ... and the RK steppers expose the slopes at both ends of their last step.
   static constexpr bool fast_rk =

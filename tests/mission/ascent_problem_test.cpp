@@ -333,7 +333,7 @@ TEST(AscentProblem, SlsqpFromAnApoapsisBeyondTheEndTimeClosesOnTheTarget) {
   // The nominal ascent with the end time cut to 1400 s, before its apoapsis (≈ 1660 s): the
   // predicted apoapsis misses the target periapsis radius by 72 km. Feasible points must reach
   // their apoapsis by 1400 s, a boundary SLSQP meets from the predicted side, where it may stall
-  // (how close it gets depends on its path: 1 m to 0.5 km measured); the old flat penalty left it
+  // (how close it gets depends on its path: 1 m to 0.5 km measured); a flat penalty would leave it
   // at the start, failed. So: no failure, and the miss cut by more than an order of magnitude.
   const auto s = load({"propagation.max_time_s=1400"});
   const AscentProblem p(s);

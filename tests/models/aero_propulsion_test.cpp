@@ -142,7 +142,7 @@ TEST(Gravity, J2AccelerationMatchesClosedFormPointwise) {
   //   a_J2 = −(3/2) J2 μ R²/r⁵ · (x(1 − 5z²/r²), y(1 − 5z²/r²), z(3 − 5z²/r²)).
   // Catches: a wrong J2 value or reference radius in the defaults, a wrong sign, a wrong power of r,
   // the symmetry axis on x or y instead of z, swapped 1/3 factors between the xy and z components
-  // (the old check was 5e-3 on |a| and a gradient of a potential from the same header).
+  // (a check against a gradient of a potential from the same header would not be independent).
   const double mu = 4.2828314e13, R = 3396.0e3, J2 = 1960.45e-6;
   GravityModel pm;  // defaults: point mass
   GravityModel g;

@@ -324,7 +324,7 @@ const std::vector<std::string>& tight_atol() {
                                           "integrator.atol_mass_kg=1e-12"};
   return a;
 }
-// Cross-integrator limits, ~20x the spread measured (2026-12, Release -O2) with the settings of
+// Cross-integrator limits, ~20x the spread measured (Release -O2) with the settings of
 // AllIntegratorsAgreeTightlyOnTheFinalState (rtol 1e-13, tight_atol()):
 //   V1 all four: 1.0e-8 m, 6.6e-10 m/s (RKF7(8) is the outlier); DOPRI8(7) vs TSI: 7.8e-10 m, 3.6e-12 m/s
 //   V2 all four: 2.4e-6 m, 9.0e-9 m/s (RKF7(8) again; the other three within 3.5e-7 m);

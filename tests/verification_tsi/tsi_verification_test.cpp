@@ -96,9 +96,9 @@ KeplerErrors kepler_errors(const std::string& file, int order, double tol) {
 TEST(TsiKepler, OnePeriodAndHundredPeriodsToOneInTenToTheTwelve) {
   // Energy and the analytic solution < 1e-12 relative after 1 and 100 periods at
   // orders 20–25 (rtol 1e-16, so the step size is set by round-off, not by truncation).
-  // Measured 2026-12-13 with the extended low orders (TaylorOptions::extended_low_orders, auto at
+  // Measured with the extended low orders (TaylorOptions::extended_low_orders, auto at
   // this tolerance): 100 periods, orders 20/22/25: position 3.4e-13 / 3.8e-13 / 1.5e-15.
-  // Without them the order-25 error was 4.5e-12 (energy 7.8e-15): the rounding of the lowest
+  // Without them the order-25 error is 4.5e-12 (energy 7.8e-15): the rounding of the lowest
   // coefficients repeats from orbit to orbit (the same 818 steps taken by hand give the same
   // error, so not the driver; shorter steps shrink it only as ~h³, so not truncation).
   for (const int order : {20, 22, 25}) {

@@ -73,12 +73,10 @@ bool same_mode(const Mode& a, const Mode& b) {
 // * each k_j value is loaded once per combination and the partial sum stays in a register;
 // * the stages are a serial dependency chain (stage I needs k_{I−1}); in this form the newest
 //   slope enters last with one multiply-add between it and the next RHS call, while the older
-//   terms are summed during the previous RHS evaluation (out-of-order execution overlaps them).
-//   The earlier form x + h·(Σ a_Ij k_j) put add, multiply, add on that critical path.
-// The previous implementation (an Eigen accumulator member, one `acc += a·k_j` per coefficient)
-// was moreover compiled into one out-of-line call per coefficient, the accumulator going through
-// memory each time: fewer instructions than odeint, but ~1.2–1.4× slower on Kepler.
-// Results differ from that form by round-off only (the same sums, associated differently).
+//   terms are summed during the previous RHS evaluation (out-of-order execution overlaps them);
+//   the form x + h·(Σ a_Ij k_j) would put add, multiply, add on that critical path.
+// * no accumulator member: an `acc += a·k_j` per coefficient goes through memory each time.
+// (Cost: docs/performance.md §8.)
 template <ode::HybridSystem Sys, class T>
 class StageEngine {
  public:
@@ -430,12 +428,10 @@ class EmbeddedStepper : public detail::RkBase<Sys, Tableau> {
   // Shrink factor after a rejected trial: safety·r^(−1/(q+1)) within [min_shrink, 1], except
   // for the first rejection after reset() (an event): that proposal was made in the old mode,
   // so the shrink limit (a guard against noisy estimates in smooth running) does not apply and
-  // the factor is limited to [0.01, 1] only. V2 second-stage ignition at 480 s, rtol 1e-12:
-  // r = 5.8e5 at h = 50 s; the 0.2 limit cost a second rejection (10 s: r = 1.24, 8.8 s: 0.48).
-  // (Measured and not adopted: a rejection exponent other than 1/(q+1), or the order estimated
-  // from two rejected trials. Rejections on the kink-crossing V2 are steps straddling a C_D or
-  // atmosphere kink, where the error is ~binary in h; RHS counts moved by ±15% at random across
-  // rtol 1e-9…1e-13 with any such rule.)
+  // the factor is limited to [0.01, 1] only (an ignition can make the first trial's error ratio
+  // ~1e5, and the 0.2 limit then costs a second rejection). Other rejection rules (another
+  // exponent, an order estimated from two rejected trials) were tried and not adopted: where a
+  // step straddles a C_D or atmosphere kink the error is ~binary in h (docs/performance.md §8).
   double reject_factor(double ratio, bool again) const {
     const double f = ctl_.safety * std::pow(ratio, -exponent);
     const double lo = fresh_ && !again ? std::min(0.01, ctl_.min_shrink) : ctl_.min_shrink;

@@ -116,14 +116,9 @@ std::uint64_t fnv1a(const std::string& s) {
 }  // namespace
 
 // Kernel size: every sum unrolled while the kernel has at most kMaxUnrolledKernelTerms terms in
-// all, else sums of more than 8 terms as loops. Measured (min of 5, thread CPU): unrolled, the
-// 25-instruction low-thrust Cartesian kernels at orders 12–16 (≈ 1 000–2 000 terms) take the
-// 10-year propagation from 0.12 to 0.07 ms, but the 43-instruction USM7 kernel at order 16 and
-// the ascent's ~90-instruction kernels at order 20 (≈ 10 000 terms) were no faster than the
-// interpreter; with loops for the long sums the ascent at order 20 goes 0.27 → 0.23 ms. (With
-// -Os and lane sums, re-measured: no threshold between 3000 and unlimited, nor loops from 8, 12,
-// 16 or 24 terms, changed the low-thrust USM7/Cartesian kernels at orders 13–20 by more than
-// noise; fully unrolled V2 order-20 kernels were slower and took 80 s instead of 61 s to compile.)
+// all, else sums of more than 8 terms as loops: small kernels gain from full unrolling, large
+// ones (the ascent's at order 20, ≈ 10 000 terms) only lose instruction-cache and compile time
+// (measurements: docs/performance.md §8).
 constexpr long kMaxUnrolledKernelTerms = 3000;
 
 std::string TaylorTape::kernel_source() const {

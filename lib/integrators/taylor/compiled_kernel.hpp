@@ -3,9 +3,8 @@
 // one order written out as straight-line C++ (TaylorTape::kernel_source), compiled once by the
 // system C++ compiler into a shared object and loaded with dlopen — what heyoka does with LLVM,
 // here with the compiler every build machine has. Every coefficient then sits at a constant
-// address and no instruction is dispatched: a step of the 10-year low-thrust Cartesian case at
-// order 12 costs ≈ 0.44 µs instead of ≈ 0.9 µs interpreted (README). Compiled with -Os: GCC's
-// -O2 scheduling made these long straight-line functions slower (and slower to compile).
+// address and no instruction is dispatched (cost: docs/performance.md §5). Compiled with -Os:
+// GCC's -O2 scheduling of these long straight-line functions is slower to run and to compile.
 //
 // The kernel does the very arithmetic of the interpreter (TaylorTape::run_pass: the same terms
 // in the same order and lanes, the same reciprocals, the same degree bounds), so its

@@ -464,9 +464,8 @@ inline T TaylorTape::post(const InstrT<T>& n, int k, T v) {
 // sin/cos and the square of tan, of which only orders < k are read. Terms that are zero by the
 // degree bounds are skipped (header comment): j ≤ d(a) for a[j], k − j ≤ d(b) for b[k − j].
 // The recurrences of pow, exp, log and the trigonometric functions at order k: out of line and
-// with run-time loops, so the unrolled passes stay small (they are rare in the models' tapes;
-// unrolling them too made the order-20/30 passes of the ascent slower, by instruction-cache
-// misses).
+// with run-time loops, so the unrolled passes stay small (they are rare in the models' tapes,
+// and unrolled they cost instruction-cache misses in the long passes).
 template <class T>
 [[gnu::noinline]] TaylorStatus TaylorTape::transcendental(const InstrT<T>& n, int k) {
   const T dk = static_cast<T>(k);
@@ -670,11 +669,9 @@ template <class T, int KC>
 }
 
 // Orders 0..kMaxUnrolledOrder of the double pass run with a compile-time order (run_pass_at<double, k>),
-// higher ones and the long-double pass with the order as a run-time value. Measured on the
-// ascent's 12 modes (bench_tsi_expand, one expansion of every mode; caps 8…40 tried): the cap 12
-// takes 20–25 % off an order-10 expansion and 10–15 % off order 20, and leaves order 30 as it
-// was; unrolled passes above order ~12 were slower than the loops (more code per expansion than
-// the instruction caches hold), so they are not instantiated.
+// higher ones and the long-double pass with the order as a run-time value: unrolled passes above
+// order ~12 hold more code per expansion than the instruction caches do, so they are not
+// instantiated (the cap's measured effect: docs/performance.md §8).
 template <class T>
 TaylorStatus TaylorTape::run_pass(int k, const std::vector<InstrT<T>>& program) {
   if constexpr (std::is_same_v<T, double>) {

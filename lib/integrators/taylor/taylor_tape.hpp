@@ -65,15 +65,13 @@ namespace trajopt::taylor {
 
 // Sums of the recurrences (convolutions Σ a[j]·b[k−j] and the like) are formed in this many
 // interleaved lanes, added pairwise at the end (taylor_tape.cpp, lane_sum) — by the interpreter
-// and by the compiled kernels alike, so both give the same coefficients bit for bit. Measured
-// (10-year low-thrust case, Cartesian, compiled, min of 5): 4 lanes take 7–9 % off a propagation
-// at orders 12–16 against one running sum; 2 and 8 lanes were no better.
+// and by the compiled kernels alike, so both give the same coefficients bit for bit. Lanes break
+// the chain of dependent additions (the choice of 4: docs/performance.md §8).
 inline constexpr int kSumLanes = 4;
 // Divisions: the quotient, reciprocal and square-root recurrences divide every order by the
 // same order-0 coefficient; they multiply by its reciprocal instead (1/b₀, −1/a₀, ½/s₀ — in the
 // kernels computed once per expansion, off the chain of dependent operations that runs from one
-// order to the next). Measured on the compiled 10-year low-thrust Cartesian case: 11–13 % off a
-// propagation at orders 12–15 (two square roots and two reciprocals per order on that chain).
+// order to the next; docs/performance.md §8).
 
 enum class TaylorStatus {
   ok,
