@@ -1,6 +1,6 @@
-// scripts/sweep-steps, scripts/sweep-orders, scripts/sweep-tolerances and scripts/plot (issue 6
-// items 2-3) run on tiny cases with the real binary (TRAJOPT=TRAJOPT_EXE):
-//   * each sweep writes ONE merged CSV: the header once (`scenario` + the SPEC §3 cpu_times.csv
+// scripts/sweep-steps, scripts/sweep-orders, scripts/sweep-tolerances and scripts/plot run on
+// tiny cases with the real binary (TRAJOPT=TRAJOPT_EXE):
+//   * each sweep writes ONE merged CSV: the header once (`scenario` + the cpu_times.csv
 //     columns), one row per setting per scenario in list order, the scenario name in column 1,
 //     the swept value in its column, finite CPU times and errors;
 //   * two scenarios in one sweep merge into one table (header not repeated);
@@ -16,7 +16,7 @@
 //     table is plotted against |ΔGLOM| per optimisation (the Markdown tables reject it);
 //   * scripts/compare-heyoka finds heyoka in a venv whatever is first on PATH, or says how to
 //     create one, and aligns its table.
-// CPU times are never compared (SPEC §9).
+// CPU times are never compared.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
