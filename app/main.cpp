@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
       ->required();
   fit_cmd->add_option("--out", fit.out, "atmosphere YAML to write (default <table stem>_fit.yaml)");
   fit_cmd->add_option("--report", fit.report, "fit report CSV (default <out stem>_report.csv)");
-  fit_cmd->add_option("--model", fit.model, "polynomial (seed 000 sections, exp(poly)) | bspline (cubic, C2)")
+  fit_cmd->add_option("--model", fit.model, "polynomial (the published fit's sections, exp(poly)) | bspline (cubic, C2)")
       ->check(CLI::IsMember({"polynomial", "bspline"}));
   fit_cmd->add_option("--continuity", fit.continuity, "polynomial sections: none | value | slope")
       ->check(CLI::IsMember({"none", "value", "slope"}));

@@ -46,7 +46,7 @@ std::string header_comment(const AtmosphereFit& fit, const EmitInfo& info) {
 }
 
 const char* gas_block =
-    "  gas:                                     # seed-000 code values (digest §3.3); not fitted\n"
+    "  gas:                                     # the Petrovic-T code values (docs/model.md §4.5); not fitted\n"
     "    adiabatic_index: 1.35\n"
     "    molar_mass_kgpmol: 0.04334\n"
     "    universal_gas_constant_jpmolk: 8.3144598\n";

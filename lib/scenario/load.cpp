@@ -1151,7 +1151,7 @@ Scenario scenario_from_tree(const Node& root) {
     if (r.has("ascent_parameters")) {
       for (const char* k : {"burns", "guidance"})
         r.forbid(k, "not allowed together with ascent_parameters (the parameters define the "
-                    "burns and guidance phases of SPEC §6)");
+                    "burns and guidance phases, docs/formulation.md)");
       sc.ascent_parameters =
           read_parameters(r.sub("ascent_parameters"), sc.vehicle, sc.body, sc.target);
       for (const auto& p : sc.ascent_parameters) n_active += p.active ? 1 : 0;
