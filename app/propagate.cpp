@@ -94,6 +94,8 @@ int run_propagate(const PropagateOptions& o) {
     return exit_usage;
   }
   if (!output_dir_usable("propagate", output_dir(o.common, sc))) return exit_usage;
+  const std::optional<mission::KernelWarmup> kernels = warm_up_kernels(sc, o.common, "propagate");  // before the clock
+  if (!kernels) return exit_usage;
   const double wall0 = wall_seconds();
   StopSignals signals;
   mission::PropagationReport rep;
@@ -132,6 +134,7 @@ int run_propagate(const PropagateOptions& o) {
     return exit_usage;
   }
   add_propagation_summary(summary, sc, rep, wall_seconds() - wall0);
+  add_kernel_summary(summary, sc, *kernels);
   const bool interrupted = rep.status == integrators::PropagationStatus::interrupted;
   if (interrupted) summary.set("status", "interrupted");  // the files show how far it got
   const std::filesystem::path out = output_dir(o.common, sc);

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "mission/ascent_optimisation.hpp"
@@ -59,6 +60,8 @@ int run_optimise(const RunOptions& o) {
     return exit_usage;
   }
   if (!output_dir_usable("run", output_dir(o.common, sc))) return exit_usage;
+  const std::optional<mission::KernelWarmup> kernels = warm_up_kernels(sc, o.common, "run");  // before the clock
+  if (!kernels) return exit_usage;
   const double wall0 = wall_seconds(), cpu0 = mission::process_cpu_seconds();
   const auto& opt = sc.optimiser;
 
@@ -109,6 +112,7 @@ int run_optimise(const RunOptions& o) {
   summary.set("wall_s", wall_s);
   summary.set("mbh_wall_s", res.wall_s);
   add_integrator_summary(summary, sc);
+  add_kernel_summary(summary, sc, *kernels);
   summary.set("seed", std::to_string(opt.seed));
   summary.set("chains", static_cast<long long>(opt.chains));
   summary.set("threads", static_cast<long long>(o.common.threads));

@@ -131,7 +131,8 @@ void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario&
 
 void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario& s,
                              const mission::PropagationReport& rep, double wall_s) {
-  if (!rep.success()) kv.set("status", "propagation_failed");
+  if (!rep.success())
+    kv.set("status", integrators::is_numerical_failure(rep.status) ? "numerical_failure" : "propagation_failed");
   kv.set("propagation_status", integrators::to_string(rep.status));
   kv.set("message", rep.message);
   kv.set("final_time_s", rep.final_time_s);
@@ -139,10 +140,34 @@ void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario
   kv.set("steps", static_cast<long long>(rep.counters.steps));
   kv.set("rejected_steps", static_cast<long long>(rep.counters.rejected_steps));
   kv.set("rhs_evaluations", static_cast<long long>(rep.counters.rhs_evaluations));
+  kv.set("output_rhs_evaluations", static_cast<long long>(rep.counters.output_rhs_evaluations));
   kv.set("events", static_cast<long long>(rep.event_count));
   kv.set("cpu_s", rep.cpu_s);
   kv.set("wall_s", wall_s);
   add_integrator_summary(kv, s);
+}
+
+std::optional<mission::KernelWarmup> warm_up_kernels(const scenario::Scenario& s, const CommonOptions& o,
+                                                     const char* command) {
+  mission::KernelWarmup w;
+  try {
+    w = mission::warm_up_tsi_kernels(s);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "trajopt {}: {}: {}\n", command, o.scenario, e.what());
+    return std::nullopt;
+  }
+  if (!o.quiet && w.compiled > 0)
+    fmt::print(stderr, "{} {}: compiled {} TSI kernels in {:.3g} s, before the clock starts\n", command, s.name, w.compiled,
+               w.compile_s);
+  return w;
+}
+
+void add_kernel_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const mission::KernelWarmup& warm) {
+  if (s.integrator.method != scenario::Method::tsi || !s.integrator.tsi_compile) return;
+  const mission::KernelWarmup now = mission::kernels_compiled_so_far();
+  kv.set("tsi_kernels_compiled", static_cast<long long>(warm.compiled));
+  kv.set("tsi_compile_s", warm.compile_s);
+  kv.set("tsi_compile_in_clock_s", now.compile_s - warm.total_compile_s);
 }
 
 std::vector<output::ParameterRow> read_parameters_csv(const std::string& path) {

@@ -2,12 +2,14 @@
 // Pieces shared by the subcommands that write result sets: the output directory, summary.csv
 // sections, and reading parameters.csv back (`propagate --params`).
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "mission/ascent_evaluation.hpp"
 #include "mission/propagation_run.hpp"
+#include "mission/tsi_warmup.hpp"
 #include "optimise/problem.hpp"
 #include "output/atomic_file.hpp"
 #include "output/csv.hpp"
@@ -41,6 +43,14 @@ void add_violation_summary(output::KeyValueTable& kv, const optimise::Assessment
 void add_propagation_summary(output::KeyValueTable& kv, const scenario::Scenario& s,
                              const mission::PropagationReport& rep, double wall_s);
 void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario& s);
+
+// Compiled TSI kernels (integrator.tsi_compile), compiled before the clock by `warm` (the
+// summary keys tsi_kernels_compiled, tsi_compile_s) and inside it, for modes only other points
+// met (tsi_compile_in_clock_s); a line on stderr unless quiet. Nothing without tsi_compile.
+// nullopt: the scenario is invalid input only the model layer sees (message printed, exit 2).
+std::optional<mission::KernelWarmup> warm_up_kernels(const scenario::Scenario& s, const CommonOptions& o,
+                                                     const char* command);
+void add_kernel_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const mission::KernelWarmup& warm);
 
 
 // The four files every ascent/propagation result set has (trajectory.csv, events.csv,

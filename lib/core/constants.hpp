@@ -8,6 +8,7 @@ inline constexpr double deg = pi / 180.0;          // multiply degrees by this t
 inline constexpr double two_pi = 2.0 * pi;
 inline constexpr double g0 = 9.80665;              // standard gravity [m/s^2], rocket equation
 inline constexpr double universal_gas_constant = 8.3144598;  // [J/(mol K)] (seed-000 §3.3)
+inline constexpr double speed_of_light = 299792458.0;  // [m/s]: no trajectory state moves faster
 
 namespace mars {
 inline constexpr double mu = 4.2828314e13;         // [m^3/s^2]

@@ -78,6 +78,7 @@ enum class PropagationStatus {
   terminated,      // an event returned EventAction::terminate
   step_underflow,  // the stepper needed a step below its minimum
   non_finite,      // NaN/Inf in the state, the right-hand side or a switching function
+  diverged,        // a finite state the system calls impossible (Sys::diverged, e.g. faster than light)
   max_steps,       // PropagateOptions::max_steps accepted steps without finishing
   interrupted,     // PropagateOptions::stop was raised (SIGINT/SIGTERM in the app)
 };
@@ -88,10 +89,16 @@ constexpr std::string_view to_string(PropagationStatus s) {
     case PropagationStatus::terminated: return "terminated";
     case PropagationStatus::step_underflow: return "step_underflow";
     case PropagationStatus::non_finite: return "non_finite";
+    case PropagationStatus::diverged: return "diverged";
     case PropagationStatus::max_steps: return "max_steps";
     case PropagationStatus::interrupted: return "interrupted";
   }
   return "unknown";
+}
+
+// The statuses that mean the numbers went wrong (not a budget or a request that ended it).
+constexpr bool is_numerical_failure(PropagationStatus s) {
+  return s == PropagationStatus::non_finite || s == PropagationStatus::diverged || s == PropagationStatus::step_underflow;
 }
 
 struct PropagateOptions {
@@ -236,6 +243,11 @@ class Propagator {
       const double t1 = h >= h_max ? t_lim : t_ + h;
       if (!(h > 0.0) || !(t1 > t_))
         return finish(PropagationStatus::step_underflow, msg("step below the time resolution"));
+      if constexpr (requires { sys_.diverged(t1, x_new_.data()); }) {
+        // checked before anything (events, samples) uses the step: it ends at the last good state
+        if (const std::string why = sys_.diverged(t1, x_new_.data()); !why.empty())
+          return finish(PropagationStatus::diverged, fmt::format("state diverged at t = {} s: {}", t1, why));
+      }
       ++steps;
       if constexpr (requires { obs_.step(t_, x_, mode_, h, h_max, StepLimit::end); }) {
         const StepLimit limit = pred_clip_ ? StepLimit::state_event
@@ -271,7 +283,8 @@ class Propagator {
     const IntegratorCounters& c = st_.counters();
     result_.counters.steps = c.steps - c0_.steps;
     result_.counters.rejected_steps = c.rejected_steps - c0_.rejected_steps;
-    result_.counters.rhs_evaluations = c.rhs_evaluations - c0_.rhs_evaluations + driver_rhs_;
+    result_.counters.rhs_evaluations = c.rhs_evaluations - c0_.rhs_evaluations + driver_rhs_ - sample_rhs_;
+    result_.counters.output_rhs_evaluations = sample_rhs_;
     return result_;
   }
 
@@ -303,9 +316,14 @@ class Propagator {
     return g_finite(g0_);
   }
 
+  // The state at tk of the last step for an output sample: the step's own interpolant or
+  // re-step, which leaves the solution (stepper caches, the next steps) as it is; its RHS calls
+  // are counted apart (IntegratorCounters::output_rhs_evaluations).
   void sample_state(double tk, State& xs) {
-    if (opt_.exact_samples && st_.state_at(sys_, mode_, tk, xs) == StepStatus::ok) return;
-    st_.dense(tk, xs);
+    const std::int64_t before = st_.counters().rhs_evaluations;
+    const bool exact = opt_.exact_samples && st_.state_at(sys_, mode_, tk, xs) == StepStatus::ok;
+    sample_rhs_ += st_.counters().rhs_evaluations - before;
+    if (!exact) st_.dense(tk, xs);
   }
 
   // Grid samples (the arithmetic grid merged with PropagateOptions::sample_times) in (t_, t_hi)
@@ -350,7 +368,7 @@ class Propagator {
     obs_.event(e);
     obs_.sample(t_, x_, mode_, SampleKind::event_after);
     if (e.action.terminate) {
-      finish(PropagationStatus::terminated, msg(fmt::format("terminated by event '{}'", e.action.name)));
+      finish(PropagationStatus::terminated, msg(fmt::format("terminated by event '{}'", ode::event_text(sys_, e.action, false).name)));
       return false;
     }
     if (!x_.allFinite()) {
@@ -533,7 +551,7 @@ class Propagator {
       obs_.event(e);
       if (e.action.terminate) {
         terminate = true;
-        term_name = e.action.name;
+        term_name = ode::event_text(sys_, e.action, false).name;
         break;
       }
       if (std::memcmp(static_cast<const void*>(&before), static_cast<const void*>(&mode_),
@@ -677,9 +695,11 @@ class Propagator {
       const double d = -g0_[i] / gd1_[i];
       if (d > 0.0 && (best < 0 || d < best_d)) best = i, best_d = d;
     }
-    // the hops stay before the next time event / t_end (handled first) and before grid points
+    // the hops stay before the next time event / t_end (handled first); output samples in the
+    // hop come from the last step (sample_state: valid slightly beyond its end), so the output
+    // grid never changes how the event is located
     const double t_hi = std::min(t_ + 2.0 * d_fwd, std::min(t_te_, opt_.t_end));
-    if (best >= 0 && best_d <= d_fwd && !grid_point_in(t_, t_hi)) {
+    if (best >= 0 && best_d <= d_fwd) {
       double te = 0.0;
       const int r = newton_from(best, t_, x_, f1, h, t_, t_hi, te, xe_);
       if (r < 0) return -1;
@@ -795,14 +815,6 @@ class Propagator {
       if (d > 16.0 * tol && d < horizon) best_t = std::min(best_t, t_ + d);
     }
     t_pred_ = best_t;
-  }
-
-  bool grid_point_in(double a, double b) const {
-    const auto& ts = opt_.sample_times;
-    if (const auto it = std::lower_bound(ts.begin(), ts.end(), a); it != ts.end() && *it <= b) return true;
-    if (!(opt_.sample_step_s > 0.0)) return false;
-    const double k = std::ceil((a - t0_) / opt_.sample_step_s);
-    return t0_ + k * opt_.sample_step_s <= b;
   }
 
   // x(τ1 + d) from (τ1, x1, f1) by the explicit midpoint rule (one RHS call) — or, for
@@ -980,6 +992,7 @@ class Propagator {
         xe_ = State::Zero(), xj_ = State::Zero(), x1_ = State::Zero(), f1_ = State::Zero(),
         xm_ = State::Zero(), fm_ = State::Zero(), xp_ = State::Zero(), xq_ = State::Zero();
   std::int64_t driver_rhs_ = 0;    // RHS calls made by the driver itself (fast event location)
+  std::int64_t sample_rhs_ = 0;    // stepper RHS calls made for output samples only
   // crossing prediction (crossing_after_step())
   State xp0_ = State::Zero(), fe_ = State::Zero();
   G gp_{}, gq_{}, gd0_{}, gd1_{};

@@ -31,6 +31,9 @@ struct IntegratorCounters {
   std::int64_t steps = 0;            // accepted steps
   std::int64_t rejected_steps = 0;
   std::int64_t rhs_evaluations = 0;  // RK: RHS calls; TSI: Taylor-coefficient evaluations
+  // Of the propagation driver's result only: RHS calls made for output samples alone, not
+  // counted in rhs_evaluations (the solution is the same whatever the output grid).
+  std::int64_t output_rhs_evaluations = 0;
   void clear() { *this = {}; }
 };
 

@@ -78,7 +78,7 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
   const ode::AscentSystem sys(std::move(cfg));
   ev.propagation = run_propagation(sys, s.integrator, 0.0, to_state<ode::AscentSystem::N>(sys.initial_state()),
                                    sys.config().end.end_time_s, s.output.sample_step_s, record, s.output.times_s,
-                                   record && s.output.steps, stop);
+                                   record && s.output.steps, stop, {}, record);
   const auto& rep = ev.propagation;
   for (const auto& row : rep.trajectory) ev.max_dynamic_pressure_pa = std::max(ev.max_dynamic_pressure_pa, row.dynamic_pressure_pa);
   ev.propagated = rep.success();

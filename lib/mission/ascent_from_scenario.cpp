@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "models/propulsion.hpp"
 #include "scenario/load.hpp"
 
@@ -134,6 +136,41 @@ void apply_end(const scenario::Scenario& s, ode::AscentConfig& c) {
 
 }  // namespace
 
+namespace {
+
+// Lift-off mass of explicit mode: vehicle.initial_mass_kg, else payload + Σ(inert + loaded
+// propellant), a stage's loaded propellant being its propellant_kg or, without it, what its
+// burns use. A stage with propellant_kg ends its burns when that is used up (ode/ascent.hpp); the
+// burns of the other stages must fit in what initial_mass_kg leaves, or the mass would fall below
+// the dry mass: that is invalid input.
+double explicit_initial_mass_kg(const scenario::Scenario& s, ode::AscentConfig& c) {
+  const auto& v = s.vehicle;
+  const std::vector<double> burned = propellant_burned_kg(c);
+  double dry = v.payload_kg, loaded = 0.0, unlimited_need = 0.0;
+  for (std::size_t i = 0; i < v.stages.size(); ++i) {
+    dry += v.stages[i].inert_kg;
+    c.stages[i].propellant_kg = v.stages[i].propellant_kg;
+    if (v.stages[i].propellant_kg)
+      loaded += *v.stages[i].propellant_kg;
+    else
+      unlimited_need += burned[i];
+  }
+  if (!v.initial_mass_kg) return dry + loaded + unlimited_need;
+  const double m0 = *v.initial_mass_kg, free = m0 - dry - loaded;
+  auto kg = [](double m) { return fmt::format("{:.3f}", m); };
+  if (free < -1e-9 * m0)
+    throw std::invalid_argument("vehicle.initial_mass_kg " + kg(m0) + " kg is less than payload + inert masses + the stages' propellant_kg (" +
+                                kg(dry + loaded) + " kg)");
+  if (unlimited_need > free + 1e-9 * m0)
+    throw std::invalid_argument("vehicle.initial_mass_kg " + kg(m0) + " kg leaves " + kg(free) +
+                                " kg of propellant, but the burns of the stages without propellant_kg use " + kg(unlimited_need) +
+                                " kg: the mass would fall below the dry mass (give vehicle.stages.N.propellant_kg to end a "
+                                "burn when its stage runs dry)");
+  return m0;
+}
+
+}  // namespace
+
 ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s) {
   if (s.parameter_mode()) throw std::invalid_argument("scenario is in parameter mode");
   ode::AscentConfig c;
@@ -167,13 +204,7 @@ ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s) {
     c.phases.push_back(std::move(g));
     start = ph.until_s;
   }
-  if (s.vehicle.initial_mass_kg) {
-    c.initial_mass_kg = *s.vehicle.initial_mass_kg;
-  } else {
-    double m = s.vehicle.payload_kg;
-    for (const auto& st : s.vehicle.stages) m += st.inert_kg + st.propellant_kg.value_or(0.0);
-    c.initial_mass_kg = m;
-  }
+  c.initial_mass_kg = explicit_initial_mass_kg(s, c);
   apply_end(s, c);
   return c;
 }
@@ -237,66 +268,6 @@ ode::AscentConfig ascent_config_from_parameters(const scenario::Scenario& s,
 
 double dry_mass_at_insertion(const scenario::Scenario& s) {
   return s.vehicle.stages.empty() ? 0.0 : s.vehicle.payload_kg + s.vehicle.stages.back().inert_kg;
-}
-
-namespace {
-
-// ∫₀^L T(s)/(g0 Isp(s)) ds for T = T0 + a·s and Isp = I0 + b·s (one piece of a thrust table, or
-// constants), exactly: (a/b)·L + (T0 − a·I0/b)/b · ln(1 + bL/I0); for |bL/I0| < 0.1 the series
-// (1/I0) Σ (−b/I0)^n [T0 L^(n+1)/(n+1) + a L^(n+2)/(n+2)], which has no cancellation as b → 0.
-double linear_mass_flow_integral(double T0, double a, double I0, double b, double L) {
-  const double x = b * L / I0;
-  double m = 0.0;
-  if (std::abs(x) < 0.1) {
-    const double beta = -b / I0;
-    double p = L, c = 1.0;  // p = L^(n+1), c = beta^n
-    for (int n = 0; n < 24; ++n) {
-      m += c * (T0 * p / (n + 1) + a * p * L / (n + 2));
-      p *= L;
-      c *= beta;
-    }
-    m /= I0;
-  } else {
-    m = (a / b) * L + (T0 - a * I0 / b) / b * std::log1p(x);
-  }
-  return m / constants::g0;
-}
-
-}  // namespace
-
-std::vector<double> propellant_burned_kg(const ode::AscentConfig& c) {
-  // The ODE's ṁ = T/(g0 Isp) (ode/ascent.hpp add_thrust): T = the phase's own thrust where it
-  // sets one (absolute), else throttle × the stage's (constant, or the table, linear between its
-  // rows and 0 outside them); Isp the stage's (constant, or the table's column, linear). Both are
-  // linear between consecutive phase starts and table rows, so each such piece integrates exactly.
-  std::vector<double> out(c.stages.size(), 0.0);
-  for (const auto& b : c.burns) {
-    const auto& st = c.stages[static_cast<std::size_t>(b.stage)];
-    const double t0 = b.start_s, t1 = b.start_s + b.duration_s;
-    std::vector<double> cuts{t0, t1};
-    for (const auto& ph : c.phases)
-      if (ph.start_s > t0 && ph.start_s < t1) cuts.push_back(ph.start_s);
-    for (double tk : st.table.time_s)
-      if (t0 + tk > t0 && t0 + tk < t1) cuts.push_back(t0 + tk);
-    std::sort(cuts.begin(), cuts.end());
-    for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
-      const double u = cuts[i], w = cuts[i + 1], L = w - u;
-      if (!(L > 0)) continue;
-      const double mid = 0.5 * (u + w);
-      std::size_t p = 0;
-      while (p + 1 < c.phases.size() && c.phases[p + 1].start_s <= mid) ++p;
-      const int k = models::thrust_interval_at(st, mid - t0);
-      auto thrust = [&](double t) {
-        const auto& ph = c.phases[p];
-        return ph.thrust_n ? *ph.thrust_n : b.throttle * models::stage_thrust(st, t - t0, k);
-      };
-      auto isp = [&](double t) { return models::stage_isp(st, t - t0, k); };
-      const double T0 = thrust(u), I0 = isp(u);
-      out[static_cast<std::size_t>(b.stage)] +=
-          linear_mass_flow_integral(T0, (thrust(w) - T0) / L, I0, (isp(w) - I0) / L, L);
-    }
-  }
-  return out;
 }
 
 }  // namespace trajopt::mission

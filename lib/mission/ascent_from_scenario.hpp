@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "ode/ascent_config.hpp"
+#include "ode/ascent_propellant.hpp"
 #include "scenario/scenario.hpp"
 
 namespace trajopt::mission {
@@ -41,10 +42,8 @@ std::vector<double> nominal_parameters(const scenario::Scenario& s);
 // (the earlier stages were dropped at staging). 0 without stages.
 double dry_mass_at_insertion(const scenario::Scenario& s);
 
-// Propellant burned by each stage over its burns [kg]: ∫ T/(g0 Isp) dt exactly, with T and Isp
-// as the ODE applies them (a phase's own thrust, else throttle × the stage's constant or tabulated
-// thrust; the stage's constant or tabulated Isp), both linear between phase starts and table rows.
-std::vector<double> propellant_burned_kg(const ode::AscentConfig& c);
+// Propellant burned by each stage over its burns [kg] (ode/ascent_propellant.hpp).
+using ode::propellant_burned_kg;
 
 // Model parts shared by both modes (body, atmosphere, aerodynamics, launch site).
 void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c);

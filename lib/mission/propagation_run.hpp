@@ -3,7 +3,10 @@
 // trajectory rows on the output grid and at every event instant, event rows, the final state,
 // counters and CPU time. Numerical trouble is reported in `status`/`message`, never thrown.
 #include <Eigen/Core>
+#include <fmt/format.h>
+
 #include <atomic>
+#include <cmath>
 #include <ctime>
 #include <functional>
 #include <span>
@@ -49,6 +52,16 @@ inline double process_cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Every number of a trajectory row is finite (mass NaN: a system without a mass state).
+inline bool finite_row(const output::TrajectoryRow& r) {
+  if (std::isinf(r.mass_kg)) return false;
+  for (double v : {r.t_s, r.x_m, r.y_m, r.z_m, r.vx_mps, r.vy_mps, r.vz_mps, r.altitude_m, r.latitude_deg,
+                   r.longitude_deg, r.ground_speed_mps, r.flight_path_angle_deg, r.heading_deg, r.mach,
+                   r.dynamic_pressure_pa, r.drag_n, r.thrust_n})
+    if (!std::isfinite(v)) return false;
+  return true;
 }
 
 namespace detail {
@@ -125,10 +138,14 @@ class Recorder {
     rep_.trajectory.push_back(trajectory_row(sys_, t, x, m));
   }
 
+  // The event's text is made here, the detail only when asked for (event_details): an
+  // optimiser's evaluation needs the names, never the formatted numbers.
   void event(const integrators::EventRecord& e) {
-    if (e.action.record && !e.action.name.empty())
-      rep_.events.push_back({e.t, e.action.name, e.action.detail});
+    if (!e.action.record) return;
+    ode::EventText text = ode::event_text(sys_, e.action, details_);
+    if (!text.name.empty()) rep_.events.push_back({e.t, std::move(text.name), std::move(text.detail)});
   }
+  void set_event_details(bool on) { details_ = on; }
 
   double last_t_ = 0;
   State last_x_ = State::Zero();
@@ -139,6 +156,7 @@ class Recorder {
   PropagationReport& rep_;
   bool rows_;
   bool steps_;
+  bool details_ = true;
   std::vector<integrators::StepLimit> limits_;  // per recorded step: what bounded h_max
   output::TrajectoryRow before_;
   State before_x_ = State::Zero();
@@ -152,16 +170,18 @@ class Recorder {
 // sample_times: extra trajectory rows (output.times_s) beside the sample_step_s grid.
 // record_steps: one row per step in PropagationReport::steps (steps.csv, output.steps).
 // stop, progress: integrators::PropagateOptions::stop / ::progress (polled before every step,
-// called with the time every few thousand steps).
+// called with the time every few thousand steps). event_details = false: events.csv names only,
+// no detail text (an optimiser's evaluations).
 template <ode::HybridSystem Sys>
 PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& integrator,
                                   double t0, const Eigen::Matrix<double, Sys::N, 1>& x0,
                                   double t_end, double sample_step_s, bool record_rows = true,
                                   std::span<const double> sample_times = {}, bool record_steps = false,
                                   const std::atomic<bool>* stop = nullptr,
-                                  std::function<void(double)> progress = {}) {
+                                  std::function<void(double)> progress = {}, bool event_details = true) {
   PropagationReport rep;
   detail::Recorder<Sys> rec(sys, rep, record_rows, record_steps);
+  rec.set_event_details(event_details);
   integrators::PropagateOptions opt;
   opt.t_end = t_end;
   opt.sample_step_s = record_rows ? sample_step_s : 0.0;
@@ -183,6 +203,12 @@ PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& in
   rep.final_time_s = result.t;
   rep.final_x.assign(result.x.data(), result.x.data() + Sys::N);
   rep.final_state = trajectory_row(sys, result.t, result.x, result.mode);
+  if (rep.success() && !finite_row(rep.final_state)) {
+    // a finite state whose derived columns are not (e.g. |r| overflows): never a silent inf/NaN
+    rep.status = integrators::PropagationStatus::non_finite;
+    rep.message = fmt::format("derived output not finite at t = {} s (altitude {}, latitude {})", result.t,
+                              rep.final_state.altitude_m, rep.final_state.latitude_deg);
+  }
   if (record_rows && (rep.trajectory.empty() || rep.trajectory.back().t_s != result.t ||
                       !rep.success()))
     rep.trajectory.push_back(rep.final_state);  // a failed run still shows where it stopped

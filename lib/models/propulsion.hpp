@@ -8,6 +8,7 @@
 // ODE's Mode, so the thrust inside an interval is a linear function of t, traced smoothly.
 // Outside [t_0, t_last] of its table a stage gives no thrust.
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ struct Stage {
   double isp_s = 0;          // constant Isp (used when the table has no Isp column)
   double inert_mass_kg = 0;  // dropped at this stage's separation
   ThrustTable table;         // empty → constant thrust
+  // Loaded propellant: a burn of this stage ends (burnout) when it is used up, never going
+  // below the dry mass. Absent: the burns run as scheduled (the propellant follows from them).
+  std::optional<double> propellant_kg;
   bool has_table() const { return !table.time_s.empty(); }
 };
 
@@ -57,6 +61,8 @@ inline double delta_v_from_masses(double m0, double m1, double isp_s) { return c
 
 inline void validate_stage(const Stage& s) {
   if (!(s.inert_mass_kg >= 0)) throw std::invalid_argument("stage '" + s.name + "': inert mass must be ≥ 0");
+  if (s.propellant_kg && !(*s.propellant_kg >= 0))
+    throw std::invalid_argument("stage '" + s.name + "': propellant must be ≥ 0");
   if (!s.has_table()) {
     if (!(s.thrust_n >= 0)) throw std::invalid_argument("stage '" + s.name + "': thrust must be ≥ 0");
     if (!(s.isp_s > 0)) throw std::invalid_argument("stage '" + s.name + "': Isp must be > 0");

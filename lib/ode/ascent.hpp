@@ -27,6 +27,8 @@
 #include <string_view>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "core/constants.hpp"
 #include "core/elements.hpp"
 #include "core/frames.hpp"
@@ -37,6 +39,8 @@
 #include "models/guidance.hpp"
 #include "models/propulsion.hpp"
 #include "ode/ascent_config.hpp"
+#include "ode/ascent_propellant.hpp"
+#include "ode/diverged.hpp"
 #include "ode/hybrid_system.hpp"
 
 namespace trajopt::ode {
@@ -99,6 +103,7 @@ class AscentSystem {
   explicit AscentSystem(AscentConfig cfg)
       : cfg_(std::move(cfg)), atm_(cfg_.atmosphere), cd_(cfg_.aerodynamics.drag_coefficient) {
     validate();
+    end_burns_at_propellant_exhaustion();
     build_time_events();
     const auto site = frames::cartesian_from_spherical(cfg_.launch.latitude_deg * constants::deg,
                                                        cfg_.launch.longitude_deg * constants::deg,
@@ -106,6 +111,7 @@ class AscentSystem {
     pad_r_ = site;
   }
 
+  // The configuration as flown: burns ended where their stage's propellant runs out.
   const AscentConfig& config() const { return cfg_; }
   const models::Atmosphere& atmosphere() const { return atm_; }
   const models::DragCoefficient& drag_coefficient() const { return cd_; }
@@ -227,19 +233,19 @@ class AscentSystem {
     for (const auto& sep : cfg_.separations) {
       if (std::abs(sep.time_s - t) <= tt) {
         x[6] -= cfg_.stages[sep.stage].inert_mass_kg;
-        append(act, "staging", "stage " + stage_label(sep.stage) + " inert " + fmt(cfg_.stages[sep.stage].inert_mass_kg) + " kg");
+        act.add({event_kind(Ev::staging), sep.stage, 0, cfg_.stages[sep.stage].inert_mass_kg});
       }
     }
     const Mode before = m;
     refresh_time_dependent(t, m);
     if (before.burn >= 0 && before.burn != m.burn)
-      append(act, "burnout", "stage " + stage_label(cfg_.burns[before.burn].stage));
-    if (m.burn >= 0 && before.burn != m.burn) append(act, "ignition", "stage " + stage_label(m.stage));
-    if (m.phase != before.phase) append(act, "phase", cfg_.phases[before.phase].name + " -> " + cfg_.phases[m.phase].name);
-    if (m.drag_on && !before.drag_on) append(act, "drag_on", "");
+      act.add({event_kind(Ev::burnout), cfg_.burns[before.burn].stage, exhausted_[before.burn] ? 1 : 0});
+    if (m.burn >= 0 && before.burn != m.burn) act.add({event_kind(Ev::ignition), m.stage});
+    if (m.phase != before.phase) act.add({event_kind(Ev::phase), before.phase, m.phase});
+    if (m.drag_on && !before.drag_on) act.add({event_kind(Ev::drag_on)});
     if (m.drag_on) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
     if (std::abs(t - cfg_.end.end_time_s) <= tt) {
-      append(act, "end", "end time");
+      act.add({event_kind(Ev::end)});
       act.terminate = true;
       return act;
     }
@@ -247,12 +253,11 @@ class AscentSystem {
     if (m.coast_to_apoapsis && !before.coast_to_apoapsis) {
       const Vec3<double> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
       if (dot(r, v) <= 0.0) {  // already descending at the last burnout: apoapsis is now
-        EventAction ap = apoapsis_action(x, " (already descending at burnout)");
-        append(act, ap.name, ap.detail);
+        act.add(apoapsis_fact(x, true));
         act.terminate = true;
       }
     }
-    if (act.name.empty()) act.record = false;
+    if (act.num_facts == 0) act.record = false;
     return act;
   }
 
@@ -271,25 +276,44 @@ class AscentSystem {
       m.atmosphere_section += direction > 0 ? 1 : -1;
       // T jumps here: re-evaluate Mach with the new section before choosing the C_D segment.
       if (m.drag_on) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
-      act.name = "altitude_section";
-      act.detail = "h=" + fmt(b * 1e-3) + " km " + (direction > 0 ? "rising" : "falling") + ", section " +
-                   std::to_string(from) + "->" + std::to_string(m.atmosphere_section);
+      act.add({event_kind(Ev::altitude_section), from, m.atmosphere_section, b});
     } else if ((k == AscentSwitch::mach_upper && direction > 0) || (k == AscentSwitch::mach_lower && direction < 0)) {
       const double mk = direction > 0 ? cd_.upper_mach(m.cd_segment) : cd_.lower_mach(m.cd_segment);
       m.cd_segment += direction > 0 ? 1 : -1;
-      act.name = "mach_section";
-      act.detail = "M=" + fmt(mk) + (direction > 0 ? " rising" : " falling");
+      act.add({event_kind(Ev::mach_section), 0, direction, mk});
     } else if (k == AscentSwitch::impact && direction < 0) {
-      act.name = "impact";
-      act.detail = "altitude below the pad";
+      act.add({event_kind(Ev::impact)});
       act.terminate = true;
     } else if (k == AscentSwitch::apoapsis && direction < 0) {
-      act = apoapsis_action(x, "");
+      act.add(apoapsis_fact(x, false));
       act.terminate = true;
     } else {
       act.record = false;  // a grazing or wrong-way crossing: nothing changes
     }
     return act;
+  }
+
+  // events.csv text of an event's facts (hybrid_system.hpp event_text): the names joined by '+',
+  // the details by "; ". Only observers that write events call it.
+  void describe_event(const EventAction& a, std::string* name, std::string* detail) const {
+    for (int q = 0; q < a.num_facts; ++q) {
+      const EventFact& f = a.facts[static_cast<std::size_t>(q)];
+      const Ev kind = static_cast<Ev>(f.kind);
+      if (name) {
+        if (!name->empty()) *name += '+';
+        *name += event_name(kind);
+      }
+      if (!detail) continue;
+      const std::string d = fact_detail(kind, f);
+      if (!d.empty()) *detail += detail->empty() ? d : "; " + d;
+    }
+  }
+
+  // Why x cannot be an ascent state (faster than light, mass not positive), or "": the driver
+  // then stops with a numerical failure (ode/diverged.hpp).
+  std::string diverged(double /*t*/, const double* x) const {
+    if (!(x[6] > 0.0)) return ::fmt::format("mass {:.6g} kg is not positive", x[6]);
+    return speed_beyond_light(x[3], x[4], x[5]);
   }
 
   // ---- insertion and diagnostics ---------------------------------------------------------------
@@ -382,9 +406,53 @@ class AscentSystem {
   std::string stage_label(int s) const {
     return cfg_.stages[s].name.empty() ? std::to_string(s + 1) : cfg_.stages[s].name;
   }
-  static void append(EventAction& a, const std::string& name, const std::string& detail) {
-    a.name = a.name.empty() ? name : a.name + "+" + name;
-    if (!detail.empty()) a.detail = a.detail.empty() ? detail : a.detail + "; " + detail;
+  // The kinds of EventFact an ascent reports (EventFact::kind), and their events.csv names.
+  enum class Ev { staging, burnout, ignition, phase, drag_on, end, altitude_section, mach_section, impact, apoapsis, insertion };
+  static int event_kind(Ev e) { return static_cast<int>(e); }
+  static std::string_view event_name(Ev e) {
+    switch (e) {
+      case Ev::staging: return "staging";
+      case Ev::burnout: return "burnout";
+      case Ev::ignition: return "ignition";
+      case Ev::phase: return "phase";
+      case Ev::drag_on: return "drag_on";
+      case Ev::end: return "end";
+      case Ev::altitude_section: return "altitude_section";
+      case Ev::mach_section: return "mach_section";
+      case Ev::impact: return "impact";
+      case Ev::apoapsis: return "apoapsis";
+      case Ev::insertion: return insertion_event_name;
+    }
+    return "event";
+  }
+  // Fact fields: staging i = stage, a = inert mass; burnout i = stage, j = 1 when the propellant
+  // ran out; ignition i = stage; phase i → j; altitude_section i → j at a = boundary [m];
+  // mach_section a = knot, j = direction; apoapsis a = altitude [m]; insertion i = 1 unreachable,
+  // 2 short of propellant, a = achieved ΔV, b = propellant used, c = ΔV and d = propellant needed;
+  // apoapsis and insertion j = 1: already descending at the last burnout.
+  std::string fact_detail(Ev kind, const EventFact& f) const {
+    const char* note = f.j == 1 ? " (already descending at burnout)" : "";
+    switch (kind) {
+      case Ev::staging: return "stage " + stage_label(f.i) + " inert " + fmt(f.a) + " kg";
+      case Ev::burnout: return "stage " + stage_label(f.i) + (f.j == 1 ? " (propellant exhausted)" : "");
+      case Ev::ignition: return "stage " + stage_label(f.i);
+      case Ev::phase: return cfg_.phases[f.i].name + " -> " + cfg_.phases[f.j].name;
+      case Ev::drag_on: return "";
+      case Ev::end: return "end time";
+      case Ev::altitude_section:
+        return "h=" + fmt(f.a * 1e-3) + " km " + (f.j > f.i ? "rising" : "falling") + ", section " + std::to_string(f.i) +
+               "->" + std::to_string(f.j);
+      case Ev::mach_section: return "M=" + fmt(f.a) + (f.j > 0 ? " rising" : " falling");
+      case Ev::impact: return "altitude below the pad";
+      case Ev::apoapsis: return "r=" + fmt(f.a * 1e-3) + " km" + note;
+      case Ev::insertion: {
+        if (f.i == 1) return std::string("target orbit unreachable from apoapsis") + note;
+        std::string d = "dv=" + fmt(f.a) + " m/s propellant=" + fmt(f.b) + " kg";
+        if (f.i == 2) d += " (short of propellant: needed dv=" + fmt(f.c) + " m/s, " + fmt(f.d) + " kg)";
+        return d + note;
+      }
+    }
+    return "";
   }
 
   bool needs_ground_velocity(const Mode& m) const {
@@ -458,30 +526,20 @@ class AscentSystem {
     return t + time_tolerance(t) >= last_burnout_;
   }
 
-  EventAction apoapsis_action(double* x, const std::string& note) const {
-    EventAction act;
-    if (!cfg_.insertion.enabled) {
-      act.name = "apoapsis";
-      act.detail = "r=" + fmt(altitude(x) * 1e-3) + " km" + note;
-      return act;
-    }
+  // The apoapsis stop, with the insertion burn applied to x when it is enabled.
+  EventFact apoapsis_fact(double* x, bool descending) const {
+    const int note = descending ? 1 : 0;
+    if (!cfg_.insertion.enabled) return {event_kind(Ev::apoapsis), 0, note, altitude(x)};
     const InsertionResult ins = insertion_at(x);
-    act.name = std::string(insertion_event_name);
-    if (!ins.feasible) {
-      act.detail = "target orbit unreachable from apoapsis" + note;
-      return act;
-    }
+    if (!ins.feasible) return {event_kind(Ev::insertion), 1, note};
     Vec3<double> v{x[3], x[4], x[5]};
     v += v * (ins.achieved_delta_v_mps / norm(v));
     x[3] = v.x;
     x[4] = v.y;
     x[5] = v.z;
     x[6] = ins.mass_after_kg;
-    act.detail = "dv=" + fmt(ins.achieved_delta_v_mps) + " m/s propellant=" + fmt(ins.propellant_kg - ins.shortfall_kg) + " kg";
-    if (ins.shortfall_kg > 0.0)
-      act.detail += " (short of propellant: needed dv=" + fmt(ins.delta_v_mps) + " m/s, " + fmt(ins.propellant_kg) + " kg)";
-    act.detail += note;
-    return act;
+    return {event_kind(Ev::insertion), ins.shortfall_kg > 0.0 ? 2 : 0, note, ins.achieved_delta_v_mps,
+            ins.propellant_kg - ins.shortfall_kg, ins.delta_v_mps, ins.propellant_kg};
   }
 
   void validate() const {
@@ -532,6 +590,43 @@ class AscentSystem {
     }
     if (!(cfg_.end.impact_margin_m > 0)) fail("end.impact_margin_m must be > 0");
     if (!(cfg_.drag_start_s >= 0)) fail("drag_start_s must be ≥ 0");
+  }
+
+  // A stage with loaded propellant burns until it is used up: the burn that would use more ends
+  // at the instant the last of it is gone (a time event, as ṁ depends on time only), and its
+  // later burns are dropped. exhausted_[i]: burn i ends because the propellant is used up.
+  void end_burns_at_propellant_exhaustion() {
+    std::vector<int> order(cfg_.burns.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return cfg_.burns[a].start_s < cfg_.burns[b].start_s; });
+    std::vector<char> exhausted(cfg_.burns.size(), 0), dropped(cfg_.burns.size(), 0);
+    for (std::size_t s = 0; s < cfg_.stages.size(); ++s) {
+      if (!cfg_.stages[s].propellant_kg) continue;
+      double left = *cfg_.stages[s].propellant_kg;
+      for (int i : order) {
+        auto& b = cfg_.burns[i];
+        if (b.stage != static_cast<int>(s)) continue;
+        if (!(left > 0)) {
+          dropped[i] = 1;
+          continue;
+        }
+        const double need = burn_propellant_kg(cfg_, b, b.start_s + b.duration_s);
+        if (need <= left) {
+          left -= need;
+          continue;
+        }
+        b.duration_s = burn_exhaustion_s(cfg_, b, left) - b.start_s;
+        exhausted[i] = 1;
+        left = 0;
+      }
+    }
+    std::vector<models::Burn> kept;
+    for (std::size_t i = 0; i < cfg_.burns.size(); ++i) {
+      if (dropped[i]) continue;
+      kept.push_back(cfg_.burns[i]);
+      exhausted_.push_back(exhausted[i] != 0);
+    }
+    cfg_.burns = std::move(kept);
   }
 
   // When a burn's thrust really ends: its nominal end, or the end of its stage's thrust table
@@ -592,6 +687,7 @@ class AscentSystem {
   models::Atmosphere atm_;
   models::DragCoefficient cd_;
   std::vector<double> events_;
+  std::vector<bool> exhausted_;  // per burn: it ends because its stage's propellant is used up
   double last_burnout_ = 0;
   Vec3<double> pad_r_;
 };

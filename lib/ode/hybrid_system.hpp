@@ -12,6 +12,7 @@
 // same code serves RK (double) and TSI (taylor::Var traces it into a tape).
 #include <array>
 #include <concepts>
+#include <cstddef>
 #include <limits>
 #include <string>
 
@@ -19,13 +20,46 @@ namespace trajopt::ode {
 
 inline constexpr double never = std::numeric_limits<double>::infinity();
 
-// What a system reports after handling an event.
+// One typed fact of an event: what happened (`kind`, the system's own enumeration) with its
+// numbers, so that a system whose event text costs more than the event itself (formatted
+// numbers) makes the text only when an observer writes it (Sys::describe_event, event_text()).
+struct EventFact {
+  int kind = 0;
+  int i = 0, j = 0;
+  double a = 0, b = 0, c = 0, d = 0;
+};
+
+// What a system reports after handling an event: ready text (name, detail), or typed facts.
 struct EventAction {
   bool terminate = false;  // stop the propagation here (end time, insertion, impact, ...)
   bool record = true;      // write a row in events.csv
   std::string name;        // events.csv `event` column, e.g. "burnout", "staging", "mach_section"
   std::string detail;      // events.csv `detail` column, e.g. "stage 1", "M=1.3 rising"
+  static constexpr int max_facts = 8;
+  std::array<EventFact, max_facts> facts{};  // or: the facts, in order (name and detail empty)
+  int num_facts = 0;
+  void add(const EventFact& f) {
+    if (num_facts < max_facts) facts[static_cast<std::size_t>(num_facts++)] = f;
+  }
 };
+
+// The text of an event: its ready name/detail, or the system's description of its facts
+// (void Sys::describe_event(const EventAction&, std::string* name, std::string* detail) const;
+// detail may be null: the name only, without formatting any number).
+struct EventText {
+  std::string name, detail;
+};
+template <class Sys>
+EventText event_text(const Sys& sys, const EventAction& a, bool with_detail = true) {
+  if constexpr (requires(std::string* p) { sys.describe_event(a, p, p); }) {
+    if (a.num_facts > 0) {
+      EventText t;
+      sys.describe_event(a, &t.name, with_detail ? &t.detail : nullptr);
+      return t;
+    }
+  }
+  return {a.name, with_detail ? a.detail : std::string()};
+}
 
 // What each state component is, so per-block absolute tolerances can be applied.
 enum class StateKind { position, velocity, mass, other };
@@ -44,6 +78,8 @@ enum class StateKind { position, velocity, mass, other };
 //   double next_time_event(double t, const Mode& m) const;   first time event > t, or `never`
 //   EventAction on_time_event(double t, double* x, Mode& m) const;        may jump x (staging)
 //   EventAction on_switch(int i, int direction, double t, double* x, Mode& m) const;
+// Optional: std::string diverged(double t, const double* x) const — why x cannot be a state of
+// the system (e.g. faster than light), "" when it can; the driver ends with status diverged.
 template <class Sys>
 concept HybridSystem =
     requires(const Sys& s, double t, const double* x, double* xm, double* dx, typename Sys::Mode& m) {

@@ -23,6 +23,7 @@
 #include "core/usm.hpp"
 #include "core/vec3.hpp"
 #include "models/lowthrust_thrust.hpp"
+#include "ode/diverged.hpp"
 #include "ode/hybrid_system.hpp"
 
 namespace trajopt::ode {
@@ -106,6 +107,8 @@ class LowThrustCartesianSystem : public detail::LowThrustBase {
     return {s.r.x, s.r.y, s.r.z, s.v.x, s.v.y, s.v.z, cfg_.initial_mass_kg};
   }
   elements::CartesianState cartesian(const double* x) const { return {{x[0], x[1], x[2]}, {x[3], x[4], x[5]}}; }
+  // Faster than light: diverged (ode/diverged.hpp).
+  std::string diverged(double /*t*/, const double* x) const { return speed_beyond_light(x[3], x[4], x[5]); }
 
   template <class S>
   void rhs(const S& t, const S* x, S* dxdt, const Mode& m) const {
@@ -158,6 +161,11 @@ class LowThrustUsmSystem : public detail::LowThrustBase {
   }
   static usm::UsmElements elements_of(const double* x) { return {x[0], x[1], x[2], x[3], x[4], x[5], x[6]}; }
   elements::CartesianState cartesian(const double* x) const { return usm::cartesian_from_usm(elements_of(x), cfg_.mu); }
+  // Faster than light, without the conversion: |v − C ê2| = |R|, so |v| ≤ |C| + |R| (ode/diverged.hpp).
+  std::string diverged(double /*t*/, const double* x) const {
+    const double bound = std::abs(x[0]) + std::sqrt(x[1] * x[1] + x[2] * x[2]);
+    return bound < constants::speed_of_light ? std::string() : speed_beyond_light(bound, 0.0, 0.0);
+  }
 
   template <class S>
   void rhs(const S& t, const S* x, S* dxdt, const Mode& m) const {

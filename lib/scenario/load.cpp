@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/constants.hpp"
 #include "scenario/tree.hpp"
 
 namespace trajopt::scenario {
@@ -555,8 +556,14 @@ Launch read_launch(const Section& s) {
   return l;
 }
 
-Vehicle read_vehicle(const Section& s) {
+// parameter_mode: the lift-off mass and loaded propellant follow from the ascent parameters
+// (burn times × mass flow + the insertion reserve), so the keys that would set them are errors.
+Vehicle read_vehicle(const Section& s, bool parameter_mode) {
   s.allow({"payload_kg", "initial_mass_kg", "stages"});
+  const std::string derived =
+      "not used in parameter mode: the lift-off mass and the loaded propellant follow from the ascent parameters "
+      "(burn times x mass flow, plus the insertion reserve)";
+  if (parameter_mode) s.forbid("initial_mass_kg", derived);
   Vehicle v;
   v.payload_kg = non_negative(s, "payload_kg", s.num("payload_kg"), " (a mass)");
   if (auto m = s.opt_num("initial_mass_kg")) v.initial_mass_kg = positive(s, "initial_mass_kg", *m);
@@ -568,6 +575,7 @@ Vehicle read_vehicle(const Section& s) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
     st.allow({"name", "inert_kg", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
               "separation_s"});
+    if (parameter_mode) st.forbid("propellant_kg", derived);
     Stage g;
     g.name = st.str("name", "stage" + std::to_string(i + 1));
     g.inert_kg = non_negative(st, "inert_kg", st.num("inert_kg"), " (a mass)");
@@ -620,6 +628,13 @@ std::vector<Burn> read_burns(const Node& list, const std::string& key, Vehicle& 
     burn.throttle = b.num("throttle", 1.0);
     check(burn.throttle > 0 && burn.throttle <= 1, b, "throttle",
           "must be in (0, 1], found " + fmt_num(burn.throttle));
+    // A thrust table gives no thrust after its last row: a burn outlasting it would coast.
+    const auto& table = vehicle.stages[static_cast<std::size_t>(st - 1)].thrust_table;
+    if (!table.empty())
+      check(burn.duration_s <= table.back().time_s, b, "duration_s",
+            "the burn lasts " + fmt_num(burn.duration_s) + " s but the thrust_table of stage " + std::to_string(st) +
+                " ends " + fmt_num(table.back().time_s) +
+                " s after ignition (no thrust after its last row): shorten the burn or extend the table");
     if (!burns.empty()) {
       const Burn& prev = burns.back();
       check(burn.start_s >= prev.start_s + prev.duration_s, b, "start_s",
@@ -829,6 +844,22 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
     p.scale = std::max(std::abs(p.value), 1.0);
     out.push_back(p);
   }
+  // t_1 / t_2 are the burn times of stages 1 / 2: none may outlast its stage's thrust table,
+  // which gives no thrust after its last row.
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& table = v.stages[k].thrust_table;
+    const char* name = k == 0 ? "t_1" : "t_2";
+    const auto it = std::find_if(out.begin(), out.end(), [&](const Parameter& p) { return p.name == name; });
+    if (table.empty() || it == out.end()) continue;
+    const double longest = it->active ? it->upper : it->value;
+    if (longest > table.back().time_s) {
+      const Node* n = s.get(name);
+      const Node* field = n && !n->is_scalar() ? Section(n, s.key(name), n->pos).get(it->active ? "upper" : "value") : nullptr;
+      fail(field ? field->pos : n->pos, s.key(name) + (field ? (it->active ? ".upper" : ".value") : ""),
+           "a stage-" + std::to_string(k + 1) + " burn of " + fmt_num(longest) + " s outlasts its thrust_table, which ends " +
+               fmt_num(table.back().time_s) + " s after ignition (no thrust after its last row)");
+    }
+  }
   return out;
 }
 
@@ -876,6 +907,11 @@ LowThrust read_lowthrust(const Section& s) {
     const double r2 = lt.position_m[0] * lt.position_m[0] + lt.position_m[1] * lt.position_m[1] +
                       lt.position_m[2] * lt.position_m[2];
     if (lt.gravity) check(r2 > 0, c, "position_m", "must not be the centre of the body (gravity is on)");
+    // |r|³ (the gravity's divisor) must exist in double, and no trajectory moves at light speed
+    check(std::isfinite(r2 * std::sqrt(r2)), c, "position_m", "is too far out: |r|^3 overflows a double");
+    const double v2 = lt.velocity_mps[0] * lt.velocity_mps[0] + lt.velocity_mps[1] * lt.velocity_mps[1] +
+                      lt.velocity_mps[2] * lt.velocity_mps[2];
+    check(v2 < constants::speed_of_light * constants::speed_of_light, c, "velocity_mps", "must be below the speed of light");
   }
   const Section sc = s.require_sub("spacecraft");
   sc.allow({"initial_mass_kg", "isp_s", "constant_mass"});
@@ -1114,7 +1150,7 @@ Scenario scenario_from_tree(const Node& root) {
     if (sc.atmosphere.model != AtmosphereModel::none || r.has("aerodynamics"))
       sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"));
     sc.launch = read_launch(r.require_sub("launch"));
-    sc.vehicle = read_vehicle(r.require_sub("vehicle"));
+    sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"));
     if (r.has("target")) sc.target = read_target(r.sub("target"));
     if (r.has("ascent_parameters")) {
       for (const char* k : {"burns", "guidance"})

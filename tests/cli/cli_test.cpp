@@ -416,6 +416,82 @@ TEST(Cli, BurnThrottleScalesThrustAndMassFlow) {
   EXPECT_TRUE(contains(bad.err, "burns.1.throttle")) << bad.err;
 }
 
+TEST(Cli, ExplicitBurnEndsWhenThePropellantIsUsedUp) {
+  // V1 (5300 N, Isp 328.6 s for 60 s: 98.9 kg) with 50 kg loaded: the burn ends when it is gone,
+  // at t = 50 g0 Isp / T (closed form), a burnout event says why, the mass ends at m0 − 50 kg.
+  const std::string src = TRAJOPT_SOURCE_DIR;
+  const std::string v1 = src + "/scenarios/verification/mav_open_loop.yaml";
+  Sandbox sb;
+  const double g0 = 9.80665, t_dry = 50.0 * g0 * 328.6 / 5300.0;
+  for (const char* method : {"rkf78", "tsi"}) {
+    const fs::path out = sb.path(std::string("dry_") + method);
+    const auto r = sb.run("propagate " + v1 + " --quiet --out " + out.string() + " --set integrator.method=" + method +
+                          " --set vehicle.stages.1.propellant_kg=50");
+    ASSERT_EQ(r.code, 0) << r.err;
+    bool burnout = false;
+    for (const auto& row : trajopt::output::parse_csv(Sandbox::slurp(out / "events.csv")).rows)
+      if (contains(row[1], "burnout")) {
+        burnout = true;
+        EXPECT_NEAR(std::stod(row[0]), t_dry, 1e-9) << method;
+        EXPECT_TRUE(contains(row[2], "propellant exhausted")) << row[2];
+      }
+    EXPECT_TRUE(burnout) << method;
+    double min_mass = 1e300;
+    for (const auto& row : trajopt::output::parse_csv(Sandbox::slurp(out / "trajectory.csv")).rows)
+      min_mass = std::min(min_mass, std::stod(row[7]));
+    EXPECT_NEAR(min_mass, 227.0 - 50.0, 1e-9) << method;
+  }
+  // No propellant_kg and an initial mass that cannot hold what the burns use: invalid input.
+  const fs::path bad = sb.path("dry_bad");
+  const auto r = sb.run("propagate " + v1 + " --quiet --out " + bad.string() + " --set vehicle.initial_mass_kg=50");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "vehicle.initial_mass_kg")) << r.err;
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+TEST(Cli, NumericalTroubleIsANumericalFailure) {
+  Sandbox sb;
+  // A low-thrust state at 1e308 m: |r|^3 does not exist in double (altitude inf, inclination
+  // NaN): invalid input, naming the key.
+  const fs::path far = sb.path("far");
+  auto r = sb.run("propagate " + src + "/scenarios/verification/lowthrust_no_gravity.yaml --quiet --out " + far.string() +
+                  " --set 'propagation.lowthrust.initial_state.position_m=[0, -1e308, 0]'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "propagation.lowthrust.initial_state.position_m")) << r.err;
+  EXPECT_FALSE(fs::exists(far));
+  // A falling body thrown at 1e308 m/s overflows: exit 1, status numerical_failure, files written.
+  const fs::path inf = sb.path("inf");
+  r = sb.run("propagate " + src + "/scenarios/verification/falling_body.yaml --quiet --out " + inf.string() +
+             " --set propagation.falling_body.initial_velocity_mps=1e308");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto kv = summary_of(inf);
+  EXPECT_EQ(kv.at("status"), "numerical_failure");
+  EXPECT_EQ(kv.at("propagation_status"), "non_finite");
+}
+
+TEST(Cli, TsiKernelsAreCompiledBeforeTheClock) {
+  // A cold kernel cache: propagate compiles the kernels first, says so, and reports the time in
+  // summary.csv; none is compiled inside the timed propagation. A warm cache compiles nothing.
+  Sandbox sb;
+  ::setenv("TRAJOPT_KERNEL_CACHE", sb.path("kernels").c_str(), 1);
+  const std::string base = "propagate " + src + "/scenarios/verification/kepler.yaml --set integrator.method=tsi "
+                           "--set integrator.order=15 --set integrator.tsi_compile=true --out ";
+  const auto cold = sb.run(base + sb.path("cold").string());
+  const auto warm = sb.run(base + sb.path("warm").string());
+  ::unsetenv("TRAJOPT_KERNEL_CACHE");
+  ASSERT_EQ(cold.code, 0) << cold.err;
+  ASSERT_EQ(warm.code, 0) << warm.err;
+  EXPECT_TRUE(contains(cold.err, "compiled 1 TSI kernels in")) << cold.err;
+  EXPECT_TRUE(contains(cold.err, "before the clock starts")) << cold.err;
+  const auto c = summary_of(sb.path("cold")), w = summary_of(sb.path("warm"));
+  EXPECT_EQ(c.at("tsi_kernels_compiled"), "1");
+  EXPECT_GT(std::stod(c.at("tsi_compile_s")), 0.0);
+  EXPECT_EQ(std::stod(c.at("tsi_compile_in_clock_s")), 0.0);
+  EXPECT_EQ(w.at("tsi_kernels_compiled"), "0");
+  EXPECT_FALSE(contains(warm.err, "compiled")) << warm.err;
+  EXPECT_EQ(Sandbox::slurp(sb.path("cold") / "final_state.csv"), Sandbox::slurp(sb.path("warm") / "final_state.csv"));
+}
+
 TEST(Cli, TsiStepCheckIsAScenarioKey) {
   // integrator.tsi_step_check = defect reaches the stepper and summary.csv; on V2 at order 20 the
   // a-priori steps all pass the check (0 rejected), so the result is the unchecked one bit for

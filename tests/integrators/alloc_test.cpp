@@ -3,12 +3,15 @@
 // malloc/free); counting is enabled only inside the measured regions.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 
 #include "integrators/propagate.hpp"
 #include "integrators/rk/steppers.hpp"
 #include "integrators/test_systems.hpp"
+#include "ode/ascent.hpp"
+#include "ode/verification_cases.hpp"
 #include "support/counting_allocator.hpp"
 
 
@@ -101,6 +104,45 @@ void whole_propagation_with_events(bool newton) {
 
 TEST(NoAllocation, WholePropagationWithEvents) { whole_propagation_with_events(false); }
 TEST(NoAllocation, WholePropagationWithNewtonEventLocation) { whole_propagation_with_events(true); }
+
+
+// The ascent's events carry typed facts: handling one formats no text and allocates nothing;
+// the text is made only when an observer writes it (ode::event_text), and is what events.csv
+// has always said.
+TEST(NoAllocation, AscentEventsFormatTextOnlyWhenAsked) {
+  const ode::AscentSystem sys(ode::verification::mav_two_stage_gravity_turn());
+  std::array<double, 7> x = sys.initial_state();
+  x[6] = 111.0;
+  auto m = sys.initial_mode(69.0, x.data());
+  ode::EventAction act;
+  {
+    CountScope c;
+    act = sys.on_time_event(70.0, x.data(), m);  // staging + burnout + phase
+    EXPECT_EQ(trajopt::testing_support::allocation_count, 0);
+  }
+  EXPECT_TRUE(act.name.empty());
+  const auto text = ode::event_text(sys, act);
+  EXPECT_EQ(text.name, "staging+burnout+phase");
+  EXPECT_EQ(text.detail, "stage 1 inert 25 kg; stage 1; pitch_program -> coast");
+  EXPECT_EQ(ode::event_text(sys, act, false).detail, "");
+  // A Mach knot crossed upwards.
+  std::array<ode::AscentSwitch, ode::AscentSystem::max_switches> kinds{};
+  const int n = sys.switch_layout(m, kinds.data());
+  int up = -1;
+  for (int i = 0; i < n; ++i)
+    if (kinds[static_cast<std::size_t>(i)] == ode::AscentSwitch::mach_upper) up = i;
+  ASSERT_GE(up, 0);
+  const double knot = sys.drag_coefficient().upper_mach(m.cd_segment);
+  {
+    CountScope c;
+    act = sys.on_switch(up, +1, 75.0, x.data(), m);
+    EXPECT_EQ(trajopt::testing_support::allocation_count, 0);
+  }
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "M=%.10g rising", knot);
+  EXPECT_EQ(ode::event_text(sys, act).name, "mach_section");
+  EXPECT_EQ(ode::event_text(sys, act).detail, expected);
+}
 
 }  // namespace
 }  // namespace trajopt::integrators::rk

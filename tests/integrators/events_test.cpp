@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "integrators/events.hpp"
@@ -70,6 +71,42 @@ void check_oscillator_crossings() {
     const int dir[] = {-1, +1, +1, -1};
     EXPECT_EQ(got[k].direction, dir[k]);
   }
+}
+
+// x' = x with a system that calls |x| > 1 impossible (its `diverged` member): the driver stops
+// at the last good state with status diverged and the system's reason, at e^t = 1/x0.
+struct Growth {
+  static constexpr int N = 1;
+  static constexpr int max_switches = 0;
+  static constexpr std::array<ode::StateKind, N> state_kinds{ode::StateKind::other};
+  using Mode = testsys::NoMode;
+  Mode initial_mode(double, const double*) const { return {}; }
+  template <class S>
+  void rhs(const S&, const S* x, S* dx, const Mode&) const {
+    dx[0] = x[0];
+  }
+  int num_switches(const Mode&) const { return 0; }
+  template <class S>
+  void switching(const S&, const S*, const Mode&, S*) const {}
+  double next_time_event(double, const Mode&) const { return ode::never; }
+  ode::EventAction on_time_event(double, double*, Mode&) const { return {}; }
+  ode::EventAction on_switch(int, int, double, double*, Mode&) const { return {}; }
+  std::string diverged(double, const double* x) const { return std::abs(x[0]) > 1.0 ? "beyond 1" : ""; }
+};
+
+TEST(Events, ADivergedStateIsANumericalFailure) {
+  const Growth sys;
+  EmbeddedStepper<Growth, RKF78> st;
+  PropagateOptions opt;
+  opt.t_end = 20.0;
+  const Eigen::Matrix<double, 1, 1> x0(1e-3);
+  const auto r = propagate(sys, st, 0.0, x0, opt);
+  EXPECT_EQ(r.status, PropagationStatus::diverged) << r.message;
+  EXPECT_TRUE(is_numerical_failure(r.status));
+  EXPECT_NE(r.message.find("beyond 1"), std::string::npos) << r.message;
+  EXPECT_LE(std::abs(r.x[0]), 1.0);  // the last good state
+  EXPECT_LT(r.t, std::log(1e3));
+  EXPECT_GT(r.t, 5.0);
 }
 
 TEST(Events, OscillatorCrossingsRKF45) { check_oscillator_crossings<RKF45>(); }

@@ -316,7 +316,7 @@ TEST(AscentProblem, SlsqpFromADescendingLastBurnoutGetsFeasible) {
   const auto s = load({"ascent_parameters.t_c1.value=700"});
   const AscentProblem p(s);
   const std::vector<double> x0 = p.nominal_point();
-  const auto ev0 = p.ascent(x0.data(), false);
+  const auto ev0 = p.ascent(x0.data(), true);  // recorded: with the event details
   ASSERT_NE(ev0.propagation.events.back().detail.find("already descending"), std::string::npos);
   const opt::Evaluation e0 = p.evaluate(x0.data());
   ASSERT_TRUE(e0.ok) << e0.reason;

@@ -83,7 +83,7 @@ TEST(AscentOptions, DelayedDragStartMakesThePadDifferentiable) {
   State y = x;
   const auto act = sys.on_time_event(1e-3, y.data(), mm);
   EXPECT_TRUE(mm.drag_on);
-  EXPECT_EQ(act.name, "drag_on");
+  EXPECT_EQ(event_text(sys, act).name, "drag_on");
 }
 
 TEST(AscentOptions, ApoapsisAlreadyPassedAtLastBurnout) {

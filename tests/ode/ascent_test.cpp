@@ -177,7 +177,7 @@ TEST(Ascent, AltitudeSectionSelectionAtEveryBoundaryBothDirections) {
     State xa = above;
     auto act = sys.on_switch(up, +1, 5.0, xa.data(), m);
     EXPECT_EQ(m.atmosphere_section, static_cast<int>(k) + 1);
-    EXPECT_EQ(act.name, "altitude_section");
+    EXPECT_EQ(event_text(sys, act).name, "altitude_section");
     EXPECT_FALSE(act.terminate);
     EXPECT_EQ(m.atmosphere_section, atm.section_at(b[k] + 1.0));
     // Falling back: in section k+1 the lower switch crosses downward.
@@ -254,7 +254,7 @@ TEST(Ascent, MachSegmentSwitchingBothDirections) {
     EXPECT_NEAR(g1[up], (knots[k] + 1e-4) * (knots[k] + 1e-4) - knots[k] * knots[k], 1e-9);
     State x = hi;
     const auto act = sys.on_switch(up, +1, 5.0, x.data(), m);
-    EXPECT_EQ(act.name, "mach_section");
+    EXPECT_EQ(event_text(sys, act).name, "mach_section");
     EXPECT_EQ(m.cd_segment, static_cast<int>(k) + 1);
     n = sys.switch_layout(m, kinds.data());
     for (int i = 0; i < n; ++i)
@@ -281,9 +281,9 @@ TEST(Ascent, TimeEventsAndStagingOfV2) {
   EXPECT_DOUBLE_EQ(x[6], 86.0);  // instantaneous drop of the 25 kg stage-1 inert mass
   EXPECT_EQ(m.burn, -1);
   EXPECT_EQ(m.phase, 2);
-  EXPECT_NE(act.name.find("staging"), std::string::npos);
-  EXPECT_NE(act.name.find("burnout"), std::string::npos);
-  EXPECT_NE(act.name.find("phase"), std::string::npos);
+  EXPECT_NE(event_text(sys, act).name.find("staging"), std::string::npos);
+  EXPECT_NE(event_text(sys, act).name.find("burnout"), std::string::npos);
+  EXPECT_NE(event_text(sys, act).name.find("phase"), std::string::npos);
   State dx{};
   sys.rhs(75.0, x.data(), dx.data(), m);
   EXPECT_EQ(dx[6], 0.0);  // coast
@@ -291,7 +291,7 @@ TEST(Ascent, TimeEventsAndStagingOfV2) {
   EXPECT_EQ(m.burn, 1);
   EXPECT_EQ(m.stage, 1);
   EXPECT_EQ(sys.phase_name(m), "gravity_turn");
-  EXPECT_NE(act.name.find("ignition"), std::string::npos);
+  EXPECT_NE(event_text(sys, act).name.find("ignition"), std::string::npos);
   act = sys.on_time_event(530.0, x.data(), m);
   EXPECT_EQ(m.burn, -1);
   EXPECT_FALSE(act.terminate);
@@ -315,6 +315,42 @@ TEST(Ascent, ThrustTableKnotsAreTimeEventsAndMassFollowsTheIntegral) {
   // ∫T dt of the piecewise-linear table (trapezoids) / (g0 Isp): RK4 integrates ṁ(t) exactly.
   const double impulse = 0.5 * (6000 + 5300) * 5 + 5300 * 15 + 0.5 * (5300 + 4000) * 20;
   EXPECT_NEAR(res.x[6], 227.0 - impulse / (constants::g0 * 328.6), 1e-9);
+}
+
+// A stage with loaded propellant burns until it is used up: constant thrust burns it at
+// ṁ = T/(g0 Isp), so it runs dry at t = m_p g0 Isp / T (closed form), the burn ends there
+// (a burnout event saying why) and the mass never goes below the dry mass.
+TEST(Ascent, BurnEndsWhenTheStagePropellantIsUsedUp) {
+  auto cfg = verification::mav_two_stage_gravity_turn();
+  const double mdot1 = 5300.0 / (constants::g0 * 328.6), mdot2 = 2700.0 / (constants::g0 * 328.6);
+  cfg.stages[0].propellant_kg = 100.0;  // the 70 s burn would use 115.1 kg
+  cfg.stages[1].propellant_kg = 10.0;   // the 50 s burn would use 41.9 kg
+  const AscentSystem sys(cfg);
+  const double t1 = 100.0 / mdot1, t2 = 480.0 + 10.0 / mdot2;
+  const auto res = testing::propagate_rk4(sys, sys.initial_state(), 0.01, 1e9);
+  ASSERT_TRUE(res.terminated);
+  std::vector<double> burnouts;
+  for (const auto& e : res.events)
+    if (e.name.find("burnout") != std::string::npos) {
+      burnouts.push_back(e.t);
+      EXPECT_NE(e.detail.find("propellant exhausted"), std::string::npos) << e.detail;
+    }
+  ASSERT_EQ(burnouts.size(), 2u);
+  EXPECT_NEAR(burnouts[0], t1, 1e-9);
+  EXPECT_NEAR(burnouts[1], t2, 1e-9);
+  // payload 0 + stage-2 inert 0 + what is left: 227 − 100 − 25 (staging at 70 s) − 10.
+  EXPECT_NEAR(res.x[6], 227.0 - 100.0 - 25.0 - 10.0, 1e-9);
+  // Enough propellant: the burns run as scheduled, no "exhausted" note.
+  cfg.stages[0].propellant_kg = 70.0 * mdot1 + 1e-6;
+  cfg.stages[1].propellant_kg.reset();
+  const AscentSystem full(cfg);
+  const auto f = testing::propagate_rk4(full, full.initial_state(), 0.01, 1e9);
+  for (const auto& e : f.events) EXPECT_EQ(e.detail.find("exhausted"), std::string::npos) << e.detail;
+  EXPECT_NEAR(f.x[6], 227.0 - 70.0 * mdot1 - 25.0 - 50.0 * mdot2, 1e-9);
+  // No propellant at all in stage 2: its burn never ignites.
+  cfg.stages[1].propellant_kg = 0.0;
+  const AscentSystem none(cfg);
+  EXPECT_EQ(none.config().burns.size(), 1u);
 }
 
 TEST(Ascent, OpenLoopV1MassAndConvergence) {

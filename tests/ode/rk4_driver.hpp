@@ -79,7 +79,10 @@ Rk4Result<Sys> propagate_rk4(const Sys& sys, std::array<double, Sys::N> x0, doub
       res.x = rk4_step(sys, res.mode, res.t, res.x, s_hit);
       res.t += s_hit;
       const ode::EventAction a = sys.on_switch(hit, dir, res.t, res.x.data(), res.mode);
-      if (a.record) res.events.push_back({res.t, a.name, a.detail});
+      if (a.record) {
+        const auto text = ode::event_text(sys, a);
+        res.events.push_back({res.t, text.name, text.detail});
+      }
       if (a.terminate) {
         res.terminated = true;
         return res;
@@ -90,7 +93,10 @@ Rk4Result<Sys> propagate_rk4(const Sys& sys, std::array<double, Sys::N> x0, doub
     res.t = lands_on_event ? te : res.t + hs;
     if (lands_on_event && te == te_sys) {
       const ode::EventAction a = sys.on_time_event(res.t, res.x.data(), res.mode);
-      if (a.record) res.events.push_back({res.t, a.name, a.detail});
+      if (a.record) {
+        const auto text = ode::event_text(sys, a);
+        res.events.push_back({res.t, text.name, text.detail});
+      }
       if (a.terminate) {
         res.terminated = true;
         return res;

@@ -309,6 +309,28 @@ const std::vector<Case>& cases() {
       {"parameter_semi_major_axis_inside_body",
        {{"bad.yaml", "include: " + baseline + "\nascent_parameters:\n  a: 3000e3\n"}}, "bad.yaml", {},
        "bad.yaml", 3, "ascent_parameters.a", "must be > body.radius_m 3396000"},
+      // A thrust table gives no thrust after its last row: a burn may not outlast it.
+      {"burn_outlasts_thrust_table",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  payload_kg: 5\n  stages:\n"
+                     "    - {name: s1, inert_kg: 25, thrust_n: 5300, isp_s: 328.6, thrust_table: [[0, 5300], [60, 5300]]}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"
+                     "burns:\n  - {stage: 1, start_s: 0, duration_s: 70}\n  - {stage: 2, start_s: 100, duration_s: 50}\n"}},
+       "bad.yaml", {}, "bad.yaml", 8, "burns.1.duration_s",
+       "the burn lasts 70 s but the thrust_table of stage 1 ends 60 s after ignition"},
+      {"parameter_burn_outlasts_thrust_table",
+       {{"bad.yaml", "include: " + baseline + "\nvehicle:\n  payload_kg: 5\n  stages:\n"
+                     "    - {name: stage1, inert_kg: 25, thrust_n: 5300, isp_s: 328.6, thrust_table: [[0, 5300], [80, 5300]]}\n"
+                     "    - {name: stage2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"
+                     "ascent_parameters:\n  t_1: {value: 40, lower: 40, upper: 100, active: true}\n"}},
+       "bad.yaml", {}, "bad.yaml", 8, "ascent_parameters.t_1.upper",
+       "a stage-1 burn of 100 s outlasts its thrust_table, which ends 80 s after ignition"},
+      // Parameter mode: the lift-off mass and loaded propellant follow from the parameters.
+      {"parameter_mode_initial_mass",
+       {{"bad.yaml", "include: " + baseline + "\nvehicle:\n  initial_mass_kg: 227\n"}}, "bad.yaml", {}, "bad.yaml", 3,
+       "vehicle.initial_mass_kg", "not used in parameter mode"},
+      {"parameter_mode_propellant_set", {{"p.yaml", "include: " + baseline + "\n"}}, "p.yaml",
+       {"vehicle.stages.2.propellant_kg=30"}, "--set vehicle.stages.2.propellant_kg=30", 0,
+       "vehicle.stages.2.propellant_kg", "not used in parameter mode"},
       {"kepler_end_time_conflict",
        {{"bad.yaml", "include: " + src + "/scenarios/verification/kepler.yaml\npropagation:\n  end_time_s: 10\n"}},
        "bad.yaml", {}, "bad.yaml", 3, "propagation.end_time_s", "ends after propagation.kepler.periods"},

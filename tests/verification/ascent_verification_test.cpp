@@ -57,6 +57,33 @@ Final propagate(const scenario::Scenario& s) {
 double position_diff(const State& a, const State& b) { return (a.head<3>() - b.head<3>()).norm(); }
 double velocity_diff(const State& a, const State& b) { return (a.segment<3>(3) - b.segment<3>(3)).norm(); }
 
+// The output grid only samples the solution: the steps, the events, the RHS count of the
+// solution and the final state are bit for bit the same at sample_step_s 1 and 600 (V2, each
+// method); the samples' own RHS calls are counted apart.
+TEST(AscentSampling, OutputGridDoesNotTouchTheSolution) {
+  for (const char* method : {"rkf78", "dopri87", "rkf45", "tsi"}) {
+    mission::PropagationReport rep[2];
+    const double grid[2] = {1.0, 600.0};
+    for (int k = 0; k < 2; ++k) {
+      const auto s = load("mav_two_stage_gravity_turn", {std::string("integrator.method=") + method, "integrator.tolerance=1e-10"});
+      const ode::AscentSystem sys(mission::ascent_config_explicit(s));
+      rep[k] = mission::run_propagation(sys, s.integrator, 0.0, mission::to_state<7>(sys.initial_state()),
+                                        sys.config().end.end_time_s, grid[k], true, {}, true);
+      ASSERT_TRUE(rep[k].success()) << method << ": " << rep[k].message;
+    }
+    EXPECT_GT(rep[0].trajectory.size(), rep[1].trajectory.size() + 500) << method;
+    EXPECT_EQ(rep[0].final_x, rep[1].final_x) << method << ": final state differs by "
+                                               << rep[0].final_x[0] - rep[1].final_x[0] << " m in x";
+    EXPECT_EQ(rep[0].counters.steps, rep[1].counters.steps) << method;
+    EXPECT_EQ(rep[0].counters.rhs_evaluations, rep[1].counters.rhs_evaluations) << method;
+    ASSERT_EQ(rep[0].steps.size(), rep[1].steps.size()) << method;
+    for (std::size_t i = 0; i < rep[0].steps.size(); ++i)
+      EXPECT_EQ(rep[0].steps[i].t_s, rep[1].steps[i].t_s) << method << " step " << i;
+    ASSERT_EQ(rep[0].events.size(), rep[1].events.size()) << method;
+    for (std::size_t i = 0; i < rep[0].events.size(); ++i) EXPECT_EQ(rep[0].events[i].t_s, rep[1].events[i].t_s) << method;
+  }
+}
+
 class AscentCase : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(AscentCase, AdaptiveMethodsAgreeAtTightTolerance) {

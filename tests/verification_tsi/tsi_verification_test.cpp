@@ -19,6 +19,7 @@
 #include "integrators/propagate.hpp"
 #include "integrators/rk/steppers.hpp"
 #include "integrators/taylor/taylor_stepper.hpp"
+#include "mission/ascent_evaluation.hpp"
 #include "mission/ascent_from_scenario.hpp"
 #include "mission/propagation_run.hpp"
 #include "mission/simple_systems.hpp"
@@ -63,6 +64,27 @@ Final propagate_ascent(const scenario::Scenario& s) {
 
 double position_diff(const State7& a, const State7& b) { return (a.head<3>() - b.head<3>()).norm(); }
 double velocity_diff(const State7& a, const State7& b) { return (a.segment<3>(3) - b.segment<3>(3)).norm(); }
+
+// ---- orders near 100 ----------------------------------------------------------------------------
+
+// The baseline's normalised coefficients fall below the smallest double near order 100 on the
+// coast (radius of convergence ≳ 10³ s); zeros there must not read as a series that ends (one
+// step to the end time, a diverged state, the apoapsis missed). Orders 97–100 insert where
+// order 30 does, as do the RK methods.
+TEST(TsiHighOrder, OrdersNear100InsertAtTheApoapsisOfTheLowerOrders) {
+  const std::string baseline = std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/mav_baseline.yaml";
+  auto insertion_time = [&](std::vector<std::string> sets) {
+    const auto s = scenario::load_scenario(baseline, sets);
+    const auto ev = mission::evaluate_ascent(s, mission::nominal_parameters(s), 0.0, false, nullptr);
+    EXPECT_TRUE(ev.propagated) << ev.failure;
+    EXPECT_TRUE(ev.reached_insertion) << ev.failure;
+    return ev.propagation.final_time_s;
+  };
+  const double rk = insertion_time({"integrator.method=dopri87", "integrator.tolerance=1e-12"});
+  EXPECT_NEAR(insertion_time({"integrator.method=tsi", "integrator.order=30"}), rk, 1e-3);
+  for (const char* order : {"97", "100"})
+    EXPECT_NEAR(insertion_time({"integrator.method=tsi", std::string("integrator.order=") + order}), rk, 1e-3) << order;
+}
 
 // ---- kepler -------------------------------------------------------------------------------------
 

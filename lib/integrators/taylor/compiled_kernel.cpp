@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <chrono>
 #include <mutex>
 #include <sstream>
 
@@ -335,6 +336,16 @@ std::string kernel_cache_dir() {
   return "/tmp/trajopt-kernels-" + std::to_string(::getuid());
 }
 
+namespace {
+std::mutex stats_mutex;
+KernelCompileStats stats;
+}  // namespace
+
+KernelCompileStats kernel_compile_stats() {
+  std::lock_guard<std::mutex> lock(stats_mutex);
+  return stats;
+}
+
 KernelFn load_kernel(const std::string& source, std::string& error) {
   static std::mutex mutex;
   namespace fs = std::filesystem;
@@ -360,7 +371,13 @@ KernelFn load_kernel(const std::string& source, std::string& error) {
     const std::string tmp = (dir / ("k" + std::string(hex) + "." + std::to_string(::getpid()))).string();
     std::ofstream(tmp + ".cpp") << source;
     const std::string cmd = cxx + " " + flags + " -o '" + tmp + ".so' '" + tmp + ".cpp' > '" + tmp + ".log' 2>&1";
+    const auto c0 = std::chrono::steady_clock::now();
     const int rc = std::system(cmd.c_str());
+    {
+      std::lock_guard<std::mutex> slock(stats_mutex);
+      ++stats.compiled;
+      stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    }
     if (rc != 0) {
       std::ifstream log(tmp + ".log");
       std::string first;

@@ -46,4 +46,12 @@ KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<st
 // The cache directory load_kernel uses (see above).
 std::string kernel_cache_dir();
 
+// Kernels this process has compiled (not found in the cache) and the wall time the compiler
+// took for them [s], since the start. Thread-safe.
+struct KernelCompileStats {
+  std::int64_t compiled = 0;
+  double seconds = 0.0;
+};
+KernelCompileStats kernel_compile_stats();
+
 }  // namespace trajopt::taylor

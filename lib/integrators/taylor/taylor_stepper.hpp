@@ -20,7 +20,9 @@
 //     eq. 6.1): per block, the fixed point h = (tol_b / (|X_b(K−1)| + h|X_b(K)|))^{1/(K−1)}
 //     (relative change < 1e-6), then h = safety · min_b h_b.
 //   The estimate is a-priori (as in the seeds); safety = StepControl::safety; h is capped by
-//   h_max and StepControl::max_step_s.
+//   h_max and StepControl::max_step_s. Top coefficients that underflowed to 0 at high orders
+//   are not taken for a series that ends: the rule then uses the last normal orders
+//   (underflowed_top()).
 // Optional a-posteriori check (TaylorOptions::step_check = defect): the defect of the step's
 // polynomial p at its end, δ = p'(h) − f(t + h, p(h)) (one double RHS call), estimates the local
 // error: the remainder of a degree-K Taylor polynomial is R(τ) ≈ X(K+1) τ^{K+1}, so
@@ -445,6 +447,12 @@ class TaylorStepper {
       cK[b] = std::max(cK[b], std::abs(c[K]));
       if (K >= 2) cK1[b] = std::max(cK1[b], std::abs(c[K - 1]));
     }
+    // A block whose top coefficients underflowed takes the rule at its last normal orders kt.
+    std::array<int, N> top{};
+    for (int b = 0; b < num_blocks_; ++b) {
+      const auto bi = static_cast<std::size_t>(b);
+      top[bi] = underflowed_top(b, cK[bi], cK1[bi]);
+    }
     double h = std::numeric_limits<double>::infinity();
     if (opt_.rule == StepSizeRule::jorba_zou || K < 2) {
       // min over blocks of (tol_b/|X_b(K−1)|)^{1/(K−1)} = (min_b tol_b/|X_b(K−1)|)^{1/(K−1)}: the
@@ -453,6 +461,11 @@ class TaylorStepper {
       for (int b = 0; b < num_blocks_; ++b) {
         const auto bi = static_cast<std::size_t>(b);
         const double tol = block_atol_[bi] + tol_.rtol * scale[bi];
+        if (top[bi] < K) {  // rare: its own exponents
+          const int kt = top[bi];
+          h = std::min({h, std::pow(tol / block_max(b, kt), 1.0 / kt), std::pow(tol / block_max(b, kt - 1), 1.0 / (kt - 1))});
+          continue;
+        }
         if (cK1[bi] > 0.0) q1 = std::min(q1, tol / cK1[bi]);
         if (cK[bi] > 0.0) q = std::min(q, tol / cK[bi]);
       }
@@ -463,14 +476,15 @@ class TaylorStepper {
     for (int b = 0; b < num_blocks_; ++b) {
       const auto bi = static_cast<std::size_t>(b);
       const double tol = block_atol_[bi] + tol_.rtol * scale[bi];
-      const double aK = cK[bi], aK1 = cK1[bi];
+      const int kt = top[bi];
+      const double aK = kt < K ? block_max(b, kt) : cK[bi], aK1 = kt < K ? block_max(b, kt - 1) : cK1[bi];
       double hb = std::numeric_limits<double>::infinity();
       if (aK1 > 0.0 || aK > 0.0) {
         // Scott & Martini: |X(K−1)| h^{K−1} + |X(K)| h^K = tol, by fixed-point iteration from
         // the upper bound given by the first term alone (the map is decreasing in h).
-        hb = aK1 > 0.0 ? std::pow(tol / aK1, 1.0 / (K - 1)) : std::pow(tol / aK, 1.0 / K);
+        hb = aK1 > 0.0 ? std::pow(tol / aK1, 1.0 / (kt - 1)) : std::pow(tol / aK, 1.0 / kt);
         for (int it = 0; it < 100; ++it) {
-          const double hn = std::exp(std::log(tol / (aK1 + hb * aK)) / (K - 1));
+          const double hn = std::exp(std::log(tol / (aK1 + hb * aK)) / (kt - 1));
           const bool done = std::abs(hn - hb) <= 1e-6 * hn;
           hb = hn;
           if (done) break;
@@ -479,6 +493,32 @@ class TaylorStepper {
       h = std::min(h, hb);
     }
     return ctl_.safety * h;
+  }
+
+  // max_i∈b |X_i(k)|
+  double block_max(int b, int k) const {
+    double m = 0.0;
+    for (int i = 0; i < N; ++i)
+      if (block_[static_cast<std::size_t>(i)] == b) m = std::max(m, std::abs(tape_->state_series(i)[k]));
+    return m;
+  }
+
+  // Normalised coefficients decay like ρ^−k (ρ: the radius of convergence in seconds): with
+  // ρ ≳ 10³ s they fall below the smallest normal double near order 100 and round to 0, and two
+  // zero top coefficients would read as a series that ends there (h = ∞: one step to the next
+  // event, far beyond ρ, and a diverged state). When the block's top two coefficients are below
+  // DBL_MIN and its highest normal one, at order kt ≥ 2, is itself tiny (< 2^−900: a decay into
+  // underflow, not a series that really ends, such as a polynomial), the rule uses orders kt and
+  // kt − 1 instead — a slightly shorter step than order K would give. Otherwise K.
+  int underflowed_top(int b, double aK, double aK1) const {
+    const int K = order_;
+    constexpr double normal = std::numeric_limits<double>::min();
+    if (K < 3 || aK >= normal || aK1 >= normal) return K;
+    for (int k = K - 2; k >= 2; --k) {
+      const double m = block_max(b, k);
+      if (m >= normal) return m < std::ldexp(1.0, -900) ? k : K;
+    }
+    return K;
   }
 
   ToleranceSettings tol_;
