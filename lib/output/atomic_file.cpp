@@ -44,4 +44,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   }
 }
 
+void write_files_atomically(const std::filesystem::path& dir, const FileSet& files) {
+  for (const auto& [name, content] : files) write_file_atomically(dir / name, content);
+}
+
 }  // namespace trajopt::output

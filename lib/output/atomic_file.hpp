@@ -22,4 +22,8 @@ void write_synced_file(const std::filesystem::path& path, std::string_view conte
 // A set of named files (name → content) written into one folder.
 using FileSet = std::vector<std::pair<std::string, std::string>>;
 
+// Writes each file of `files` into `dir` atomically, one by one (for folders that are not result
+// sets, e.g. a sweep's own files; a result set is write_result_folder's).
+void write_files_atomically(const std::filesystem::path& dir, const FileSet& files);
+
 }  // namespace trajopt::output
