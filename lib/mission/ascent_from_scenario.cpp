@@ -22,6 +22,7 @@ models::Stage stage_from(const scenario::Stage& s) {
   m.thrust_n = s.thrust_n;
   m.isp_s = s.isp_s;
   m.inert_mass_kg = s.inert_kg;
+  m.reference_area_m2 = s.reference_area_m2;
   for (const auto& p : s.thrust_table) {
     m.table.time_s.push_back(p.time_s);
     m.table.thrust_n.push_back(p.thrust_n);
@@ -54,13 +55,17 @@ void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
   const auto& a = s.atmosphere;
   c.atmosphere.adiabatic_index = a.gas.adiabatic_index;
   c.atmosphere.specific_gas_constant = a.gas.universal_gas_constant_jpmolk / a.gas.molar_mass_kgpmol;
-  c.drag_enabled = a.model != scenario::AtmosphereModel::none && !s.aerodynamics.cd_mach.empty() &&
-                   s.aerodynamics.reference_area_m2 > 0.0;
+  const auto& ae = s.aerodynamics;
+  const bool any_area = ae.reference_area_m2 > 0.0 ||
+                        std::any_of(s.vehicle.stages.begin(), s.vehicle.stages.end(),
+                                    [](const auto& st) { return st.reference_area_m2.value_or(0.0) > 0.0; });
+  c.drag_enabled = a.model != scenario::AtmosphereModel::none && ae.model != scenario::AerodynamicsModel::none && any_area;
   switch (a.model) {
     case scenario::AtmosphereModel::none:
+      c.atmosphere.kind = models::AtmosphereKind::none;  // vacuum: ρ = 0, no speed of sound
+      break;
     case scenario::AtmosphereModel::mars_gram_2005_fit: {
       c.atmosphere.kind = models::AtmosphereKind::mars_gram_2005_fit;
-      if (a.model == scenario::AtmosphereModel::none) break;  // drag off; T only for diagnostics
       const auto& f = a.mars_gram_2005_fit;
       auto& m = c.atmosphere.fit;
       m.temperature_boundaries_km.clear();
@@ -80,7 +85,7 @@ void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
       c.atmosphere.exponential.density_kgpm3 = a.exponential.surface_density_kgpm3;
       c.atmosphere.exponential.scale_height_m = a.exponential.scale_height_m;
       c.atmosphere.exponential.reference_altitude_m = a.exponential.reference_altitude_m;
-      c.atmosphere.exponential.temperature_k = a.exponential.temperature_k;
+      c.atmosphere.exponential.temperature_k = a.exponential.temperature_k.value_or(0.0);  // 0: none
       break;
     case scenario::AtmosphereModel::table:
       c.atmosphere.kind = models::AtmosphereKind::tabulated;
@@ -92,10 +97,12 @@ void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
       }
       break;
   }
-  if (!s.aerodynamics.cd_mach.empty()) {
+  if (ae.model == scenario::AerodynamicsModel::constant) {
+    c.aerodynamics.drag_coefficient = models::DragCoefficientTable::constant(ae.cd);
+  } else if (ae.model == scenario::AerodynamicsModel::mach_table) {
     c.aerodynamics.drag_coefficient.mach.clear();
     c.aerodynamics.drag_coefficient.cd.clear();
-    for (const auto& p : s.aerodynamics.cd_mach) {
+    for (const auto& p : ae.cd_mach) {
       c.aerodynamics.drag_coefficient.mach.push_back(p.mach);
       c.aerodynamics.drag_coefficient.cd.push_back(p.cd);
     }

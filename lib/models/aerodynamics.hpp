@@ -6,6 +6,7 @@
 // segment k ∈ [1, n−1] is [M_{k−1}, M_k) (linear), segment n is M ≥ M_{n−1} (C_D = C_{n−1}).
 // The segment is chosen by the ODE's Mode; each knot is a switching surface M = M_k, written
 // without a square root as M² − M_k² = V_G²/a² − M_k² (smooth at V_G = 0, on the pad).
+// A constant C_D is a table without knots: one segment, no Mach number needed.
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -18,6 +19,7 @@ struct DragCoefficientTable {
   // Default: the seed curve (Whitehead 2004; seed-000 digest §9 breakpoints, SPEC §5).
   std::vector<double> mach{0.5, 1.0, 1.3, 2.5, 4.0};
   std::vector<double> cd{0.2, 0.4, 0.57, 0.4, 0.3};
+  static DragCoefficientTable constant(double cd) { return {{}, {cd}}; }
 };
 
 struct AerodynamicsConfig {
@@ -29,13 +31,16 @@ class DragCoefficient {
  public:
   DragCoefficient() : DragCoefficient(DragCoefficientTable{}) {}
   explicit DragCoefficient(const DragCoefficientTable& t) : mach_(t.mach), cd_(t.cd) {
-    if (mach_.empty() || mach_.size() != cd_.size())
-      throw std::invalid_argument("drag coefficient table: need matching, non-empty mach and cd columns");
-    for (std::size_t i = 0; i < mach_.size(); ++i) {
+    const bool constant = mach_.empty() && cd_.size() == 1;
+    if (!constant && (mach_.empty() || mach_.size() != cd_.size()))
+      throw std::invalid_argument("drag coefficient table: need matching, non-empty mach and cd columns (or one constant cd)");
+    for (std::size_t i = 0; i < mach_.size(); ++i)
       if (i > 0 && !(mach_[i] > mach_[i - 1])) throw std::invalid_argument("drag coefficient table: mach must increase strictly");
-      if (!(cd_[i] >= 0)) throw std::invalid_argument("drag coefficient table: cd must be ≥ 0");
-    }
+    for (double c : cd_)
+      if (!(c >= 0)) throw std::invalid_argument("drag coefficient table: cd must be ≥ 0");
   }
+  // True when C_D depends on Mach (a table with knots), which then needs a speed of sound.
+  bool depends_on_mach() const { return !mach_.empty(); }
   int num_segments() const { return static_cast<int>(mach_.size()) + 1; }
   const std::vector<double>& knots() const { return mach_; }
   int segment_at(double mach) const {

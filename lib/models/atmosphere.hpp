@@ -14,6 +14,9 @@
 //   tabulated           knots (h_i, T_i, ρ_i); monotone cubic Hermite (Fritsch–Carlson) on T and
 //                       ln ρ, C1 in h; each knot is a boundary. Outside the table T is held at
 //                       the end value and ln ρ continues linearly with the end slope.
+//   none                vacuum: ρ = 0 everywhere, one section, no temperature.
+// An exponential atmosphere without a temperature (temperature_k = 0) has no speed of sound
+// either: has_speed_of_sound() is false and Mach is undefined (a C_D(M) table cannot be used).
 //
 // All polynomials are evaluated with Horner's rule in S (erratum W2: no pow of a base that can
 // be zero, h passes through 0 km MOLA during the ascent).
@@ -28,7 +31,7 @@
 
 namespace trajopt::models {
 
-enum class AtmosphereKind { mars_gram_2005_fit, exponential, tabulated };
+enum class AtmosphereKind { mars_gram_2005_fit, exponential, tabulated, none };
 
 // Coefficients of the seed-000 fit: h in km MOLA, T in K, ρ in kg/m³; p0 first.
 struct MarsGramFitCoefficients {
@@ -65,7 +68,7 @@ struct ExponentialAtmosphereParams {
   double density_kgpm3 = 0.020;     // at the reference altitude (fact-sheet surface value)
   double scale_height_m = 11.1e3;   // seed-001 §3.2
   double reference_altitude_m = 0.0;
-  double temperature_k = 210.0;     // constant; used for the speed of sound only
+  double temperature_k = 210.0;     // constant; used for the speed of sound only (0: none)
 };
 
 struct AtmosphereTable {
@@ -105,8 +108,18 @@ class Atmosphere {
       case AtmosphereKind::mars_gram_2005_fit: build_fit(cfg.fit); break;
       case AtmosphereKind::exponential: build_exponential(cfg.exponential); break;
       case AtmosphereKind::tabulated: build_table(cfg.table); break;
+      case AtmosphereKind::none:
+        vacuum_ = true;
+        has_temperature_ = false;
+        sections_.push_back({0.0, 1.0, {0.0}, {0.0}});
+        break;
     }
   }
+
+  // False for `none`: density() is 0 everywhere.
+  bool has_density() const { return !vacuum_; }
+  // False for `none` and an exponential atmosphere without temperature: no Mach number.
+  bool has_speed_of_sound() const { return has_temperature_; }
 
   int num_sections() const { return static_cast<int>(sections_.size()); }
   // Boundaries b_1 < … < b_{n−1} [m]; section k is [b_k, b_{k+1}) with b_0 = −∞, b_n = +∞.
@@ -136,6 +149,7 @@ class Atmosphere {
   }
   template <class S>
   S density(const S& h_m, int sec) const {
+    if (vacuum_) return S(0.0);
     return sm::exp(log_density(h_m, sec));
   }
   // a² = γ R* T and a = sqrt(γ R* T) (seed-000 eq. 6.20).
@@ -177,8 +191,9 @@ class Atmosphere {
   }
 
   void build_exponential(const ExponentialAtmosphereParams& p) {
-    if (!(p.density_kgpm3 > 0) || !(p.scale_height_m > 0) || !(p.temperature_k > 0))
-      throw std::invalid_argument("exponential atmosphere: density, scale height and temperature must be > 0");
+    if (!(p.density_kgpm3 > 0) || !(p.scale_height_m > 0) || !(p.temperature_k >= 0))
+      throw std::invalid_argument("exponential atmosphere: density and scale height must be > 0, temperature >= 0");
+    has_temperature_ = p.temperature_k > 0;
     sections_.push_back({p.reference_altitude_m, 1.0 / p.scale_height_m, {p.temperature_k}, {std::log(p.density_kgpm3), -1.0}});
   }
 
@@ -231,6 +246,7 @@ class Atmosphere {
   }
 
   double gamma_r_;
+  bool vacuum_ = false, has_temperature_ = true;
   std::vector<Section> sections_;
   std::vector<double> boundaries_;
 };

@@ -8,6 +8,7 @@
 // ODE's Mode, so the thrust inside an interval is a linear function of t, traced smoothly.
 // Outside [t_0, t_last] of its table a stage gives no thrust.
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +29,8 @@ struct Stage {
   double isp_s = 0;          // constant Isp (used when the table has no Isp column)
   double inert_mass_kg = 0;  // dropped at this stage's separation
   ThrustTable table;         // empty → constant thrust
+  // Drag reference area while this is the lowest stage still attached; absent: the vehicle's.
+  std::optional<double> reference_area_m2;
   bool has_table() const { return !table.time_s.empty(); }
 };
 

@@ -52,6 +52,7 @@ struct AscentMode {
   int cd_segment = 0;          // DragCoefficient segment
   bool drag_on = true;
   bool coast_to_apoapsis = false;  // after the last burnout, with apoapsis stop or insertion
+  int stack = 0;                   // lowest stage still attached (its drag reference area)
   int next_event = 0;              // index of the next unprocessed time event (time_events())
 };
 
@@ -122,7 +123,7 @@ class AscentSystem {
     refresh_time_dependent(t, m);
     m.next_event = static_cast<int>(std::upper_bound(events_.begin(), events_.end(), t + time_tolerance(t)) - events_.begin());
     m.atmosphere_section = atm_.section_at(altitude(x));
-    m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
+    m.cd_segment = cd_.depends_on_mach() ? cd_.segment_at(mach_number(x, m.atmosphere_section)) : 0;
     m.coast_to_apoapsis = coast_to_apoapsis_at(t, m);
     return m;
   }
@@ -150,7 +151,7 @@ class AscentSystem {
         const S rho = atm_.density(h, m.atmosphere_section);
         S cdv = S(cd_.constant_value(m.cd_segment));
         if (!cd_.is_constant(m.cd_segment)) cdv = cd_.value(vgs / atm_.speed_of_sound(h, m.atmosphere_section), m.cd_segment);
-        a += models::drag_acceleration(vg, vgs, rho, cdv, cfg_.aerodynamics.reference_area_m2, mass);
+        a += models::drag_acceleration(vg, vgs, rho, cdv, reference_area_m2(m), mass);
       }
       if (m.burn >= 0) add_thrust(t, r, vg, vgs, mass, m, a, dxdt[6]);
     } else if (m.burn >= 0) {
@@ -270,7 +271,7 @@ class AscentSystem {
       const int from = m.atmosphere_section;
       m.atmosphere_section += direction > 0 ? 1 : -1;
       // T jumps here: re-evaluate Mach with the new section before choosing the C_D segment.
-      if (m.drag_on) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
+      if (m.drag_on && cd_.depends_on_mach()) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
       act.name = "altitude_section";
       act.detail = "h=" + fmt(b * 1e-3) + " km " + (direction > 0 ? "rising" : "falling") + ", section " +
                    std::to_string(from) + "->" + std::to_string(m.atmosphere_section);
@@ -339,9 +340,10 @@ class AscentSystem {
       d.heading_deg = 0.0;
     }
     const double rho = atm_.density(d.altitude_m, m.atmosphere_section);
-    d.mach = d.ground_speed_mps / atm_.speed_of_sound(d.altitude_m, m.atmosphere_section);
+    // Without a speed of sound (no atmosphere, or no temperature) Mach is undefined: 0.
+    if (atm_.has_speed_of_sound()) d.mach = d.ground_speed_mps / atm_.speed_of_sound(d.altitude_m, m.atmosphere_section);
     d.dynamic_pressure_pa = models::dynamic_pressure(rho, d.ground_speed_mps * d.ground_speed_mps);
-    if (m.drag_on) d.drag_n = d.dynamic_pressure_pa * cd_.value(d.mach, m.cd_segment) * cfg_.aerodynamics.reference_area_m2;
+    if (m.drag_on) d.drag_n = d.dynamic_pressure_pa * cd_.value(d.mach, m.cd_segment) * reference_area_m2(m);
     if (m.burn >= 0) d.thrust_n = thrust_magnitude(t, m);
     d.phase = cfg_.phases[m.phase].name;
     return d;
@@ -349,9 +351,16 @@ class AscentSystem {
 
   // Key of the equations a mode selects (for per-mode tape caches, e.g. taylor::TaylorSystem):
   // everything in the Mode except the time-event bookkeeping, without padding bytes.
-  std::array<int, 10> tape_key(const Mode& m) const {
+  std::array<int, 11> tape_key(const Mode& m) const {
     return {m.phase, m.burn, m.stage, m.thrust_interval, m.elevation_segment, m.azimuth_segment, m.atmosphere_section,
-            m.cd_segment, m.drag_on ? 1 : 0, m.coast_to_apoapsis ? 1 : 0};
+            m.cd_segment, m.drag_on ? 1 : 0, m.coast_to_apoapsis ? 1 : 0, m.stack};
+  }
+
+  // Drag reference area [m²]: the lowest attached stage's own, else the vehicle's.
+  double reference_area_m2(const Mode& m) const {
+    const auto& st = cfg_.stages;
+    if (m.stack >= 0 && m.stack < static_cast<int>(st.size()) && st[m.stack].reference_area_m2) return *st[m.stack].reference_area_m2;
+    return cfg_.aerodynamics.reference_area_m2;
   }
 
   std::string_view phase_name(const Mode& m) const { return cfg_.phases[m.phase].name; }
@@ -451,6 +460,11 @@ class AscentSystem {
       }
     }
     m.drag_on = cfg_.drag_enabled && te >= cfg_.drag_start_s;
+    m.stack = 0;
+    while (m.stack < static_cast<int>(cfg_.stages.size()) &&
+           std::any_of(cfg_.separations.begin(), cfg_.separations.end(),
+                       [&](const auto& sep) { return sep.stage == m.stack && sep.time_s <= te; }))
+      ++m.stack;
   }
 
   bool coast_to_apoapsis_at(double t, const Mode& m) const {
@@ -531,6 +545,10 @@ class AscentSystem {
       if (!(insertion_isp() > 0)) fail("insertion: the stage has no positive Isp");
     }
     if (!(cfg_.end.impact_margin_m > 0)) fail("end.impact_margin_m must be > 0");
+    if (cfg_.drag_enabled && cd_.depends_on_mach() && !atm_.has_speed_of_sound())
+      fail("a C_D(Mach) table needs an atmosphere with a temperature (speed of sound)");
+    for (const auto& st : cfg_.stages)
+      if (st.reference_area_m2 && !(*st.reference_area_m2 >= 0)) fail("stage '" + st.name + "': reference area must be ≥ 0");
     if (!(cfg_.drag_start_s >= 0)) fail("drag_start_s must be ≥ 0");
   }
 

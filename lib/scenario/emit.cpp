@@ -88,7 +88,7 @@ std::string to_yaml(const Scenario& s) {
         o.kv(2, "surface_density_kgpm3", num(a.exponential.surface_density_kgpm3));
         o.kv(2, "scale_height_m", num(a.exponential.scale_height_m));
         o.kv(2, "reference_altitude_m", num(a.exponential.reference_altitude_m));
-        o.kv(2, "temperature_k", num(a.exponential.temperature_k));
+        if (a.exponential.temperature_k) o.kv(2, "temperature_k", num(*a.exponential.temperature_k));
         break;
       case AtmosphereModel::table:
         o.line(1, "table:  # [altitude_m, temperature_k, density_kgpm3]");
@@ -101,11 +101,16 @@ std::string to_yaml(const Scenario& s) {
     o.kv(2, "molar_mass_kgpmol", num(a.gas.molar_mass_kgpmol));
     o.kv(2, "universal_gas_constant_jpmolk", num(a.gas.universal_gas_constant_jpmolk));
 
-    if (!s.aerodynamics.cd_mach.empty()) {
+    {
+      const Aerodynamics& ae = s.aerodynamics;
       o.line(0, "aerodynamics:");
-      o.kv(1, "reference_area_m2", num(s.aerodynamics.reference_area_m2));
-      o.line(1, "cd_mach:  # [mach, cd]");
-      for (const auto& p : s.aerodynamics.cd_mach) o.line(2, "- " + list({p.mach, p.cd}));
+      o.kv(1, "model", std::string(to_string(ae.model)));
+      o.kv(1, "reference_area_m2", num(ae.reference_area_m2));
+      if (ae.model == AerodynamicsModel::constant) o.kv(1, "cd", num(ae.cd));
+      if (ae.model == AerodynamicsModel::mach_table) {
+        o.line(1, "cd_mach:  # [mach, cd]");
+        for (const auto& p : ae.cd_mach) o.line(2, "- " + list({p.mach, p.cd}));
+      }
     }
     o.line(0, "launch:");
     o.kv(1, "latitude_deg", num(s.launch.latitude_deg));
@@ -128,6 +133,7 @@ std::string to_yaml(const Scenario& s) {
         for (const auto& p : st.thrust_table) o.line(4, "- " + list({p.time_s, p.thrust_n, p.isp_s}));
       }
       if (st.separation_s) o.kv(3, "separation_s", num(*st.separation_s));
+      if (st.reference_area_m2) o.kv(3, "reference_area_m2", num(*st.reference_area_m2));
     }
     if (!s.burns.empty()) {
       o.line(0, "burns:");

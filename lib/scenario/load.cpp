@@ -36,6 +36,8 @@ constexpr EnumName<AtmosphereModel> atmosphere_names[] = {
     {"exponential", AtmosphereModel::exponential},
     {"table", AtmosphereModel::table},
     {"none", AtmosphereModel::none}};
+constexpr EnumName<AerodynamicsModel> aerodynamics_names[] = {
+    {"none", AerodynamicsModel::none}, {"constant", AerodynamicsModel::constant}, {"mach_table", AerodynamicsModel::mach_table}};
 constexpr EnumName<Steering> steering_names[] = {
     {"vertical", Steering::vertical},
     {"angles", Steering::angles},
@@ -70,6 +72,7 @@ std::string_view name_of(const EnumName<E> (&table)[N], E v) {
 
 std::string_view to_string(Kind v) { return name_of(kind_names, v); }
 std::string_view to_string(AtmosphereModel v) { return name_of(atmosphere_names, v); }
+std::string_view to_string(AerodynamicsModel v) { return name_of(aerodynamics_names, v); }
 std::string_view to_string(Steering v) { return name_of(steering_names, v); }
 std::string_view to_string(StopAt v) { return name_of(stop_names, v); }
 std::string_view to_string(Method v) { return name_of(method_names, v); }
@@ -507,7 +510,7 @@ Atmosphere read_atmosphere(const Section& s) {
       x.surface_density_kgpm3 = positive(e, "surface_density_kgpm3", e.num("surface_density_kgpm3"));
       x.scale_height_m = positive(e, "scale_height_m", e.num("scale_height_m"));
       x.reference_altitude_m = e.num("reference_altitude_m", 0.0);
-      x.temperature_k = positive(e, "temperature_k", e.num("temperature_k"));
+      if (auto t = e.opt_num("temperature_k")) x.temperature_k = positive(e, "temperature_k", *t);
       break;
     }
     case AtmosphereModel::table: {
@@ -533,16 +536,42 @@ Atmosphere read_atmosphere(const Section& s) {
   return a;
 }
 
-Aerodynamics read_aerodynamics(const Section& s) {
-  s.allow({"reference_area_m2", "cd_mach"});
+// model: given, else mach_table with cd_mach, constant with cd (both given: model required).
+// A C_D(Mach) table needs a speed of sound, which an exponential atmosphere without a
+// temperature (and no atmosphere) does not have.
+Aerodynamics read_aerodynamics(const Section& s, const Atmosphere& atm) {
+  s.allow({"model", "reference_area_m2", "cd", "cd_mach"});
   Aerodynamics a;
+  if (const Node* n = s.get("model")) {
+    a.model = to_enum(*n, s.key("model"), aerodynamics_names, "aerodynamics model");
+  } else if (s.has("cd_mach") && s.has("cd")) {
+    fail(s.entry("cd_mach")->key_pos, s.key("cd_mach"), "both cd and cd_mach are given: choose with model: constant or mach_table");
+  } else if (s.has("cd_mach")) {
+    a.model = AerodynamicsModel::mach_table;
+  } else if (s.has("cd")) {
+    a.model = AerodynamicsModel::constant;
+  } else {
+    fail(s.where(), s.key("model"), "missing required key (or give cd or cd_mach)");
+  }
+  // Blocks of models that are not selected may stay (presets); only the selected one is read.
+  if (a.model == AerodynamicsModel::none) {
+    a.reference_area_m2 = non_negative(s, "reference_area_m2", s.num("reference_area_m2", 0.0));
+    return a;
+  }
   a.reference_area_m2 = non_negative(s, "reference_area_m2", s.num("reference_area_m2"));
+  if (a.model == AerodynamicsModel::constant) {
+    a.cd = non_negative(s, "cd", s.num("cd"));
+    return a;
+  }
   const std::string k = s.key("cd_mach");
   const auto rows = read_table(s.require("cd_mach"), k, 2, 2);
   column_check(rows, 0, k, "mach", false);
   strictly_increasing(rows, 0, k, "mach");
   column_check(rows, 1, k, "cd", false);
   for (const auto& r : rows) a.cd_mach.push_back({r.v[0], r.v[1]});
+  if (atm.model == AtmosphereModel::exponential && !atm.exponential.temperature_k)
+    fail(s.pos_of("cd_mach"), k,
+         "a C_D(Mach) table needs a speed of sound: give atmosphere.exponential.temperature_k (or use model: constant)");
   return a;
 }
 
@@ -567,7 +596,7 @@ Vehicle read_vehicle(const Section& s) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
     st.allow({"name", "inert_kg", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
-              "separation_s"});
+              "separation_s", "reference_area_m2"});
     Stage g;
     g.name = st.str("name", "stage" + std::to_string(i + 1));
     g.inert_kg = non_negative(st, "inert_kg", st.num("inert_kg"), " (a mass)");
@@ -591,6 +620,7 @@ Vehicle read_vehicle(const Section& s) {
              "the last stage is never separated (it carries the payload into orbit)");
       g.separation_s = non_negative(st, "separation_s", *sep);
     }
+    if (auto a = st.opt_num("reference_area_m2")) g.reference_area_m2 = non_negative(st, "reference_area_m2", *a);
     dry += g.inert_kg;
     v.stages.push_back(std::move(g));
   }
@@ -1112,7 +1142,7 @@ Scenario scenario_from_tree(const Node& root) {
   if (sc.kind == Kind::ascent) {
     sc.atmosphere = read_atmosphere(r.require_sub("atmosphere"));
     if (sc.atmosphere.model != AtmosphereModel::none || r.has("aerodynamics"))
-      sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"));
+      sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"), sc.atmosphere);
     sc.launch = read_launch(r.require_sub("launch"));
     sc.vehicle = read_vehicle(r.require_sub("vehicle"));
     if (r.has("target")) sc.target = read_target(r.sub("target"));

@@ -51,7 +51,7 @@ struct ExponentialAtmosphere {
   double surface_density_kgpm3 = 0;
   double scale_height_m = 0;
   double reference_altitude_m = 0;
-  double temperature_k = 0;
+  std::optional<double> temperature_k;  // absent: no speed of sound (Mach undefined)
   friend bool operator==(const ExponentialAtmosphere&, const ExponentialAtmosphere&) = default;
 };
 
@@ -86,9 +86,13 @@ struct CdPoint {
   friend bool operator==(const CdPoint&, const CdPoint&) = default;
 };
 
+enum class AerodynamicsModel { none, constant, mach_table };
+
 struct Aerodynamics {
+  AerodynamicsModel model = AerodynamicsModel::none;  // none: no drag
   double reference_area_m2 = 0;
-  std::vector<CdPoint> cd_mach;  // piecewise linear, constant outside; empty = no drag
+  double cd = 0;                 // model constant
+  std::vector<CdPoint> cd_mach;  // model mach_table: piecewise linear, constant outside
   friend bool operator==(const Aerodynamics&, const Aerodynamics&) = default;
 };
 
@@ -116,6 +120,8 @@ struct Stage {
   // Absent: end of the stage's last burn (if it has burns in `burns`), otherwise decided by
   // the ascent problem (end of t_1 / t_2). Never applies to the last stage.
   std::optional<double> separation_s;
+  // Drag reference area while this is the lowest stage attached; absent: aerodynamics'.
+  std::optional<double> reference_area_m2;
   friend bool operator==(const Stage&, const Stage&) = default;
 };
 
@@ -336,6 +342,7 @@ struct Scenario {
 
 std::string_view to_string(Kind);
 std::string_view to_string(AtmosphereModel);
+std::string_view to_string(AerodynamicsModel);
 std::string_view to_string(Steering);
 std::string_view to_string(StopAt);
 std::string_view to_string(Method);
