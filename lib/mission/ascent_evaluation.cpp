@@ -68,9 +68,14 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
   // Lift-off mass from the loaded propellant: burned per stage + the insertion reserve.
   ode::AscentConfig cfg = ascent_config_from_parameters(s, params, 0.0);
   ev.stage_propellant_kg = propellant_burned_kg(cfg);
-  double m0 = s.vehicle.payload_kg + reserve_kg;
-  for (std::size_t i = 0; i < s.vehicle.stages.size(); ++i)
-    m0 += s.vehicle.stages[i].inert_kg + ev.stage_propellant_kg[i];
+  double m0 = s.vehicle.payload_kg + reserve_kg + element_groups_mass_kg(s.vehicle);
+  const std::size_t last = s.vehicle.stages.size() - 1;
+  for (std::size_t i = 0; i < s.vehicle.stages.size(); ++i) {
+    const double loaded = ev.stage_propellant_kg[i] + (i == last ? reserve_kg : 0.0);
+    cfg.stages[i].inert_mass_kg = s.vehicle.stages[i].inert_with(loaded);  // a + b·propellant
+    m0 += cfg.stages[i].inert_mass_kg + ev.stage_propellant_kg[i];
+  }
+  if (cfg.insertion.enabled) cfg.insertion.dry_mass_kg = s.vehicle.payload_kg + cfg.stages[last].inert_mass_kg;
   cfg.initial_mass_kg = m0;
   ev.glom_kg = m0;
   ev.target_periapsis_radius_m = s.body.radius_m + cfg.insertion.target_periapsis_altitude_m;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "models/propulsion.hpp"
+#include "models/vehicle.hpp"
+#include "scenario/element_model.hpp"
 #include "scenario/load.hpp"
 
 namespace trajopt::mission {
@@ -23,12 +25,35 @@ models::Stage stage_from(const scenario::Stage& s) {
   m.isp_s = s.isp_s;
   m.inert_mass_kg = s.inert_kg;
   m.reference_area_m2 = s.reference_area_m2;
-  for (const auto& p : s.thrust_table) {
-    m.table.time_s.push_back(p.time_s);
-    m.table.thrust_n.push_back(p.thrust_n);
-    m.table.isp_s.push_back(p.isp_s);
-  }
+  m.table = scenario::thrust_table_model(s.thrust_table);
   return m;
+}
+
+// Element groups of every stage, timed from the stage's first ignition in c.burns: ignition_s
+// after it, or at the burnout of an earlier group (after_group); each burns burn_time_s or until
+// it runs dry.
+void apply_element_groups(const scenario::Scenario& s, ode::AscentConfig& c) {
+  for (std::size_t i = 0; i < s.vehicle.stages.size(); ++i) {
+    const auto& st = s.vehicle.stages[i];
+    if (st.element_groups.empty()) continue;
+    double ignition = -1;
+    for (const auto& b : c.burns)
+      if (b.stage == static_cast<int>(i) && (ignition < 0 || b.start_s < ignition)) ignition = b.start_s;
+    if (ignition < 0)
+      throw std::invalid_argument("vehicle.stages." + std::to_string(i + 1) + ": has element_groups but never ignites");
+    const std::size_t first = c.element_groups.size();
+    for (const auto& g : st.element_groups) {
+      models::ElementGroup m;
+      m.name = g.name;
+      m.count = g.count;
+      m.element = scenario::element_model(g);
+      m.propellant_kg = g.propellant_kg;
+      m.start_s = g.after_group ? c.element_groups[first + static_cast<std::size_t>(*g.after_group - 1)].end_s()
+                                : ignition + g.ignition_s;
+      m.duration_s = g.burn_time_s ? *g.burn_time_s : models::time_to_dry_s(m.element, g.propellant_kg);
+      c.element_groups.push_back(std::move(m));
+    }
+  }
 }
 
 models::SteeringLaw law_from(scenario::Steering s) {
@@ -174,14 +199,19 @@ ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s) {
     c.phases.push_back(std::move(g));
     start = ph.until_s;
   }
-  if (s.vehicle.initial_mass_kg) {
-    c.initial_mass_kg = *s.vehicle.initial_mass_kg;
-  } else {
-    double m = s.vehicle.payload_kg;
-    for (const auto& st : s.vehicle.stages) m += st.inert_kg + st.propellant_kg.value_or(0.0);
-    c.initial_mass_kg = m;
+  apply_element_groups(s, c);
+  // Loaded propellant: as given, else what the burns use; the inert mass follows from it.
+  const std::vector<double> burned = propellant_burned_kg(c);
+  double m = s.vehicle.payload_kg + element_groups_mass_kg(s.vehicle);
+  for (std::size_t i = 0; i < s.vehicle.stages.size(); ++i) {
+    const auto& st = s.vehicle.stages[i];
+    const double loaded = st.propellant_kg ? *st.propellant_kg : (st.inert_per_propellant != 0 ? burned[i] : 0.0);
+    c.stages[i].inert_mass_kg = st.inert_with(loaded);
+    m += c.stages[i].inert_mass_kg + st.propellant_kg.value_or(0.0);
   }
+  c.initial_mass_kg = s.vehicle.initial_mass_kg ? *s.vehicle.initial_mass_kg : m;
   apply_end(s, c);
+  if (c.insertion.enabled && !s.vehicle.stages.empty()) c.insertion.dry_mass_kg = s.vehicle.payload_kg + c.stages.back().inert_mass_kg;
   return c;
 }
 
@@ -234,6 +264,7 @@ ode::AscentConfig ascent_config_from_parameters(const scenario::Scenario& s,
   } else {
     add_phase("coast", t2s + t_2, models::SteeringLaw::along_ground_velocity, 0.0, 0.0, std::nullopt);
   }
+  apply_element_groups(s, c);
   c.initial_mass_kg = initial_mass_kg;
   apply_end(s, c);
   // The target orbit of the insertion burn is the parameters' (a, e).
@@ -242,34 +273,16 @@ ode::AscentConfig ascent_config_from_parameters(const scenario::Scenario& s,
   return c;
 }
 
+double element_groups_mass_kg(const scenario::Vehicle& v) {
+  double m = 0;
+  for (const auto& st : v.stages)
+    for (const auto& g : st.element_groups) m += g.count * (g.inert_kg + g.propellant_kg);
+  return m;
+}
+
 double dry_mass_at_insertion(const scenario::Scenario& s) {
   return s.vehicle.stages.empty() ? 0.0 : s.vehicle.payload_kg + s.vehicle.stages.back().inert_kg;
 }
-
-namespace {
-
-// ∫₀^L T(s)/(g0 Isp(s)) ds for T = T0 + a·s and Isp = I0 + b·s (one piece of a thrust table, or
-// constants), exactly: (a/b)·L + (T0 − a·I0/b)/b · ln(1 + bL/I0); for |bL/I0| < 0.1 the series
-// (1/I0) Σ (−b/I0)^n [T0 L^(n+1)/(n+1) + a L^(n+2)/(n+2)], which has no cancellation as b → 0.
-double linear_mass_flow_integral(double T0, double a, double I0, double b, double L) {
-  const double x = b * L / I0;
-  double m = 0.0;
-  if (std::abs(x) < 0.1) {
-    const double beta = -b / I0;
-    double p = L, c = 1.0;  // p = L^(n+1), c = beta^n
-    for (int n = 0; n < 24; ++n) {
-      m += c * (T0 * p / (n + 1) + a * p * L / (n + 2));
-      p *= L;
-      c *= beta;
-    }
-    m /= I0;
-  } else {
-    m = (a / b) * L + (T0 - a * I0 / b) / b * std::log1p(x);
-  }
-  return m / constants::g0;
-}
-
-}  // namespace
 
 std::vector<double> propellant_burned_kg(const ode::AscentConfig& c) {
   // The ODE's ṁ = T/(g0 Isp) (ode/ascent.hpp add_thrust): T = the phase's own thrust where it
@@ -300,7 +313,7 @@ std::vector<double> propellant_burned_kg(const ode::AscentConfig& c) {
       auto isp = [&](double t) { return models::stage_isp(st, t - t0, k); };
       const double T0 = thrust(u), I0 = isp(u);
       out[static_cast<std::size_t>(b.stage)] +=
-          linear_mass_flow_integral(T0, (thrust(w) - T0) / L, I0, (isp(w) - I0) / L, L);
+          models::linear_mass_flow_integral(T0, (thrust(w) - T0) / L, I0, (isp(w) - I0) / L, L);
     }
   }
   return out;

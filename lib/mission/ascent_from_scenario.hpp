@@ -46,6 +46,9 @@ double dry_mass_at_insertion(const scenario::Scenario& s);
 // thrust; the stage's constant or tabulated Isp), both linear between phase starts and table rows.
 std::vector<double> propellant_burned_kg(const ode::AscentConfig& c);
 
+// Loaded mass of every element group (count × (inert + propellant)) [kg].
+double element_groups_mass_kg(const scenario::Vehicle& v);
+
 // Model parts shared by both modes (body, atmosphere, aerodynamics, launch site).
 void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c);
 

@@ -53,6 +53,8 @@ struct AscentMode {
   bool drag_on = true;
   bool coast_to_apoapsis = false;  // after the last burnout, with apoapsis stop or insertion
   int stack = 0;                   // lowest stage still attached (its drag reference area)
+  unsigned groups = 0;             // bit g: element group g burning
+  std::array<int, 8> group_interval{};  // thrust-table interval of each burning group
   int next_event = 0;              // index of the next unprocessed time event (time_events())
 };
 
@@ -92,6 +94,7 @@ class AscentSystem {
  public:
   static constexpr int N = 7;
   static constexpr int max_switches = 6;
+  static constexpr int max_element_groups = 8;  // AscentMode::group_interval
   static constexpr std::array<StateKind, N> state_kinds{StateKind::position, StateKind::position, StateKind::position,
                                                         StateKind::velocity, StateKind::velocity, StateKind::velocity,
                                                         StateKind::mass};
@@ -133,6 +136,8 @@ class AscentSystem {
   std::vector<std::pair<std::string, std::string>> start_events(double /*t*/, const Mode& m) const {
     std::vector<std::pair<std::string, std::string>> e;
     if (m.burn >= 0) e.emplace_back("ignition", "stage " + stage_label(m.stage));
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g)
+      if (m.groups >> g & 1u) e.emplace_back("ignition", group_label(g));
     return e;
   }
 
@@ -142,7 +147,8 @@ class AscentSystem {
     const Vec3<S> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
     const S& mass = x[6];
     Vec3<S> a = models::gravity_acceleration(r, cfg_.body.gravity);
-    const bool need_vg = m.drag_on || (m.burn >= 0 && needs_ground_velocity(m));
+    const bool thrusting = m.burn >= 0 || m.groups != 0;
+    const bool need_vg = m.drag_on || (thrusting && needs_ground_velocity(m));
     if (need_vg) {
       const Vec3<S> vg = frames::ground_velocity(r, v, cfg_.body.rotation_rate_radps);
       const S vgs = sm::sqrt(squared_norm(vg));
@@ -153,12 +159,12 @@ class AscentSystem {
         if (!cd_.is_constant(m.cd_segment)) cdv = cd_.value(vgs / atm_.speed_of_sound(h, m.atmosphere_section), m.cd_segment);
         a += models::drag_acceleration(vg, vgs, rho, cdv, reference_area_m2(m), mass);
       }
-      if (m.burn >= 0) add_thrust(t, r, vg, vgs, mass, m, a, dxdt[6]);
-    } else if (m.burn >= 0) {
+      if (thrusting) add_thrust(t, r, vg, vgs, mass, m, a, dxdt[6]);
+    } else if (thrusting) {
       // vertical / angles laws: V_G is not used (r stands in for it, never read)
       add_thrust(t, r, r, S(0.0), mass, m, a, dxdt[6]);
     }
-    if (m.burn < 0) dxdt[6] = S(0.0);
+    if (!thrusting) dxdt[6] = S(0.0);
     dxdt[0] = x[3];
     dxdt[1] = x[4];
     dxdt[2] = x[5];
@@ -231,11 +237,21 @@ class AscentSystem {
         append(act, "staging", "stage " + stage_label(sep.stage) + " inert " + fmt(cfg_.stages[sep.stage].inert_mass_kg) + " kg");
       }
     }
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g) {
+      if (std::abs(cfg_.element_groups[g].end_s() - t) > tt) continue;
+      x[6] -= jettison_[g];
+      append(act, "jettison", group_label(g) + " " + fmt(jettison_[g]) + " kg");
+    }
     const Mode before = m;
     refresh_time_dependent(t, m);
     if (before.burn >= 0 && before.burn != m.burn)
       append(act, "burnout", "stage " + stage_label(cfg_.burns[before.burn].stage));
     if (m.burn >= 0 && before.burn != m.burn) append(act, "ignition", "stage " + stage_label(m.stage));
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g) {
+      const bool was = before.groups >> g & 1u, is = m.groups >> g & 1u;
+      if (was && !is) append(act, "burnout", group_label(g));
+      if (is && !was) append(act, "ignition", group_label(g));
+    }
     if (m.phase != before.phase) append(act, "phase", cfg_.phases[before.phase].name + " -> " + cfg_.phases[m.phase].name);
     if (m.drag_on && !before.drag_on) append(act, "drag_on", "");
     if (m.drag_on) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
@@ -345,15 +361,19 @@ class AscentSystem {
     d.dynamic_pressure_pa = models::dynamic_pressure(rho, d.ground_speed_mps * d.ground_speed_mps);
     if (m.drag_on) d.drag_n = d.dynamic_pressure_pa * cd_.value(d.mach, m.cd_segment) * reference_area_m2(m);
     if (m.burn >= 0) d.thrust_n = thrust_magnitude(t, m);
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g)
+      if (m.groups >> g & 1u) d.thrust_n += group_thrust(g, t, m);
     d.phase = cfg_.phases[m.phase].name;
     return d;
   }
 
   // Key of the equations a mode selects (for per-mode tape caches, e.g. taylor::TaylorSystem):
   // everything in the Mode except the time-event bookkeeping, without padding bytes.
-  std::array<int, 11> tape_key(const Mode& m) const {
-    return {m.phase, m.burn, m.stage, m.thrust_interval, m.elevation_segment, m.azimuth_segment, m.atmosphere_section,
-            m.cd_segment, m.drag_on ? 1 : 0, m.coast_to_apoapsis ? 1 : 0, m.stack};
+  std::array<int, 20> tape_key(const Mode& m) const {
+    std::array<int, 20> k{m.phase, m.burn, m.stage, m.thrust_interval, m.elevation_segment, m.azimuth_segment, m.atmosphere_section,
+                          m.cd_segment, m.drag_on ? 1 : 0, m.coast_to_apoapsis ? 1 : 0, m.stack, static_cast<int>(m.groups)};
+    for (int g = 0; g < max_element_groups; ++g) k[12 + g] = m.groups >> g & 1u ? m.group_interval[g] : 0;
+    return k;
   }
 
   // Drag reference area [m²]: the lowest attached stage's own, else the vehicle's.
@@ -391,6 +411,16 @@ class AscentSystem {
   std::string stage_label(int s) const {
     return cfg_.stages[s].name.empty() ? std::to_string(s + 1) : cfg_.stages[s].name;
   }
+  std::string group_label(int g) const {
+    const auto& eg = cfg_.element_groups[g];
+    return "group " + (eg.name.empty() ? std::to_string(g + 1) : eg.name) + " (" + std::to_string(eg.count) + ")";
+  }
+  // Thrust of all elements of group g [N].
+  template <class S>
+  S group_thrust(int g, const S& t, const Mode& m) const {
+    const auto& eg = cfg_.element_groups[g];
+    return static_cast<double>(eg.count) * models::stage_thrust(eg.element, t - eg.start_s, m.group_interval[g]);
+  }
   static void append(EventAction& a, const std::string& name, const std::string& detail) {
     a.name = a.name.empty() ? name : a.name + "+" + name;
     if (!detail.empty()) a.detail = a.detail.empty() ? detail : a.detail + "; " + detail;
@@ -412,12 +442,27 @@ class AscentSystem {
   void add_thrust(const S& t, const Vec3<S>& r, const Vec3<S>& vg, const S& vgs, const S& mass, const Mode& m, Vec3<S>& a,
                   S& mdot) const {
     const auto& ph = cfg_.phases[m.phase];
-    const auto& st = cfg_.stages[m.stage];
-    const auto& b = cfg_.burns[m.burn];
-    const S tau = t - b.start_s;
-    // a phase's own thrust is absolute; the burn's throttle scales the stage's (×1 folds away)
-    const S thrust = ph.thrust_n ? S(*ph.thrust_n) : b.throttle * models::stage_thrust(st, tau, m.thrust_interval);
-    const S isp = models::stage_isp(st, tau, m.thrust_interval);
+    // The burning stage (a phase's own thrust is absolute; the burn's throttle scales the
+    // stage's, ×1 folds away) plus every burning element group, each with its own Isp.
+    S thrust = S(0.0), flow = S(0.0);
+    bool any = false;
+    if (m.burn >= 0) {
+      const auto& st = cfg_.stages[m.stage];
+      const auto& b = cfg_.burns[m.burn];
+      const S tau = t - b.start_s;
+      thrust = ph.thrust_n ? S(*ph.thrust_n) : b.throttle * models::stage_thrust(st, tau, m.thrust_interval);
+      flow = models::mass_flow(thrust, models::stage_isp(st, tau, m.thrust_interval));
+      any = true;
+    }
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g) {
+      if (!(m.groups >> g & 1u)) continue;
+      const auto& eg = cfg_.element_groups[g];
+      const S tg = group_thrust(g, t, m);
+      const S fg = models::mass_flow(tg, models::stage_isp(eg.element, t - eg.start_s, m.group_interval[g]));
+      thrust = any ? thrust + tg : tg;
+      flow = any ? flow + fg : fg;
+      any = true;
+    }
     Vec3<S> u;
     switch (ph.law) {
       case models::SteeringLaw::vertical: u = models::thrust_direction_vertical(r); break;
@@ -431,7 +476,7 @@ class AscentSystem {
         break;
     }
     a += u * (thrust / mass);
-    mdot = -models::mass_flow(thrust, isp);
+    mdot = -flow;
   }
 
   // Phase, burn, table interval, angle segments and drag flag valid just after time t.
@@ -460,6 +505,16 @@ class AscentSystem {
       }
     }
     m.drag_on = cfg_.drag_enabled && te >= cfg_.drag_start_s;
+    m.groups = 0;
+    m.group_interval.fill(0);
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g) {
+      const auto& eg = cfg_.element_groups[g];
+      if (!(eg.start_s <= te && te < eg.end_s())) continue;
+      const int k = models::thrust_interval_at(eg.element, te - eg.start_s);
+      if (k < 0) continue;  // outside its table: no thrust
+      m.groups |= 1u << g;
+      m.group_interval[g] = k;
+    }
     m.stack = 0;
     while (m.stack < static_cast<int>(cfg_.stages.size()) &&
            std::any_of(cfg_.separations.begin(), cfg_.separations.end(),
@@ -468,7 +523,7 @@ class AscentSystem {
   }
 
   bool coast_to_apoapsis_at(double t, const Mode& m) const {
-    if (!(cfg_.end.stop_at_apoapsis || cfg_.insertion.enabled) || m.burn >= 0) return false;
+    if (!(cfg_.end.stop_at_apoapsis || cfg_.insertion.enabled) || m.burn >= 0 || m.groups != 0) return false;
     return t + time_tolerance(t) >= last_burnout_;
   }
 
@@ -531,10 +586,18 @@ class AscentSystem {
       if (sep.stage < 0 || sep.stage >= ns) fail("separations: stage index out of range");
       dropped += cfg_.stages[sep.stage].inert_mass_kg;
     }
+    if (static_cast<int>(cfg_.element_groups.size()) > max_element_groups)
+      fail("at most " + std::to_string(max_element_groups) + " element groups");
+    for (const auto& g : cfg_.element_groups) {
+      models::validate_group(g);
+      dropped += models::jettison_mass_kg(g);
+    }
     if (!(dropped < cfg_.initial_mass_kg)) fail("separations drop more than the initial mass");
     // V_G = 0 on the pad: laws that divide by |V_G| cannot fly the first phase from lift-off.
     const auto law0 = cfg_.phases.front().law;
-    const bool burn_at_zero = std::any_of(cfg_.burns.begin(), cfg_.burns.end(), [](const auto& b) { return b.start_s == 0.0; });
+    const bool burn_at_zero =
+        std::any_of(cfg_.burns.begin(), cfg_.burns.end(), [](const auto& b) { return b.start_s == 0.0; }) ||
+        std::any_of(cfg_.element_groups.begin(), cfg_.element_groups.end(), [](const auto& g) { return g.start_s == 0.0; });
     if (burn_at_zero && (law0 == models::SteeringLaw::along_ground_velocity || law0 == models::SteeringLaw::gimbal))
       fail("phases[0] cannot steer along V_G (V_G = 0 on the pad): start with a vertical or angles phase");
     if (cfg_.insertion.enabled) {
@@ -594,6 +657,16 @@ class AscentSystem {
           if (b.start_s + tk > b.start_s && b.start_s + tk < end) ev.push_back(b.start_s + tk);
     }
     for (const auto& s : cfg_.separations) ev.push_back(s.time_s);
+    jettison_.clear();
+    for (const auto& g : cfg_.element_groups) {
+      ev.push_back(g.start_s);
+      ev.push_back(g.end_s());
+      last_burnout_ = std::max(last_burnout_, g.end_s());
+      if (g.element.has_table())
+        for (double tk : g.element.table.time_s)
+          if (tk > 0 && tk < g.duration_s) ev.push_back(g.start_s + tk);
+      jettison_.push_back(models::jettison_mass_kg(g));
+    }
     if (cfg_.drag_enabled && cfg_.drag_start_s > 0) ev.push_back(cfg_.drag_start_s);
     if (std::isfinite(cfg_.end.end_time_s)) ev.push_back(cfg_.end.end_time_s);
     std::sort(ev.begin(), ev.end());
@@ -610,6 +683,7 @@ class AscentSystem {
   models::Atmosphere atm_;
   models::DragCoefficient cd_;
   std::vector<double> events_;
+  std::vector<double> jettison_;  // per element group: mass dropped at its burnout
   double last_burnout_ = 0;
   Vec3<double> pad_r_;
 };

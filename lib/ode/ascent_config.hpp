@@ -15,6 +15,7 @@
 #include "models/gravity.hpp"
 #include "models/guidance.hpp"
 #include "models/propulsion.hpp"
+#include "models/vehicle.hpp"
 
 namespace trajopt::ode {
 
@@ -66,6 +67,9 @@ struct AscentConfig {
   std::vector<models::Stage> stages;
   std::vector<models::Burn> burns;              // must not overlap; start-sorted not required
   std::vector<models::Separation> separations;  // drop stage inert mass at a time
+  // Parallel element groups (strap-on boosters), burning alongside the burns above; each is
+  // jettisoned at its burnout (at most AscentSystem::max_element_groups).
+  std::vector<models::ElementGroup> element_groups;
   std::vector<models::GuidancePhase> phases;    // first must start at 0; start-sorted strictly
   LaunchSite launch;
   double initial_mass_kg = 0;  // GLOM

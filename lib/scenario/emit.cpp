@@ -134,6 +134,25 @@ std::string to_yaml(const Scenario& s) {
       }
       if (st.separation_s) o.kv(3, "separation_s", num(*st.separation_s));
       if (st.reference_area_m2) o.kv(3, "reference_area_m2", num(*st.reference_area_m2));
+      if (st.inert_per_propellant != 0) o.kv(3, "inert_per_propellant", num(st.inert_per_propellant));
+      if (!st.element_groups.empty()) {
+        o.line(3, "element_groups:");
+        for (const auto& g : st.element_groups) {
+          o.line(4, "- name: " + quote(g.name));
+          o.kv(5, "count", std::to_string(g.count));
+          o.kv(5, "thrust_n", num(g.thrust_n));
+          o.kv(5, "isp_s", num(g.isp_s));
+          if (!g.thrust_table.empty()) {
+            o.line(5, "thrust_table:  # [time_s, thrust_n, isp_s]");
+            for (const auto& p : g.thrust_table) o.line(6, "- " + list({p.time_s, p.thrust_n, p.isp_s}));
+          }
+          o.kv(5, "propellant_kg", num(g.propellant_kg));
+          o.kv(5, "inert_kg", num(g.inert_kg));
+          if (g.burn_time_s) o.kv(5, "burn_time_s", num(*g.burn_time_s));
+          if (g.after_group) o.kv(5, "after_group", std::to_string(*g.after_group));
+          else o.kv(5, "ignition_s", num(g.ignition_s));
+        }
+      }
     }
     if (!s.burns.empty()) {
       o.line(0, "burns:");

@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include "models/vehicle.hpp"
+#include "scenario/element_model.hpp"
 #include "scenario/tree.hpp"
 
 namespace trajopt::scenario {
@@ -584,6 +586,69 @@ Launch read_launch(const Section& s) {
   return l;
 }
 
+// thrust_table of a stage or an element (rows [time_s, thrust_n] or [..., isp_s]; a missing Isp
+// column is filled with `isp_s`).
+std::vector<ThrustPoint> read_thrust_table(const Section& st, double isp_s) {
+  std::vector<ThrustPoint> out;
+  const Node* t = st.get("thrust_table");
+  if (!t) return out;
+  const std::string k = st.key("thrust_table");
+  const auto rows = read_table(*t, k, 2, 3);
+  column_check(rows, 0, k, "time_s", false);
+  strictly_increasing(rows, 0, k, "time_s");
+  column_check(rows, 1, k, "thrust_n", false);
+  if (rows.front().v.size() == 3) column_check(rows, 2, k, "isp_s", true);
+  for (const auto& r : rows) out.push_back({r.v[0], r.v[1], r.v.size() == 3 ? r.v[2] : isp_s});
+  return out;
+}
+
+// vehicle.stages.N.element_groups: parallel elements (strap-on boosters) of one stage.
+std::vector<ElementGroup> read_element_groups(const Section& st) {
+  std::vector<ElementGroup> out;
+  const Node* list = st.get("element_groups");
+  if (!list) return out;
+  const auto items = to_list(*list, st.key("element_groups"));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Section e(&items[i], st.key("element_groups") + "." + std::to_string(i + 1), items[i].pos);
+    e.allow({"name", "count", "thrust_n", "isp_s", "thrust_table", "propellant_kg", "inert_kg", "burn_time_s",
+             "ignition_s", "after_group"});
+    ElementGroup g;
+    g.name = e.str("name", "group" + std::to_string(i + 1));
+    const long long n = e.has("count") ? to_int(e.require("count"), e.key("count")) : 1;
+    check(n >= 1 && n <= 1000, e, "count", "must be in 1..1000, found " + std::to_string(n));
+    g.count = static_cast<int>(n);
+    g.thrust_n = non_negative(e, "thrust_n", e.num("thrust_n"));
+    g.isp_s = positive(e, "isp_s", e.num("isp_s"));
+    g.thrust_table = read_thrust_table(e, g.isp_s);
+    g.propellant_kg = non_negative(e, "propellant_kg", e.num("propellant_kg"), " (a mass)");
+    g.inert_kg = non_negative(e, "inert_kg", e.num("inert_kg"), " (a mass)");
+    if (e.has("ignition_s") && e.has("after_group"))
+      fail(e.entry("after_group")->key_pos, e.key("after_group"), "give either ignition_s or after_group, not both");
+    g.ignition_s = non_negative(e, "ignition_s", e.num("ignition_s", 0.0));
+    if (const Node* a = e.get("after_group")) {
+      const long long k = to_int(*a, e.key("after_group"));
+      check(k >= 1 && k <= static_cast<long long>(i), e, "after_group",
+            "must name an earlier group of this stage (1.." + std::to_string(i) + "), found " + std::to_string(k));
+      g.after_group = static_cast<int>(k);
+    }
+    // The element burns only what it carries: until dry, or for burn_time_s if it is dry no sooner.
+    const models::Stage el = element_model(g);
+    const double dry = models::time_to_dry_s(el, g.propellant_kg);
+    if (auto b = e.opt_num("burn_time_s")) {
+      g.burn_time_s = positive(e, "burn_time_s", *b);
+      const double used = models::propellant_used_kg(el, *b);
+      check(used <= g.propellant_kg * (1 + 1e-9), e, "burn_time_s",
+            "burning " + fmt_num(*b) + " s uses " + fmt_num(used) + " kg per element, more than propellant_kg " +
+                fmt_num(g.propellant_kg) + " (it runs dry after " + fmt_num(dry) + " s)");
+    } else {
+      check(std::isfinite(dry) && dry > 0, e, "propellant_kg",
+            "the element never runs dry (no thrust, or its thrust table ends first): give burn_time_s");
+    }
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
 Vehicle read_vehicle(const Section& s) {
   s.allow({"payload_kg", "initial_mass_kg", "stages"});
   Vehicle v;
@@ -595,8 +660,8 @@ Vehicle read_vehicle(const Section& s) {
   double dry = v.payload_kg;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
-    st.allow({"name", "inert_kg", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
-              "separation_s", "reference_area_m2"});
+    st.allow({"name", "inert_kg", "inert_per_propellant", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
+              "separation_s", "reference_area_m2", "element_groups"});
     Stage g;
     g.name = st.str("name", "stage" + std::to_string(i + 1));
     g.inert_kg = non_negative(st, "inert_kg", st.num("inert_kg"), " (a mass)");
@@ -604,16 +669,9 @@ Vehicle read_vehicle(const Section& s) {
       g.propellant_kg = non_negative(st, "propellant_kg", *p, " (a mass)");
     g.thrust_n = non_negative(st, "thrust_n", st.num("thrust_n"));
     g.isp_s = positive(st, "isp_s", st.num("isp_s"));
-    if (const Node* t = st.get("thrust_table")) {
-      const std::string k = st.key("thrust_table");
-      const auto rows = read_table(*t, k, 2, 3);
-      column_check(rows, 0, k, "time_s", false);
-      strictly_increasing(rows, 0, k, "time_s");
-      column_check(rows, 1, k, "thrust_n", false);
-      if (rows.front().v.size() == 3) column_check(rows, 2, k, "isp_s", true);
-      for (const auto& r : rows)
-        g.thrust_table.push_back({r.v[0], r.v[1], r.v.size() == 3 ? r.v[2] : g.isp_s});
-    }
+    g.thrust_table = read_thrust_table(st, g.isp_s);
+    g.inert_per_propellant = non_negative(st, "inert_per_propellant", st.num("inert_per_propellant", 0.0));
+    g.element_groups = read_element_groups(st);
     if (auto sep = st.opt_num("separation_s")) {
       if (i + 1 == items.size())
         fail(st.pos_of("separation_s"), st.key("separation_s"),
@@ -622,11 +680,12 @@ Vehicle read_vehicle(const Section& s) {
     }
     if (auto a = st.opt_num("reference_area_m2")) g.reference_area_m2 = non_negative(st, "reference_area_m2", *a);
     dry += g.inert_kg;
+    for (const auto& e : g.element_groups) dry += e.count * e.inert_kg;
     v.stages.push_back(std::move(g));
   }
   if (v.initial_mass_kg)
     check(*v.initial_mass_kg >= dry, s, "initial_mass_kg",
-          "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses " +
+          "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses (element groups included) " +
               fmt_num(dry));
   return v;
 }

@@ -110,9 +110,26 @@ struct ThrustPoint {
   friend bool operator==(const ThrustPoint&, const ThrustPoint&) = default;
 };
 
+// Parallel elements of a stage (strap-on boosters): `count` identical elements ignited together,
+// each with its own propellant, burning until burn_time_s or until dry, then jettisoned.
+struct ElementGroup {
+  std::string name;
+  int count = 1;
+  double thrust_n = 0;                    // per element
+  double isp_s = 0;
+  std::vector<ThrustPoint> thrust_table;  // per element; empty: constant thrust_n, isp_s
+  double propellant_kg = 0;               // loaded per element
+  double inert_kg = 0;                    // per element, jettisoned at the group's burnout
+  std::optional<double> burn_time_s;      // absent: until the element runs dry
+  double ignition_s = 0;                  // after the stage's ignition (unless after_group)
+  std::optional<int> after_group;         // 1-based group of the same stage: ignite at its burnout
+  friend bool operator==(const ElementGroup&, const ElementGroup&) = default;
+};
+
 struct Stage {
   std::string name;
   double inert_kg = 0;                  // dropped at separation (except the last stage)
+  double inert_per_propellant = 0;      // inert = inert_kg + inert_per_propellant × loaded propellant
   std::optional<double> propellant_kg;  // absent: loaded propellant follows from the burns
   double thrust_n = 0;                  // vacuum-free constant thrust (seed: pressure-regulated)
   double isp_s = 0;
@@ -122,6 +139,9 @@ struct Stage {
   std::optional<double> separation_s;
   // Drag reference area while this is the lowest stage attached; absent: aerodynamics'.
   std::optional<double> reference_area_m2;
+  std::vector<ElementGroup> element_groups;  // ignite relative to the stage's first burn
+  // Inert mass with `propellant_kg` loaded: inert_kg + inert_per_propellant · propellant_kg.
+  double inert_with(double propellant_kg) const { return inert_kg + inert_per_propellant * propellant_kg; }
   friend bool operator==(const Stage&, const Stage&) = default;
 };
 
