@@ -658,6 +658,7 @@ Vehicle read_vehicle(const Section& s) {
   const auto items = to_list(list, s.key("stages"));
   if (items.empty()) fail(list.pos, s.key("stages"), "needs at least one stage");
   double dry = v.payload_kg;
+  bool has_groups = false;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
     st.allow({"name", "inert_kg", "inert_per_propellant", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
@@ -681,12 +682,13 @@ Vehicle read_vehicle(const Section& s) {
     if (auto a = st.opt_num("reference_area_m2")) g.reference_area_m2 = non_negative(st, "reference_area_m2", *a);
     dry += g.inert_kg;
     for (const auto& e : g.element_groups) dry += e.count * e.inert_kg;
+    has_groups = has_groups || !g.element_groups.empty();
     v.stages.push_back(std::move(g));
   }
   if (v.initial_mass_kg)
     check(*v.initial_mass_kg >= dry, s, "initial_mass_kg",
-          "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses (element groups included) " +
-              fmt_num(dry));
+          "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses " +
+              fmt_num(dry) + (has_groups ? " (element groups included)" : ""));
   return v;
 }
 

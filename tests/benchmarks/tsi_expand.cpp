@@ -44,7 +44,7 @@ struct Fixture {
     // Step by hand through the driver's stepper: the sampling recorder sees every step start.
     struct Rec {
       Fixture* f;
-      std::map<std::array<int, 10>, bool> seen;
+      std::map<decltype(std::declval<const Sys&>().tape_key(Sys::Mode{})), bool> seen;
       void sample(double t, const State7& x, const Sys::Mode& m, integrators::SampleKind k) {
         // grid samples only: interior points (not the pad, where V_G = 0 needs the one-sided √)
         if (k == integrators::SampleKind::grid && seen.emplace(f->sys.tape_key(m), true).second) f->samples.push_back({m, t, x});

@@ -202,6 +202,18 @@ TEST(ElementGroups, VacuumMultiElementBurnFollowsTheRocketEquation) {
 
 const std::string baseline = std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/mav_baseline.yaml";
 
+TEST(ElementGroups, ShippedDeltaIIIScenarioReproducesBettsMasses) {
+  const scenario::Scenario s = scenario::load_scenario(std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/earth/delta3_betts.yaml");
+  const ode::AscentSystem sys(mission::ascent_config_explicit(s));
+  EXPECT_NEAR(sys.config().initial_mass_kg, 301454.0, 1e-9);  // Betts' lift-off mass
+  const auto rep = mission::run_propagation(sys, s.integrator, 0.0, mission::to_state<ode::AscentSystem::N>(sys.initial_state()),
+                                            s.propagation.end_time_s, 0.0, false);
+  ASSERT_TRUE(rep.success()) << rep.message;
+  // Cut off at the published optimum's t_f = 924.14 s: the published m(t_f) = 7529.71 kg (to
+  // the 0.01 s of t_f: stage 2 burns 24.03 kg/s).
+  EXPECT_NEAR(rep.final_x[6], 7529.71, 0.25);
+}
+
 // The staging mass drop at t_1 of a parameter-mode evaluation (rows just before and after).
 double staging_drop(const mission::AscentEvaluation& ev, double t1) {
   return mass_at(ev.propagation, t1, false) - mass_at(ev.propagation, t1, true);
