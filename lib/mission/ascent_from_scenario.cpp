@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include "models/propulsion.hpp"
+#include "models/vehicle.hpp"
+#include "scenario/element_model.hpp"
 #include "scenario/load.hpp"
 
 namespace trajopt::mission {
@@ -24,12 +26,36 @@ models::Stage stage_from(const scenario::Stage& s) {
   m.thrust_n = s.thrust_n;
   m.isp_s = s.isp_s;
   m.inert_mass_kg = s.inert_kg;
-  for (const auto& p : s.thrust_table) {
-    m.table.time_s.push_back(p.time_s);
-    m.table.thrust_n.push_back(p.thrust_n);
-    m.table.isp_s.push_back(p.isp_s);
-  }
+  m.reference_area_m2 = s.reference_area_m2;
+  m.table = scenario::thrust_table_model(s.thrust_table);
   return m;
+}
+
+// Element groups of every stage, timed from the stage's first ignition in c.burns: ignition_s
+// after it, or at the burnout of an earlier group (after_group); each burns burn_time_s or until
+// it runs dry.
+void apply_element_groups(const scenario::Scenario& s, ode::AscentConfig& c) {
+  for (std::size_t i = 0; i < s.vehicle.stages.size(); ++i) {
+    const auto& st = s.vehicle.stages[i];
+    if (st.element_groups.empty()) continue;
+    double ignition = -1;
+    for (const auto& b : c.burns)
+      if (b.stage == static_cast<int>(i) && (ignition < 0 || b.start_s < ignition)) ignition = b.start_s;
+    if (ignition < 0)
+      throw std::invalid_argument("vehicle.stages." + std::to_string(i + 1) + ": has element_groups but never ignites");
+    const std::size_t first = c.element_groups.size();
+    for (const auto& g : st.element_groups) {
+      models::ElementGroup m;
+      m.name = g.name;
+      m.count = g.count;
+      m.element = scenario::element_model(g);
+      m.propellant_kg = g.propellant_kg;
+      m.start_s = g.after_group ? c.element_groups[first + static_cast<std::size_t>(*g.after_group - 1)].end_s()
+                                : ignition + g.ignition_s;
+      m.duration_s = g.burn_time_s ? *g.burn_time_s : models::time_to_dry_s(m.element, g.propellant_kg);
+      c.element_groups.push_back(std::move(m));
+    }
+  }
 }
 
 models::SteeringLaw law_from(scenario::Steering s) {
@@ -56,13 +82,17 @@ void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
   const auto& a = s.atmosphere;
   c.atmosphere.adiabatic_index = a.gas.adiabatic_index;
   c.atmosphere.specific_gas_constant = a.gas.universal_gas_constant_jpmolk / a.gas.molar_mass_kgpmol;
-  c.drag_enabled = a.model != scenario::AtmosphereModel::none && !s.aerodynamics.cd_mach.empty() &&
-                   s.aerodynamics.reference_area_m2 > 0.0;
+  const auto& ae = s.aerodynamics;
+  const bool any_area = ae.reference_area_m2 > 0.0 ||
+                        std::any_of(s.vehicle.stages.begin(), s.vehicle.stages.end(),
+                                    [](const auto& st) { return st.reference_area_m2.value_or(0.0) > 0.0; });
+  c.drag_enabled = a.model != scenario::AtmosphereModel::none && ae.model != scenario::AerodynamicsModel::none && any_area;
   switch (a.model) {
     case scenario::AtmosphereModel::none:
+      c.atmosphere.kind = models::AtmosphereKind::none;  // vacuum: ρ = 0, no speed of sound
+      break;
     case scenario::AtmosphereModel::mars_gram_2005_fit: {
       c.atmosphere.kind = models::AtmosphereKind::mars_gram_2005_fit;
-      if (a.model == scenario::AtmosphereModel::none) break;  // drag off; T only for diagnostics
       const auto& f = a.mars_gram_2005_fit;
       auto& m = c.atmosphere.fit;
       m.temperature_boundaries_km.clear();
@@ -82,7 +112,7 @@ void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
       c.atmosphere.exponential.density_kgpm3 = a.exponential.surface_density_kgpm3;
       c.atmosphere.exponential.scale_height_m = a.exponential.scale_height_m;
       c.atmosphere.exponential.reference_altitude_m = a.exponential.reference_altitude_m;
-      c.atmosphere.exponential.temperature_k = a.exponential.temperature_k;
+      c.atmosphere.exponential.temperature_k = a.exponential.temperature_k.value_or(0.0);  // 0: none
       break;
     case scenario::AtmosphereModel::table:
       c.atmosphere.kind = models::AtmosphereKind::tabulated;
@@ -94,10 +124,12 @@ void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
       }
       break;
   }
-  if (!s.aerodynamics.cd_mach.empty()) {
+  if (ae.model == scenario::AerodynamicsModel::constant) {
+    c.aerodynamics.drag_coefficient = models::DragCoefficientTable::constant(ae.cd);
+  } else if (ae.model == scenario::AerodynamicsModel::mach_table) {
     c.aerodynamics.drag_coefficient.mach.clear();
     c.aerodynamics.drag_coefficient.cd.clear();
-    for (const auto& p : s.aerodynamics.cd_mach) {
+    for (const auto& p : ae.cd_mach) {
       c.aerodynamics.drag_coefficient.mach.push_back(p.mach);
       c.aerodynamics.drag_coefficient.cd.push_back(p.cd);
     }
@@ -146,21 +178,25 @@ namespace {
 double explicit_initial_mass_kg(const scenario::Scenario& s, ode::AscentConfig& c) {
   const auto& v = s.vehicle;
   const std::vector<double> burned = propellant_burned_kg(c);
-  double dry = v.payload_kg, loaded = 0.0, unlimited_need = 0.0;
+  // fixed: payload, element groups (casings and their own propellant), stage inert masses (with a
+  // structural ratio, of the propellant the stage loads: as given, else what its burns use).
+  double fixed = v.payload_kg + element_groups_mass_kg(v), loaded = 0.0, unlimited_need = 0.0;
   for (std::size_t i = 0; i < v.stages.size(); ++i) {
-    dry += v.stages[i].inert_kg;
-    c.stages[i].propellant_kg = v.stages[i].propellant_kg;
-    if (v.stages[i].propellant_kg)
-      loaded += *v.stages[i].propellant_kg;
+    const auto& st = v.stages[i];
+    c.stages[i].propellant_kg = st.propellant_kg;
+    c.stages[i].inert_mass_kg = st.inert_with(st.propellant_kg ? *st.propellant_kg : burned[i]);
+    fixed += c.stages[i].inert_mass_kg;
+    if (st.propellant_kg)
+      loaded += *st.propellant_kg;
     else
       unlimited_need += burned[i];
   }
-  if (!v.initial_mass_kg) return dry + loaded + unlimited_need;
-  const double m0 = *v.initial_mass_kg, free = m0 - dry - loaded;
+  if (!v.initial_mass_kg) return fixed + loaded + unlimited_need;
+  const double m0 = *v.initial_mass_kg, free = m0 - fixed - loaded;
   auto kg = [](double m) { return fmt::format("{:.3f}", m); };
   if (free < -1e-9 * m0)
     throw std::invalid_argument("vehicle.initial_mass_kg " + kg(m0) + " kg is less than payload + inert masses + the stages' propellant_kg (" +
-                                kg(dry + loaded) + " kg)");
+                                kg(fixed + loaded) + " kg)");
   if (unlimited_need > free + 1e-9 * m0)
     throw std::invalid_argument("vehicle.initial_mass_kg " + kg(m0) + " kg leaves " + kg(free) +
                                 " kg of propellant, but the burns of the stages without propellant_kg use " + kg(unlimited_need) +
@@ -204,8 +240,10 @@ ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s) {
     c.phases.push_back(std::move(g));
     start = ph.until_s;
   }
+  apply_element_groups(s, c);
   c.initial_mass_kg = explicit_initial_mass_kg(s, c);
   apply_end(s, c);
+  if (c.insertion.enabled && !s.vehicle.stages.empty()) c.insertion.dry_mass_kg = s.vehicle.payload_kg + c.stages.back().inert_mass_kg;
   return c;
 }
 
@@ -258,12 +296,20 @@ ode::AscentConfig ascent_config_from_parameters(const scenario::Scenario& s,
   } else {
     add_phase("coast", t2s + t_2, models::SteeringLaw::along_ground_velocity, 0.0, 0.0, std::nullopt);
   }
+  apply_element_groups(s, c);
   c.initial_mass_kg = initial_mass_kg;
   apply_end(s, c);
   // The target orbit of the insertion burn is the parameters' (a, e).
   c.insertion.target_periapsis_altitude_m = a * (1.0 - e) - s.body.radius_m;
   c.insertion.target_apoapsis_altitude_m = a * (1.0 + e) - s.body.radius_m;
   return c;
+}
+
+double element_groups_mass_kg(const scenario::Vehicle& v) {
+  double m = 0;
+  for (const auto& st : v.stages)
+    for (const auto& g : st.element_groups) m += g.count * (g.inert_kg + g.propellant_kg);
+  return m;
 }
 
 double dry_mass_at_insertion(const scenario::Scenario& s) {

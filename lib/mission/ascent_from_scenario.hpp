@@ -45,6 +45,9 @@ double dry_mass_at_insertion(const scenario::Scenario& s);
 // Propellant burned by each stage over its burns [kg] (ode/ascent_propellant.hpp).
 using ode::propellant_burned_kg;
 
+// Loaded mass of every element group (count × (inert + propellant)) [kg].
+double element_groups_mass_kg(const scenario::Vehicle& v);
+
 // Model parts shared by both modes (body, atmosphere, aerodynamics, launch site).
 void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c);
 

@@ -32,6 +32,8 @@ struct Stage {
   // Loaded propellant: a burn of this stage ends (burnout) when it is used up, never going
   // below the dry mass. Absent: the burns run as scheduled (the propellant follows from them).
   std::optional<double> propellant_kg;
+  // Drag reference area while this is the lowest stage still attached; absent: the vehicle's.
+  std::optional<double> reference_area_m2;
   bool has_table() const { return !table.time_s.empty(); }
 };
 

@@ -56,6 +56,9 @@ struct AscentMode {
   int cd_segment = 0;          // DragCoefficient segment
   bool drag_on = true;
   bool coast_to_apoapsis = false;  // after the last burnout, with apoapsis stop or insertion
+  int stack = 0;                   // lowest stage still attached (its drag reference area)
+  unsigned groups = 0;             // bit g: element group g burning
+  std::array<int, 8> group_interval{};  // thrust-table interval of each burning group
   int next_event = 0;              // index of the next unprocessed time event (time_events())
 };
 
@@ -95,6 +98,7 @@ class AscentSystem {
  public:
   static constexpr int N = 7;
   static constexpr int max_switches = 6;
+  static constexpr int max_element_groups = 8;  // AscentMode::group_interval
   static constexpr std::array<StateKind, N> state_kinds{StateKind::position, StateKind::position, StateKind::position,
                                                         StateKind::velocity, StateKind::velocity, StateKind::velocity,
                                                         StateKind::mass};
@@ -128,7 +132,7 @@ class AscentSystem {
     refresh_time_dependent(t, m);
     m.next_event = static_cast<int>(std::upper_bound(events_.begin(), events_.end(), t + time_tolerance(t)) - events_.begin());
     m.atmosphere_section = atm_.section_at(altitude(x));
-    m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
+    m.cd_segment = cd_.depends_on_mach() ? cd_.segment_at(mach_number(x, m.atmosphere_section)) : 0;
     m.coast_to_apoapsis = coast_to_apoapsis_at(t, m);
     return m;
   }
@@ -138,6 +142,8 @@ class AscentSystem {
   std::vector<std::pair<std::string, std::string>> start_events(double /*t*/, const Mode& m) const {
     std::vector<std::pair<std::string, std::string>> e;
     if (m.burn >= 0) e.emplace_back("ignition", "stage " + stage_label(m.stage));
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g)
+      if (m.groups >> g & 1u) e.emplace_back("ignition", group_label(g));
     return e;
   }
 
@@ -147,7 +153,8 @@ class AscentSystem {
     const Vec3<S> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
     const S& mass = x[6];
     Vec3<S> a = models::gravity_acceleration(r, cfg_.body.gravity);
-    const bool need_vg = m.drag_on || (m.burn >= 0 && needs_ground_velocity(m));
+    const bool thrusting = m.burn >= 0 || m.groups != 0;
+    const bool need_vg = m.drag_on || (thrusting && needs_ground_velocity(m));
     if (need_vg) {
       const Vec3<S> vg = frames::ground_velocity(r, v, cfg_.body.rotation_rate_radps);
       const S vgs = sm::sqrt(squared_norm(vg));
@@ -156,14 +163,14 @@ class AscentSystem {
         const S rho = atm_.density(h, m.atmosphere_section);
         S cdv = S(cd_.constant_value(m.cd_segment));
         if (!cd_.is_constant(m.cd_segment)) cdv = cd_.value(vgs / atm_.speed_of_sound(h, m.atmosphere_section), m.cd_segment);
-        a += models::drag_acceleration(vg, vgs, rho, cdv, cfg_.aerodynamics.reference_area_m2, mass);
+        a += models::drag_acceleration(vg, vgs, rho, cdv, reference_area_m2(m), mass);
       }
-      if (m.burn >= 0) add_thrust(t, r, vg, vgs, mass, m, a, dxdt[6]);
-    } else if (m.burn >= 0) {
+      if (thrusting) add_thrust(t, r, vg, vgs, mass, m, a, dxdt[6]);
+    } else if (thrusting) {
       // vertical / angles laws: V_G is not used (r stands in for it, never read)
       add_thrust(t, r, r, S(0.0), mass, m, a, dxdt[6]);
     }
-    if (m.burn < 0) dxdt[6] = S(0.0);
+    if (!thrusting) dxdt[6] = S(0.0);
     dxdt[0] = x[3];
     dxdt[1] = x[4];
     dxdt[2] = x[5];
@@ -236,11 +243,21 @@ class AscentSystem {
         act.add({event_kind(Ev::staging), sep.stage, 0, cfg_.stages[sep.stage].inert_mass_kg});
       }
     }
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g) {
+      if (std::abs(cfg_.element_groups[g].end_s() - t) > tt) continue;
+      x[6] -= jettison_[g];
+      act.add({event_kind(Ev::jettison), g, 0, jettison_[g]});
+    }
     const Mode before = m;
     refresh_time_dependent(t, m);
     if (before.burn >= 0 && before.burn != m.burn)
       act.add({event_kind(Ev::burnout), cfg_.burns[before.burn].stage, exhausted_[before.burn] ? 1 : 0});
     if (m.burn >= 0 && before.burn != m.burn) act.add({event_kind(Ev::ignition), m.stage});
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g) {
+      const bool was = before.groups >> g & 1u, is = m.groups >> g & 1u;
+      if (was && !is) act.add({event_kind(Ev::group_burnout), g});
+      if (is && !was) act.add({event_kind(Ev::group_ignition), g});
+    }
     if (m.phase != before.phase) act.add({event_kind(Ev::phase), before.phase, m.phase});
     if (m.drag_on && !before.drag_on) act.add({event_kind(Ev::drag_on)});
     if (m.drag_on) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
@@ -275,7 +292,7 @@ class AscentSystem {
       const int from = m.atmosphere_section;
       m.atmosphere_section += direction > 0 ? 1 : -1;
       // T jumps here: re-evaluate Mach with the new section before choosing the C_D segment.
-      if (m.drag_on) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
+      if (m.drag_on && cd_.depends_on_mach()) m.cd_segment = cd_.segment_at(mach_number(x, m.atmosphere_section));
       act.add({event_kind(Ev::altitude_section), from, m.atmosphere_section, b});
     } else if ((k == AscentSwitch::mach_upper && direction > 0) || (k == AscentSwitch::mach_lower && direction < 0)) {
       const double mk = direction > 0 ? cd_.upper_mach(m.cd_segment) : cd_.lower_mach(m.cd_segment);
@@ -363,19 +380,31 @@ class AscentSystem {
       d.heading_deg = 0.0;
     }
     const double rho = atm_.density(d.altitude_m, m.atmosphere_section);
-    d.mach = d.ground_speed_mps / atm_.speed_of_sound(d.altitude_m, m.atmosphere_section);
+    // Without a speed of sound (no atmosphere, or no temperature) Mach is undefined: 0.
+    if (atm_.has_speed_of_sound()) d.mach = d.ground_speed_mps / atm_.speed_of_sound(d.altitude_m, m.atmosphere_section);
     d.dynamic_pressure_pa = models::dynamic_pressure(rho, d.ground_speed_mps * d.ground_speed_mps);
-    if (m.drag_on) d.drag_n = d.dynamic_pressure_pa * cd_.value(d.mach, m.cd_segment) * cfg_.aerodynamics.reference_area_m2;
+    if (m.drag_on) d.drag_n = d.dynamic_pressure_pa * cd_.value(d.mach, m.cd_segment) * reference_area_m2(m);
     if (m.burn >= 0) d.thrust_n = thrust_magnitude(t, m);
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g)
+      if (m.groups >> g & 1u) d.thrust_n += group_thrust(g, t, m);
     d.phase = cfg_.phases[m.phase].name;
     return d;
   }
 
   // Key of the equations a mode selects (for per-mode tape caches, e.g. taylor::TaylorSystem):
   // everything in the Mode except the time-event bookkeeping, without padding bytes.
-  std::array<int, 10> tape_key(const Mode& m) const {
-    return {m.phase, m.burn, m.stage, m.thrust_interval, m.elevation_segment, m.azimuth_segment, m.atmosphere_section,
-            m.cd_segment, m.drag_on ? 1 : 0, m.coast_to_apoapsis ? 1 : 0};
+  std::array<int, 20> tape_key(const Mode& m) const {
+    std::array<int, 20> k{m.phase, m.burn, m.stage, m.thrust_interval, m.elevation_segment, m.azimuth_segment, m.atmosphere_section,
+                          m.cd_segment, m.drag_on ? 1 : 0, m.coast_to_apoapsis ? 1 : 0, m.stack, static_cast<int>(m.groups)};
+    for (int g = 0; g < max_element_groups; ++g) k[12 + g] = m.groups >> g & 1u ? m.group_interval[g] : 0;
+    return k;
+  }
+
+  // Drag reference area [m²]: the lowest attached stage's own, else the vehicle's.
+  double reference_area_m2(const Mode& m) const {
+    const auto& st = cfg_.stages;
+    if (m.stack >= 0 && m.stack < static_cast<int>(st.size()) && st[m.stack].reference_area_m2) return *st[m.stack].reference_area_m2;
+    return cfg_.aerodynamics.reference_area_m2;
   }
 
   std::string_view phase_name(const Mode& m) const { return cfg_.phases[m.phase].name; }
@@ -407,7 +436,10 @@ class AscentSystem {
     return cfg_.stages[s].name.empty() ? std::to_string(s + 1) : cfg_.stages[s].name;
   }
   // The kinds of EventFact an ascent reports (EventFact::kind), and their events.csv names.
-  enum class Ev { staging, burnout, ignition, phase, drag_on, end, altitude_section, mach_section, impact, apoapsis, insertion };
+  enum class Ev {
+    staging, burnout, ignition, phase, drag_on, end, altitude_section, mach_section, impact, apoapsis, insertion,
+    jettison, group_burnout, group_ignition
+  };
   static int event_kind(Ev e) { return static_cast<int>(e); }
   static std::string_view event_name(Ev e) {
     switch (e) {
@@ -422,6 +454,9 @@ class AscentSystem {
       case Ev::impact: return "impact";
       case Ev::apoapsis: return "apoapsis";
       case Ev::insertion: return insertion_event_name;
+      case Ev::jettison: return "jettison";
+      case Ev::group_burnout: return "burnout";
+      case Ev::group_ignition: return "ignition";
     }
     return "event";
   }
@@ -429,7 +464,8 @@ class AscentSystem {
   // ran out; ignition i = stage; phase i → j; altitude_section i → j at a = boundary [m];
   // mach_section a = knot, j = direction; apoapsis a = altitude [m]; insertion i = 1 unreachable,
   // 2 short of propellant, a = achieved ΔV, b = propellant used, c = ΔV and d = propellant needed;
-  // apoapsis and insertion j = 1: already descending at the last burnout.
+  // apoapsis and insertion j = 1: already descending at the last burnout; jettison,
+  // group_burnout, group_ignition i = element group, jettison a = mass dropped [kg].
   std::string fact_detail(Ev kind, const EventFact& f) const {
     const char* note = f.j == 1 ? " (already descending at burnout)" : "";
     switch (kind) {
@@ -451,8 +487,21 @@ class AscentSystem {
         if (f.i == 2) d += " (short of propellant: needed dv=" + fmt(f.c) + " m/s, " + fmt(f.d) + " kg)";
         return d + note;
       }
+      case Ev::jettison: return group_label(f.i) + " " + fmt(f.a) + " kg";
+      case Ev::group_burnout:
+      case Ev::group_ignition: return group_label(f.i);
     }
     return "";
+  }
+  std::string group_label(int g) const {
+    const auto& eg = cfg_.element_groups[g];
+    return "group " + (eg.name.empty() ? std::to_string(g + 1) : eg.name) + " (" + std::to_string(eg.count) + ")";
+  }
+  // Thrust of all elements of group g [N].
+  template <class S>
+  S group_thrust(int g, const S& t, const Mode& m) const {
+    const auto& eg = cfg_.element_groups[g];
+    return static_cast<double>(eg.count) * models::stage_thrust(eg.element, t - eg.start_s, m.group_interval[g]);
   }
 
   bool needs_ground_velocity(const Mode& m) const {
@@ -471,12 +520,27 @@ class AscentSystem {
   void add_thrust(const S& t, const Vec3<S>& r, const Vec3<S>& vg, const S& vgs, const S& mass, const Mode& m, Vec3<S>& a,
                   S& mdot) const {
     const auto& ph = cfg_.phases[m.phase];
-    const auto& st = cfg_.stages[m.stage];
-    const auto& b = cfg_.burns[m.burn];
-    const S tau = t - b.start_s;
-    // a phase's own thrust is absolute; the burn's throttle scales the stage's (×1 folds away)
-    const S thrust = ph.thrust_n ? S(*ph.thrust_n) : b.throttle * models::stage_thrust(st, tau, m.thrust_interval);
-    const S isp = models::stage_isp(st, tau, m.thrust_interval);
+    // The burning stage (a phase's own thrust is absolute; the burn's throttle scales the
+    // stage's, ×1 folds away) plus every burning element group, each with its own Isp.
+    S thrust = S(0.0), flow = S(0.0);
+    bool any = false;
+    if (m.burn >= 0) {
+      const auto& st = cfg_.stages[m.stage];
+      const auto& b = cfg_.burns[m.burn];
+      const S tau = t - b.start_s;
+      thrust = ph.thrust_n ? S(*ph.thrust_n) : b.throttle * models::stage_thrust(st, tau, m.thrust_interval);
+      flow = models::mass_flow(thrust, models::stage_isp(st, tau, m.thrust_interval));
+      any = true;
+    }
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g) {
+      if (!(m.groups >> g & 1u)) continue;
+      const auto& eg = cfg_.element_groups[g];
+      const S tg = group_thrust(g, t, m);
+      const S fg = models::mass_flow(tg, models::stage_isp(eg.element, t - eg.start_s, m.group_interval[g]));
+      thrust = any ? thrust + tg : tg;
+      flow = any ? flow + fg : fg;
+      any = true;
+    }
     Vec3<S> u;
     switch (ph.law) {
       case models::SteeringLaw::vertical: u = models::thrust_direction_vertical(r); break;
@@ -490,7 +554,7 @@ class AscentSystem {
         break;
     }
     a += u * (thrust / mass);
-    mdot = -models::mass_flow(thrust, isp);
+    mdot = -flow;
   }
 
   // Phase, burn, table interval, angle segments and drag flag valid just after time t.
@@ -519,10 +583,25 @@ class AscentSystem {
       }
     }
     m.drag_on = cfg_.drag_enabled && te >= cfg_.drag_start_s;
+    m.groups = 0;
+    m.group_interval.fill(0);
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g) {
+      const auto& eg = cfg_.element_groups[g];
+      if (!(eg.start_s <= te && te < eg.end_s())) continue;
+      const int k = models::thrust_interval_at(eg.element, te - eg.start_s);
+      if (k < 0) continue;  // outside its table: no thrust
+      m.groups |= 1u << g;
+      m.group_interval[g] = k;
+    }
+    m.stack = 0;
+    while (m.stack < static_cast<int>(cfg_.stages.size()) &&
+           std::any_of(cfg_.separations.begin(), cfg_.separations.end(),
+                       [&](const auto& sep) { return sep.stage == m.stack && sep.time_s <= te; }))
+      ++m.stack;
   }
 
   bool coast_to_apoapsis_at(double t, const Mode& m) const {
-    if (!(cfg_.end.stop_at_apoapsis || cfg_.insertion.enabled) || m.burn >= 0) return false;
+    if (!(cfg_.end.stop_at_apoapsis || cfg_.insertion.enabled) || m.burn >= 0 || m.groups != 0) return false;
     return t + time_tolerance(t) >= last_burnout_;
   }
 
@@ -575,10 +654,18 @@ class AscentSystem {
       if (sep.stage < 0 || sep.stage >= ns) fail("separations: stage index out of range");
       dropped += cfg_.stages[sep.stage].inert_mass_kg;
     }
+    if (static_cast<int>(cfg_.element_groups.size()) > max_element_groups)
+      fail("at most " + std::to_string(max_element_groups) + " element groups");
+    for (const auto& g : cfg_.element_groups) {
+      models::validate_group(g);
+      dropped += models::jettison_mass_kg(g);
+    }
     if (!(dropped < cfg_.initial_mass_kg)) fail("separations drop more than the initial mass");
     // V_G = 0 on the pad: laws that divide by |V_G| cannot fly the first phase from lift-off.
     const auto law0 = cfg_.phases.front().law;
-    const bool burn_at_zero = std::any_of(cfg_.burns.begin(), cfg_.burns.end(), [](const auto& b) { return b.start_s == 0.0; });
+    const bool burn_at_zero =
+        std::any_of(cfg_.burns.begin(), cfg_.burns.end(), [](const auto& b) { return b.start_s == 0.0; }) ||
+        std::any_of(cfg_.element_groups.begin(), cfg_.element_groups.end(), [](const auto& g) { return g.start_s == 0.0; });
     if (burn_at_zero && (law0 == models::SteeringLaw::along_ground_velocity || law0 == models::SteeringLaw::gimbal))
       fail("phases[0] cannot steer along V_G (V_G = 0 on the pad): start with a vertical or angles phase");
     if (cfg_.insertion.enabled) {
@@ -589,6 +676,10 @@ class AscentSystem {
       if (!(insertion_isp() > 0)) fail("insertion: the stage has no positive Isp");
     }
     if (!(cfg_.end.impact_margin_m > 0)) fail("end.impact_margin_m must be > 0");
+    if (cfg_.drag_enabled && cd_.depends_on_mach() && !atm_.has_speed_of_sound())
+      fail("a C_D(Mach) table needs an atmosphere with a temperature (speed of sound)");
+    for (const auto& st : cfg_.stages)
+      if (st.reference_area_m2 && !(*st.reference_area_m2 >= 0)) fail("stage '" + st.name + "': reference area must be ≥ 0");
     if (!(cfg_.drag_start_s >= 0)) fail("drag_start_s must be ≥ 0");
   }
 
@@ -671,6 +762,16 @@ class AscentSystem {
           if (b.start_s + tk > b.start_s && b.start_s + tk < end) ev.push_back(b.start_s + tk);
     }
     for (const auto& s : cfg_.separations) ev.push_back(s.time_s);
+    jettison_.clear();
+    for (const auto& g : cfg_.element_groups) {
+      ev.push_back(g.start_s);
+      ev.push_back(g.end_s());
+      last_burnout_ = std::max(last_burnout_, g.end_s());
+      if (g.element.has_table())
+        for (double tk : g.element.table.time_s)
+          if (tk > 0 && tk < g.duration_s) ev.push_back(g.start_s + tk);
+      jettison_.push_back(models::jettison_mass_kg(g));
+    }
     if (cfg_.drag_enabled && cfg_.drag_start_s > 0) ev.push_back(cfg_.drag_start_s);
     if (std::isfinite(cfg_.end.end_time_s)) ev.push_back(cfg_.end.end_time_s);
     std::sort(ev.begin(), ev.end());
@@ -688,6 +789,7 @@ class AscentSystem {
   models::DragCoefficient cd_;
   std::vector<double> events_;
   std::vector<bool> exhausted_;  // per burn: it ends because its stage's propellant is used up
+  std::vector<double> jettison_;  // per element group: mass dropped at its burnout
   double last_burnout_ = 0;
   Vec3<double> pad_r_;
 };

@@ -11,34 +11,11 @@
 
 #include "core/constants.hpp"
 #include "models/propulsion.hpp"
+#include "models/vehicle.hpp"
 #include "ode/ascent_config.hpp"
 
 namespace trajopt::ode {
 
-namespace detail {
-
-// ∫₀^L T(s)/(g0 Isp(s)) ds for T = T0 + a·s and Isp = I0 + b·s (one piece of a thrust table, or
-// constants), exactly: (a/b)·L + (T0 − a·I0/b)/b · ln(1 + bL/I0); for |bL/I0| < 0.1 the series
-// (1/I0) Σ (−b/I0)^n [T0 L^(n+1)/(n+1) + a L^(n+2)/(n+2)], which has no cancellation as b → 0.
-inline double linear_mass_flow_integral(double T0, double a, double I0, double b, double L) {
-  const double x = b * L / I0;
-  double m = 0.0;
-  if (std::abs(x) < 0.1) {
-    const double beta = -b / I0;
-    double p = L, c = 1.0;  // p = L^(n+1), c = beta^n
-    for (int n = 0; n < 24; ++n) {
-      m += c * (T0 * p / (n + 1) + a * p * L / (n + 2));
-      p *= L;
-      c *= beta;
-    }
-    m /= I0;
-  } else {
-    m = (a / b) * L + (T0 - a * I0 / b) / b * std::log1p(x);
-  }
-  return m / constants::g0;
-}
-
-}  // namespace detail
 
 // Propellant [kg] burned by burn `b` of `c` from its ignition until `until_s` (clamped to the burn).
 inline double burn_propellant_kg(const AscentConfig& c, const models::Burn& b, double until_s) {
@@ -65,7 +42,7 @@ inline double burn_propellant_kg(const AscentConfig& c, const models::Burn& b, d
     };
     auto isp = [&](double t) { return models::stage_isp(st, t - t0, k); };
     const double T0 = thrust(u), I0 = isp(u);
-    used += detail::linear_mass_flow_integral(T0, (thrust(w) - T0) / L, I0, (isp(w) - I0) / L, L);
+    used += models::linear_mass_flow_integral(T0, (thrust(w) - T0) / L, I0, (isp(w) - I0) / L, L);
   }
   return used;
 }

@@ -35,7 +35,9 @@ struct EventAction {
   bool record = true;      // write a row in events.csv
   std::string name;        // events.csv `event` column, e.g. "burnout", "staging", "mach_section"
   std::string detail;      // events.csv `detail` column, e.g. "stage 1", "M=1.3 rising"
-  static constexpr int max_facts = 8;
+  // Enough for every fact one instant can raise (an ascent: 8 element groups × jettison, burnout,
+  // ignition, plus staging, burnout, ignition, phase, drag_on, end, apoapsis).
+  static constexpr int max_facts = 32;
   std::array<EventFact, max_facts> facts{};  // or: the facts, in order (name and detail empty)
   int num_facts = 0;
   void add(const EventFact& f) {

@@ -88,7 +88,7 @@ std::string to_yaml(const Scenario& s) {
         o.kv(2, "surface_density_kgpm3", num(a.exponential.surface_density_kgpm3));
         o.kv(2, "scale_height_m", num(a.exponential.scale_height_m));
         o.kv(2, "reference_altitude_m", num(a.exponential.reference_altitude_m));
-        o.kv(2, "temperature_k", num(a.exponential.temperature_k));
+        if (a.exponential.temperature_k) o.kv(2, "temperature_k", num(*a.exponential.temperature_k));
         break;
       case AtmosphereModel::table:
         o.line(1, "table:  # [altitude_m, temperature_k, density_kgpm3]");
@@ -101,11 +101,16 @@ std::string to_yaml(const Scenario& s) {
     o.kv(2, "molar_mass_kgpmol", num(a.gas.molar_mass_kgpmol));
     o.kv(2, "universal_gas_constant_jpmolk", num(a.gas.universal_gas_constant_jpmolk));
 
-    if (!s.aerodynamics.cd_mach.empty()) {
+    {
+      const Aerodynamics& ae = s.aerodynamics;
       o.line(0, "aerodynamics:");
-      o.kv(1, "reference_area_m2", num(s.aerodynamics.reference_area_m2));
-      o.line(1, "cd_mach:  # [mach, cd]");
-      for (const auto& p : s.aerodynamics.cd_mach) o.line(2, "- " + list({p.mach, p.cd}));
+      o.kv(1, "model", std::string(to_string(ae.model)));
+      o.kv(1, "reference_area_m2", num(ae.reference_area_m2));
+      if (ae.model == AerodynamicsModel::constant) o.kv(1, "cd", num(ae.cd));
+      if (ae.model == AerodynamicsModel::mach_table) {
+        o.line(1, "cd_mach:  # [mach, cd]");
+        for (const auto& p : ae.cd_mach) o.line(2, "- " + list({p.mach, p.cd}));
+      }
     }
     o.line(0, "launch:");
     o.kv(1, "latitude_deg", num(s.launch.latitude_deg));
@@ -128,6 +133,26 @@ std::string to_yaml(const Scenario& s) {
         for (const auto& p : st.thrust_table) o.line(4, "- " + list({p.time_s, p.thrust_n, p.isp_s}));
       }
       if (st.separation_s) o.kv(3, "separation_s", num(*st.separation_s));
+      if (st.reference_area_m2) o.kv(3, "reference_area_m2", num(*st.reference_area_m2));
+      if (st.inert_per_propellant != 0) o.kv(3, "inert_per_propellant", num(st.inert_per_propellant));
+      if (!st.element_groups.empty()) {
+        o.line(3, "element_groups:");
+        for (const auto& g : st.element_groups) {
+          o.line(4, "- name: " + quote(g.name));
+          o.kv(5, "count", std::to_string(g.count));
+          o.kv(5, "thrust_n", num(g.thrust_n));
+          o.kv(5, "isp_s", num(g.isp_s));
+          if (!g.thrust_table.empty()) {
+            o.line(5, "thrust_table:  # [time_s, thrust_n, isp_s]");
+            for (const auto& p : g.thrust_table) o.line(6, "- " + list({p.time_s, p.thrust_n, p.isp_s}));
+          }
+          o.kv(5, "propellant_kg", num(g.propellant_kg));
+          o.kv(5, "inert_kg", num(g.inert_kg));
+          if (g.burn_time_s) o.kv(5, "burn_time_s", num(*g.burn_time_s));
+          if (g.after_group) o.kv(5, "after_group", std::to_string(*g.after_group));
+          else o.kv(5, "ignition_s", num(g.ignition_s));
+        }
+      }
     }
     if (!s.burns.empty()) {
       o.line(0, "burns:");

@@ -10,6 +10,8 @@
 
 #include "core/constants.hpp"
 #include "scenario/text_file.hpp"
+#include "models/vehicle.hpp"
+#include "scenario/element_model.hpp"
 #include "scenario/tree.hpp"
 
 namespace trajopt::scenario {
@@ -38,6 +40,8 @@ constexpr EnumName<AtmosphereModel> atmosphere_names[] = {
     {"exponential", AtmosphereModel::exponential},
     {"table", AtmosphereModel::table},
     {"none", AtmosphereModel::none}};
+constexpr EnumName<AerodynamicsModel> aerodynamics_names[] = {
+    {"none", AerodynamicsModel::none}, {"constant", AerodynamicsModel::constant}, {"mach_table", AerodynamicsModel::mach_table}};
 constexpr EnumName<Steering> steering_names[] = {
     {"vertical", Steering::vertical},
     {"angles", Steering::angles},
@@ -72,6 +76,7 @@ std::string_view name_of(const EnumName<E> (&table)[N], E v) {
 
 std::string_view to_string(Kind v) { return name_of(kind_names, v); }
 std::string_view to_string(AtmosphereModel v) { return name_of(atmosphere_names, v); }
+std::string_view to_string(AerodynamicsModel v) { return name_of(aerodynamics_names, v); }
 std::string_view to_string(Steering v) { return name_of(steering_names, v); }
 std::string_view to_string(StopAt v) { return name_of(stop_names, v); }
 std::string_view to_string(Method v) { return name_of(method_names, v); }
@@ -514,7 +519,7 @@ Atmosphere read_atmosphere(const Section& s) {
       x.surface_density_kgpm3 = positive(e, "surface_density_kgpm3", e.num("surface_density_kgpm3"));
       x.scale_height_m = positive(e, "scale_height_m", e.num("scale_height_m"));
       x.reference_altitude_m = e.num("reference_altitude_m", 0.0);
-      x.temperature_k = positive(e, "temperature_k", e.num("temperature_k"));
+      if (auto t = e.opt_num("temperature_k")) x.temperature_k = positive(e, "temperature_k", *t);
       break;
     }
     case AtmosphereModel::table: {
@@ -540,16 +545,42 @@ Atmosphere read_atmosphere(const Section& s) {
   return a;
 }
 
-Aerodynamics read_aerodynamics(const Section& s) {
-  s.allow({"reference_area_m2", "cd_mach"});
+// model: given, else mach_table with cd_mach, constant with cd (both given: model required).
+// A C_D(Mach) table needs a speed of sound, which an exponential atmosphere without a
+// temperature (and no atmosphere) does not have.
+Aerodynamics read_aerodynamics(const Section& s, const Atmosphere& atm) {
+  s.allow({"model", "reference_area_m2", "cd", "cd_mach"});
   Aerodynamics a;
+  if (const Node* n = s.get("model")) {
+    a.model = to_enum(*n, s.key("model"), aerodynamics_names, "aerodynamics model");
+  } else if (s.has("cd_mach") && s.has("cd")) {
+    fail(s.entry("cd_mach")->key_pos, s.key("cd_mach"), "both cd and cd_mach are given: choose with model: constant or mach_table");
+  } else if (s.has("cd_mach")) {
+    a.model = AerodynamicsModel::mach_table;
+  } else if (s.has("cd")) {
+    a.model = AerodynamicsModel::constant;
+  } else {
+    fail(s.where(), s.key("model"), "missing required key (or give cd or cd_mach)");
+  }
+  // Blocks of models that are not selected may stay (presets); only the selected one is read.
+  if (a.model == AerodynamicsModel::none) {
+    a.reference_area_m2 = non_negative(s, "reference_area_m2", s.num("reference_area_m2", 0.0));
+    return a;
+  }
   a.reference_area_m2 = non_negative(s, "reference_area_m2", s.num("reference_area_m2"));
+  if (a.model == AerodynamicsModel::constant) {
+    a.cd = non_negative(s, "cd", s.num("cd"));
+    return a;
+  }
   const std::string k = s.key("cd_mach");
   const auto rows = read_table(s.require("cd_mach"), k, 2, 2);
   column_check(rows, 0, k, "mach", false);
   strictly_increasing(rows, 0, k, "mach");
   column_check(rows, 1, k, "cd", false);
   for (const auto& r : rows) a.cd_mach.push_back({r.v[0], r.v[1]});
+  if (atm.model == AtmosphereModel::exponential && !atm.exponential.temperature_k)
+    fail(s.pos_of("cd_mach"), k,
+         "a C_D(Mach) table needs a speed of sound: give atmosphere.exponential.temperature_k (or use model: constant)");
   return a;
 }
 
@@ -560,6 +591,70 @@ Launch read_launch(const Section& s) {
   l.longitude_deg = in_range(s, "longitude_deg", s.num("longitude_deg"), -360, 360);
   l.altitude_m = s.num("altitude_m");
   return l;
+}
+
+// thrust_table of a stage or an element (rows [time_s, thrust_n] or [..., isp_s]; a missing Isp
+// column is filled with `isp_s`).
+std::vector<ThrustPoint> read_thrust_table(const Section& st, double isp_s) {
+  std::vector<ThrustPoint> out;
+  const Node* t = st.get("thrust_table");
+  if (!t) return out;
+  const std::string k = st.key("thrust_table");
+  const auto rows = read_table(*t, k, 2, 3);
+  if (rows.size() < 2) fail(t->pos, k, "needs at least 2 rows [time_s, thrust_n(, isp_s)] (linear between rows)");
+  column_check(rows, 0, k, "time_s", false);
+  strictly_increasing(rows, 0, k, "time_s");
+  column_check(rows, 1, k, "thrust_n", false);
+  if (rows.front().v.size() == 3) column_check(rows, 2, k, "isp_s", true);
+  for (const auto& r : rows) out.push_back({r.v[0], r.v[1], r.v.size() == 3 ? r.v[2] : isp_s});
+  return out;
+}
+
+// vehicle.stages.N.element_groups: parallel elements (strap-on boosters) of one stage.
+std::vector<ElementGroup> read_element_groups(const Section& st) {
+  std::vector<ElementGroup> out;
+  const Node* list = st.get("element_groups");
+  if (!list) return out;
+  const auto items = to_list(*list, st.key("element_groups"));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Section e(&items[i], st.key("element_groups") + "." + std::to_string(i + 1), items[i].pos);
+    e.allow({"name", "count", "thrust_n", "isp_s", "thrust_table", "propellant_kg", "inert_kg", "burn_time_s",
+             "ignition_s", "after_group"});
+    ElementGroup g;
+    g.name = e.str("name", "group" + std::to_string(i + 1));
+    const long long n = e.has("count") ? to_int(e.require("count"), e.key("count")) : 1;
+    check(n >= 1 && n <= 1000, e, "count", "must be in 1..1000, found " + std::to_string(n));
+    g.count = static_cast<int>(n);
+    g.thrust_n = non_negative(e, "thrust_n", e.num("thrust_n"));
+    g.isp_s = positive(e, "isp_s", e.num("isp_s"));
+    g.thrust_table = read_thrust_table(e, g.isp_s);
+    g.propellant_kg = non_negative(e, "propellant_kg", e.num("propellant_kg"), " (a mass)");
+    g.inert_kg = non_negative(e, "inert_kg", e.num("inert_kg"), " (a mass)");
+    if (e.has("ignition_s") && e.has("after_group"))
+      fail(e.entry("after_group")->key_pos, e.key("after_group"), "give either ignition_s or after_group, not both");
+    g.ignition_s = non_negative(e, "ignition_s", e.num("ignition_s", 0.0));
+    if (const Node* a = e.get("after_group")) {
+      const long long k = to_int(*a, e.key("after_group"));
+      check(k >= 1 && k <= static_cast<long long>(i), e, "after_group",
+            "must name an earlier group of this stage (1.." + std::to_string(i) + "), found " + std::to_string(k));
+      g.after_group = static_cast<int>(k);
+    }
+    // The element burns only what it carries: until dry, or for burn_time_s if it is dry no sooner.
+    const models::Stage el = element_model(g);
+    const double dry = models::time_to_dry_s(el, g.propellant_kg);
+    if (auto b = e.opt_num("burn_time_s")) {
+      g.burn_time_s = positive(e, "burn_time_s", *b);
+      const double used = models::propellant_used_kg(el, *b);
+      check(used <= g.propellant_kg * (1 + 1e-9), e, "burn_time_s",
+            "burning " + fmt_num(*b) + " s uses " + fmt_num(used) + " kg per element, more than propellant_kg " +
+                fmt_num(g.propellant_kg) + " (it runs dry after " + fmt_num(dry) + " s)");
+    } else {
+      check(std::isfinite(dry) && dry > 0, e, "propellant_kg",
+            "the element never runs dry (no thrust, or its thrust table ends first): give burn_time_s");
+    }
+    out.push_back(std::move(g));
+  }
+  return out;
 }
 
 // parameter_mode: the lift-off mass and loaded propellant follow from the ascent parameters
@@ -577,10 +672,11 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
   const auto items = to_list(list, s.key("stages"));
   if (items.empty()) fail(list.pos, s.key("stages"), "needs at least one stage");
   double dry = v.payload_kg;
+  bool has_groups = false;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
-    st.allow({"name", "inert_kg", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
-              "separation_s"});
+    st.allow({"name", "inert_kg", "inert_per_propellant", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
+              "separation_s", "reference_area_m2", "element_groups"});
     if (parameter_mode) st.forbid("propellant_kg", derived);
     Stage g;
     g.name = st.str("name", "stage" + std::to_string(i + 1));
@@ -589,30 +685,25 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
       g.propellant_kg = non_negative(st, "propellant_kg", *p, " (a mass)");
     g.thrust_n = non_negative(st, "thrust_n", st.num("thrust_n"));
     g.isp_s = positive(st, "isp_s", st.num("isp_s"));
-    if (const Node* t = st.get("thrust_table")) {
-      const std::string k = st.key("thrust_table");
-      const auto rows = read_table(*t, k, 2, 3);
-      if (rows.size() < 2) fail(t->pos, k, "needs at least 2 rows [time_s, thrust_n(, isp_s)] (linear between rows)");
-      column_check(rows, 0, k, "time_s", false);
-      strictly_increasing(rows, 0, k, "time_s");
-      column_check(rows, 1, k, "thrust_n", false);
-      if (rows.front().v.size() == 3) column_check(rows, 2, k, "isp_s", true);
-      for (const auto& r : rows)
-        g.thrust_table.push_back({r.v[0], r.v[1], r.v.size() == 3 ? r.v[2] : g.isp_s});
-    }
+    g.thrust_table = read_thrust_table(st, g.isp_s);
+    g.inert_per_propellant = non_negative(st, "inert_per_propellant", st.num("inert_per_propellant", 0.0));
+    g.element_groups = read_element_groups(st);
     if (auto sep = st.opt_num("separation_s")) {
       if (i + 1 == items.size())
         fail(st.pos_of("separation_s"), st.key("separation_s"),
              "the last stage is never separated (it carries the payload into orbit)");
       g.separation_s = non_negative(st, "separation_s", *sep);
     }
+    if (auto a = st.opt_num("reference_area_m2")) g.reference_area_m2 = non_negative(st, "reference_area_m2", *a);
     dry += g.inert_kg;
+    for (const auto& e : g.element_groups) dry += e.count * e.inert_kg;
+    has_groups = has_groups || !g.element_groups.empty();
     v.stages.push_back(std::move(g));
   }
   if (v.initial_mass_kg) {
     check(*v.initial_mass_kg >= dry, s, "initial_mass_kg",
           "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses " +
-              fmt_num(dry));
+              fmt_num(dry) + (has_groups ? " (element groups included)" : ""));
     // Separations drop at most the inert masses of all stages but the last: something must remain.
     double dropped = 0;
     for (std::size_t i = 0; i + 1 < v.stages.size(); ++i) dropped += v.stages[i].inert_kg;
@@ -1180,7 +1271,7 @@ Scenario scenario_from_tree(const Node& root) {
   if (sc.kind == Kind::ascent) {
     sc.atmosphere = read_atmosphere(r.require_sub("atmosphere"));
     if (sc.atmosphere.model != AtmosphereModel::none || r.has("aerodynamics"))
-      sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"));
+      sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"), sc.atmosphere);
     sc.launch = read_launch(r.require_sub("launch"));
     sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"));
     if (r.has("target")) sc.target = read_target(r.sub("target"));

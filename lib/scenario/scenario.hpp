@@ -51,7 +51,7 @@ struct ExponentialAtmosphere {
   double surface_density_kgpm3 = 0;
   double scale_height_m = 0;
   double reference_altitude_m = 0;
-  double temperature_k = 0;
+  std::optional<double> temperature_k;  // absent: no speed of sound (Mach undefined)
   friend bool operator==(const ExponentialAtmosphere&, const ExponentialAtmosphere&) = default;
 };
 
@@ -86,9 +86,13 @@ struct CdPoint {
   friend bool operator==(const CdPoint&, const CdPoint&) = default;
 };
 
+enum class AerodynamicsModel { none, constant, mach_table };
+
 struct Aerodynamics {
+  AerodynamicsModel model = AerodynamicsModel::none;  // none: no drag
   double reference_area_m2 = 0;
-  std::vector<CdPoint> cd_mach;  // piecewise linear, constant outside; empty = no drag
+  double cd = 0;                 // model constant
+  std::vector<CdPoint> cd_mach;  // model mach_table: piecewise linear, constant outside
   friend bool operator==(const Aerodynamics&, const Aerodynamics&) = default;
 };
 
@@ -106,9 +110,26 @@ struct ThrustPoint {
   friend bool operator==(const ThrustPoint&, const ThrustPoint&) = default;
 };
 
+// Parallel elements of a stage (strap-on boosters): `count` identical elements ignited together,
+// each with its own propellant, burning until burn_time_s or until dry, then jettisoned.
+struct ElementGroup {
+  std::string name;
+  int count = 1;
+  double thrust_n = 0;                    // per element
+  double isp_s = 0;
+  std::vector<ThrustPoint> thrust_table;  // per element; empty: constant thrust_n, isp_s
+  double propellant_kg = 0;               // loaded per element
+  double inert_kg = 0;                    // per element, jettisoned at the group's burnout
+  std::optional<double> burn_time_s;      // absent: until the element runs dry
+  double ignition_s = 0;                  // after the stage's ignition (unless after_group)
+  std::optional<int> after_group;         // 1-based group of the same stage: ignite at its burnout
+  friend bool operator==(const ElementGroup&, const ElementGroup&) = default;
+};
+
 struct Stage {
   std::string name;
   double inert_kg = 0;                  // dropped at separation (except the last stage)
+  double inert_per_propellant = 0;      // inert = inert_kg + inert_per_propellant × loaded propellant
   std::optional<double> propellant_kg;  // absent: loaded propellant follows from the burns
   double thrust_n = 0;                  // vacuum-free constant thrust (seed: pressure-regulated)
   double isp_s = 0;
@@ -116,6 +137,11 @@ struct Stage {
   // Absent: end of the stage's last burn (if it has burns in `burns`), otherwise decided by
   // the ascent problem (end of t_1 / t_2). Never applies to the last stage.
   std::optional<double> separation_s;
+  // Drag reference area while this is the lowest stage attached; absent: aerodynamics'.
+  std::optional<double> reference_area_m2;
+  std::vector<ElementGroup> element_groups;  // ignite relative to the stage's first burn
+  // Inert mass with `propellant_kg` loaded: inert_kg + inert_per_propellant · propellant_kg.
+  double inert_with(double propellant_kg) const { return inert_kg + inert_per_propellant * propellant_kg; }
   friend bool operator==(const Stage&, const Stage&) = default;
 };
 
@@ -336,6 +362,7 @@ struct Scenario {
 
 std::string_view to_string(Kind);
 std::string_view to_string(AtmosphereModel);
+std::string_view to_string(AerodynamicsModel);
 std::string_view to_string(Steering);
 std::string_view to_string(StopAt);
 std::string_view to_string(Method);
