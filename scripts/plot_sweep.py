@@ -124,7 +124,7 @@ def plot_map(plt, rows, a):
         ax.clabel(lines, fmt="%.4g", fontsize=7)
     fig.colorbar(cs, ax=ax, label=a.z)
     ok = [(as_float(r[a.x]), as_float(r[a.y])) for r in rows if usable(r)]
-    ax.scatter([p[0] for p in ok], [p[1] for p in ok], s=6, color="black", alpha=0.5, label=f"cases ({len(ok)})")
+    ax.scatter([p[0] for p in ok], [p[1] for p in ok], s=6, color="black", alpha=0.5, label=f"cases ({len(ok)})", clip_on=False)
     mark_points(ax, rows, a.x, a.y)
     ax.set_xlabel(a.x)
     ax.set_ylabel(a.y)
