@@ -55,10 +55,10 @@ std::string case_dir_name(const SweepSpec& spec, std::size_t index, const std::v
     std::string key = last(spec.axes[a].key);
     for (std::size_t b = 0; b < spec.axes.size(); ++b)
       if (b != a && last(spec.axes[b].key) == key) key = spec.axes[a].key;
-    pairs += (a ? "," : "") + key + "=" + values[a];
+    pairs += (a ? "+" : "") + key + "=" + values[a];
   }
   for (char& c : pairs)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' || c == '=' || c == ',' || c == '+'))
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' || c == '=' || c == '+'))
       c = '_';
   constexpr std::size_t max_pairs = 100;  // file names stay well under NAME_MAX
   if (pairs.size() > max_pairs) pairs.resize(max_pairs);

@@ -14,7 +14,7 @@ struct Case {
   std::size_t index = 0;
   std::vector<std::string> values;   // one per axis, as given to --set
   std::vector<std::string> sets;     // the sweep's fixed sets, then KEY=VALUE of every axis
-  std::string dir;                   // folder name under DIR/cases/: <index>-<short key=value,…>
+  std::string dir;                   // folder name under DIR/cases/: <index>-<short key=value+…>
   std::string hash;                  // 16 hex digits
 };
 
@@ -30,7 +30,7 @@ Plan make_plan(const SweepSpec& spec);
 // The values of case `index` (0-based), one per axis.
 std::vector<std::string> case_values(const SweepSpec& spec, std::size_t index);
 
-// <index zero-padded>-<short key>=<value>,… with characters unsafe in file names replaced by '_':
+// <index zero-padded>-<short key>=<value>+… (no commas: a plain CSV field) with characters unsafe in file names replaced by '_':
 // the short key is the last component of the axis key, or the whole key where two axes share it.
 std::string case_dir_name(const SweepSpec& spec, std::size_t index, const std::vector<std::string>& values);
 

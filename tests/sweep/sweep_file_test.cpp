@@ -87,7 +87,7 @@ TEST(SweepFile, CaseFolderNamesAreShortUniqueAndSafe) {
                                             "    - {key: ascent_parameters.psi_T1.value, values: [47]}\n"
                                             "    - {key: name, values: [\"a b/c\"]}\n"));
   EXPECT_EQ(case_dir_name(s, 0, case_values(s, 0)),
-            "0000-vehicle.stages.1.thrust_n=5300,vehicle.stages.2.thrust_n=2700,psi_T1.value=47,name=a_b_c");
+            "0000-vehicle.stages.1.thrust_n=5300+vehicle.stages.2.thrust_n=2700+psi_T1.value=47+name=a_b_c");
 }
 
 TEST(SweepFile, SlurmTasksCoverEveryCaseOnce) {
