@@ -5,6 +5,8 @@ chosen from what the trajectory is:
     altitude, speed and mass over the whole flight; altitude, Mach and dynamic pressure over
     the atmospheric part when that is a small part of the flight (an ascent zoom); the ground
     track;
+  * a flight over a plane (no central sphere: the falling body): altitude, vertical velocity,
+    speed, mass when it changes;
   * an orbit (Kepler, low thrust): distance, speed, semi-major axis, eccentricity, inclination,
     and mass when it changes; a quantity that stays constant to 1e-6 is drawn as its drift from
     the initial value; the ground track about a rotating body, else the orbit in the x–y plane.
@@ -83,7 +85,9 @@ class Trajectory:
         self.radius_m = radius
         q = [v for v in self.c["dynamic_pressure_pa"] if math.isfinite(v)]
         self.atmospheric = bool(q) and max(q) >= ATMOSPHERE_Q_PA
-        self.from_pad = self.c["ground_speed_mps"][0] < 1.0 and self.c["altitude_m"][0] < 10e3
+        self.flat = abs(radius) < 1.0  # no central sphere: altitude is z over a plane (falling body)
+        alt = self.c["altitude_m"]
+        self.from_pad = self.c["ground_speed_mps"][0] < 1.0 and alt[0] < 10e3 and max(alt) > alt[0] + 100.0
         # The body rotates when the longitude drifts against the inertial one, atan2(y, x).
         drift = [math.remainder(math.degrees(math.atan2(y, x)) - lon, 360.0)
                  for x, y, lon in zip(self.c["x_m"], self.c["y_m"], self.c["longitude_deg"])]
@@ -170,7 +174,7 @@ class Figure:
             if lo < hi:
                 pad = 0.05 * (hi - lo)
                 ax.set_ylim(lo - pad, hi + pad)
-        else:
+        elif self.tt[-1] > self.tt[0]:
             ax.set_xlim(self.tt[0], self.tt[-1])
         ax.set_xlabel(self.time_label)
         ax.set_ylabel(ylabel)
@@ -221,8 +225,8 @@ def ground_track(ax, tr):
         step = 30
     else:
         x0, x1, y0, y1 = min(lon), max(lon), min(lat), max(lat)
-        size = max(x1 - x0, y1 - y0, 2.0)
-        step = nice_ceil(size / 6)
+        size = max(x1 - x0, y1 - y0, 0.3)
+        step = nice_ceil(size / 5)
         m = 0.12 * size
         ax.set_xlim(max(-180, math.floor((x0 - m) / step) * step), min(180, math.ceil((x1 + m) / step) * step))
         ax.set_ylim(max(-90, math.floor((y0 - m) / step) * step), min(90, math.ceil((y1 + m) / step) * step))
@@ -304,8 +308,8 @@ def ascent_figure(plt, tr, f):
     q = tr.c["dynamic_pressure_pa"]
     qmax = max(v for v in q if math.isfinite(v))
     t_atm = max(t for t, v in zip(tr.t, q) if math.isfinite(v) and v >= 0.01 * qmax)
-    zoom_end = nice_ceil(1.3 * (t_atm - tr.t[0])) + tr.t[0]
-    zoom = zoom_end < 0.5 * tr.t[-1]
+    zoom_end = nice_ceil(1.3 * (t_atm - tr.t[0])) + tr.t[0] if t_atm > tr.t[0] else tr.t[-1]
+    zoom = zoom_end - tr.t[0] < 0.5 * (tr.t[-1] - tr.t[0])
     speed = [(tr.c["ground_speed_mps"], "ground speed (planet-relative)"), (tr.v, "inertial speed |v|")]
     mass = [(tr.c["mass_kg"], "mass")]
     if zoom:
@@ -385,6 +389,22 @@ def orbit_figure(plt, tr, f):
     return fig, notes
 
 
+def flat_figure(plt, tr, f):
+    """Flight over a plane (no central sphere): altitude, vertical velocity, speed, mass."""
+    panels = [([(tr.c["altitude_m"], "altitude")], "altitude [m]", "altitude"),
+              ([(tr.c["vz_mps"], "v_z")], "vertical velocity v_z [m/s]", "vertical velocity"),
+              ([(tr.v, "|v|")], "speed [m/s]", "speed")]
+    m = tr.c["mass_kg"]
+    if all(math.isfinite(v) for v in m) and not constant(m, 1e-9 * abs(m[0])):
+        panels.append(([(m, "mass")], "mass [kg]", "mass"))
+    rows = (len(panels) + 1) // 2
+    fig = plt.figure(figsize=(13, 4.2 * rows + 0.8))
+    gs = fig.add_gridspec(rows, 2)
+    for k, (curves, ylabel, title) in enumerate(panels):
+        f.time_panel(fig.add_subplot(gs[k // 2, k % 2]), curves, ylabel, title)
+    return fig
+
+
 def plot_trajectory(args):
     path = args.run
     if os.path.isdir(path):
@@ -400,13 +420,13 @@ def plot_trajectory(args):
                            if kv.get("scenario") else os.path.basename(os.path.dirname(os.path.abspath(path))))
     f = Figure(plt, tr, title)
     notes = []
-    if tr.atmospheric:
-        fig = ascent_figure(plt, tr, f)
+    if tr.flat:
+        fig, kind = flat_figure(plt, tr, f), "flight over a flat surface (no central body)"
+    elif tr.atmospheric:
+        fig, kind = ascent_figure(plt, tr, f), f"flight through the atmosphere of {tr.body}"
     else:
-        fig, notes = orbit_figure(plt, tr, f)
-    kind = "flight through the atmosphere" if tr.atmospheric else "orbit"
-    fig.suptitle(f"{title}: {kind} about {tr.body}" + (f" ({'; '.join(notes)})" if notes else ""), fontsize=13,
-                 y=0.995)
+        (fig, notes), kind = orbit_figure(plt, tr, f), f"orbit about {tr.body}"
+    fig.suptitle(f"{title}: {kind}" + (f" ({'; '.join(notes)})" if notes else ""), fontsize=13, y=0.995)
     top = 0.975
     fig.tight_layout(rect=(0, 0, 1, 0.955 if len(f.phases) > 1 else 0.98))
     f.phase_legend(fig, top)

@@ -1,6 +1,6 @@
-// scripts/sweep-steps, scripts/sweep-orders, scripts/sweep-tolerances and scripts/plot (issue 6
-// items 2-3) run on tiny cases with the real binary (TRAJOPT=TRAJOPT_EXE):
-//   * each sweep writes ONE merged CSV: the header once (`scenario` + the SPEC §3 cpu_times.csv
+// scripts/sweep-steps, scripts/sweep-orders, scripts/sweep-tolerances and scripts/plot run on
+// tiny cases with the real binary (TRAJOPT=TRAJOPT_EXE):
+//   * each sweep writes ONE merged CSV: the header once (`scenario` + the cpu_times.csv
 //     columns), one row per setting per scenario in list order, the scenario name in column 1,
 //     the swept value in its column, finite CPU times and errors;
 //   * two scenarios in one sweep merge into one table (header not repeated);
@@ -16,7 +16,7 @@
 //     table is plotted against |ΔGLOM| per optimisation (the Markdown tables reject it);
 //   * scripts/compare-heyoka finds heyoka in a venv whatever is first on PATH, or says how to
 //     create one, and aligns its table.
-// CPU times are never compared (SPEC §9).
+// CPU times are never compared.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -463,20 +463,22 @@ TEST(Plot, GroundTrackIsBrokenWhereItCrossesTheAntimeridian) {
   }
 }
 
-// Orbits get orbital elements and no Mach or dynamic pressure; an ascent gets both.
+// Orbits get orbital elements and no Mach or dynamic pressure; an ascent gets both; the falling
+// body (no central sphere) neither, but its vertical velocity.
 TEST(Plot, TrajectoryPanelsFitTheTrajectory) {
   if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
-  for (const char* name : {"kepler", "lowthrust_tangential_earth", "mav_open_loop"}) {
+  for (const char* name : {"kepler", "lowthrust_tangential_earth", "mav_open_loop", "falling_body"}) {
     const fs::path dir = temp_dir() / ("panels_" + std::string(name));
     const ScriptRun p = run(std::string(TRAJOPT_EXE) + " propagate " + scenario(name) + " --quiet --out " + dir.string(),
                             std::string("panels_prop_") + name);
     ASSERT_EQ(p.rc, 0) << p.err;
     const auto rows = plot_dump("trajectory " + dir.string(), std::string("panels_") + name);
-    const bool ascent = std::string(name) == "mav_open_loop";
+    const bool ascent = std::string(name) == "mav_open_loop", flat = std::string(name) == "falling_body";
     EXPECT_EQ(has_panel(rows, "Mach"), ascent) << name;
     EXPECT_EQ(has_panel(rows, "dynamic pressure"), ascent) << name;
-    EXPECT_EQ(has_panel(rows, "inclination"), !ascent) << name;
-    EXPECT_EQ(has_panel(rows, "eccentricity"), !ascent) << name;
+    EXPECT_EQ(has_panel(rows, "inclination"), !ascent && !flat) << name;
+    EXPECT_EQ(has_panel(rows, "eccentricity"), !ascent && !flat) << name;
+    EXPECT_EQ(has_panel(rows, "vertical velocity"), flat) << name;
     bool lift_off = false;
     for (const auto& r : rows) lift_off = lift_off || r.x_label.find("lift-off") != std::string::npos;
     EXPECT_EQ(lift_off, ascent) << name;
