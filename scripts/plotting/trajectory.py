@@ -9,7 +9,8 @@ chosen from what the trajectory is:
     speed, mass when it changes;
   * an orbit (Kepler, low thrust): distance, speed, semi-major axis, eccentricity, inclination,
     and mass when it changes; a quantity that stays constant to 1e-6 is drawn as its drift from
-    the initial value; the ground track about a rotating body, else the orbit in the x–y plane.
+    the initial value; μ from the body (by its radius) unless an unpowered stretch contradicts
+    it, or --mu; the ground track about a rotating body, else the orbit in the x–y plane.
 
 Guidance phases are coloured bands in every time panel, named in the legend at the top. The
 ground track is broken where it crosses the ±180° meridian (split_track) and drawn with equal
@@ -83,6 +84,9 @@ class Trajectory:
                 self.body = name
                 self.mu = mu if mu else mub
         self.radius_m = radius
+        self.mu_note = ""
+        if self.mu and not mu:
+            self.check_mu(rows)
         q = [v for v in self.c["dynamic_pressure_pa"] if math.isfinite(v)]
         self.atmospheric = bool(q) and max(q) >= ATMOSPHERE_Q_PA
         self.flat = abs(radius) < 1.0  # no central sphere: altitude is z over a plane (falling body)
@@ -92,6 +96,23 @@ class Trajectory:
         drift = [math.remainder(math.degrees(math.atan2(y, x)) - lon, 360.0)
                  for x, y, lon in zip(self.c["x_m"], self.c["y_m"], self.c["longitude_deg"])]
         self.rotating = max(abs(math.remainder(d - drift[0], 360.0)) for d in drift) > 1e-6
+
+    def check_mu(self, rows):
+        """Drops the body's μ when an unpowered stretch of the trajectory contradicts it: there
+        v²/2 − μ/r is constant (up to J2-sized terms), so the rows of least and greatest r give
+        μ = Δ(v²/2) / Δ(1/r). Guards against a scenario that changed the body's μ."""
+        drag = [as_float(r.get("drag_n", "0")) for r in rows]
+        coast = [i for i, (f, d) in enumerate(zip(self.c["thrust_n"], drag)) if f == 0 and d == 0]
+        if len(coast) < 2:
+            return
+        a, b = min(coast, key=lambda i: self.r[i]), max(coast, key=lambda i: self.r[i])
+        if self.r[b] < self.r[a] * (1 + 1e-4):
+            return
+        mu = (self.v[a] ** 2 - self.v[b] ** 2) / 2 / (1 / self.r[a] - 1 / self.r[b])
+        if abs(mu / self.mu - 1) > 1e-2:
+            self.mu_note = (f"{self.body}'s μ = {self.mu:g} m³/s² contradicts the trajectory's energy "
+                            f"(μ ≈ {mu:.6g}); give --mu")
+            self.mu = None
 
     def phases(self):
         """[(name, t_begin, t_end)] of the guidance phases in order."""
@@ -363,8 +384,8 @@ def orbit_figure(plt, tr, f):
         y, label, title = drift_or_value(el["e"], "e", "", (1.0, 1.0, ""), 0.0, 1e-6)
         panels.append(([(y, "e")], label, "eccentricity " + title))
     else:
-        notes.append(f"semi-major axis and eccentricity need μ: body of radius {tr.radius_m:g} m unknown, "
-                     "give --mu")
+        notes.append(tr.mu_note or f"semi-major axis and eccentricity need μ: body of radius {tr.radius_m:g} m "
+                     "unknown, give --mu")
     y, label, title = drift_or_value(el["i_deg"], "i", "deg", (1.0, 1.0, "deg"), 0.0, 1e-6)
     panels.append(([(y, "i")], label, "inclination " + title))
     m = tr.c["mass_kg"]

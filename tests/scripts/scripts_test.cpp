@@ -483,6 +483,15 @@ TEST(Plot, TrajectoryPanelsFitTheTrajectory) {
     for (const auto& r : rows) lift_off = lift_off || r.x_label.find("lift-off") != std::string::npos;
     EXPECT_EQ(lift_off, ascent) << name;
   }
+  // A scenario that changes Mars's μ: the body's own μ contradicts the unpowered orbit's energy,
+  // so no semi-major axis or eccentricity from it (a wrong number) — unless --mu gives the right one.
+  const fs::path dir = temp_dir() / "panels_kepler_mu";
+  const ScriptRun p = run(std::string(TRAJOPT_EXE) + " propagate " + scenario("kepler") +
+                              " --set body.mu_m3ps2=4.0e13 --quiet --out " + dir.string(),
+                          "panels_prop_kepler_mu");
+  ASSERT_EQ(p.rc, 0) << p.err;
+  EXPECT_FALSE(has_panel(plot_dump("trajectory " + dir.string(), "panels_kepler_mu"), "semi-major axis"));
+  EXPECT_TRUE(has_panel(plot_dump("trajectory " + dir.string() + " --mu 4.0e13", "panels_kepler_mu2"), "semi-major axis"));
 }
 
 // `integrator.order: auto` rows (order column "auto") are their own series, "TSI auto order".
