@@ -57,10 +57,10 @@ class TreeBuilder final : public YAML::EventHandler {
     add(std::move(n), anchor);
   }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
-    key_must_be_scalar(mark);
     const auto it = anchors_.find(anchor);
     if (it == anchors_.end() || !it->second.node)
       fail(mark, "alias *" + name_of(anchor) + " is inside the node its anchor names (a recursive alias)");
+    if (!it->second.node->is_scalar()) key_must_be_scalar(mark);  // an alias of a scalar may be a key
     if (nodes_ + it->second.size > limits::max_nodes) too_many(mark);
     nodes_ += it->second.size;
     Node copy = *it->second.node;

@@ -38,6 +38,15 @@ TEST(ScenarioLimits, AliasesExpandToCopiesAtTheAliasLine) {
   EXPECT_EQ(y->value.pos.line, 2);
 }
 
+TEST(ScenarioLimits, AnAliasOfAScalarMayBeAKeyAnAliasOfAListMayNot) {
+  const Node root = parse_yaml_text("a: &k b\n*k : 2\n", "x.yaml");
+  ASSERT_NE(root.find("b"), nullptr);
+  EXPECT_EQ(root.find("b")->value.text, "2");
+  const ScenarioError e = yaml_error("a: &k [b]\n*k : 2\n");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_EQ(e.message(), "mapping keys must be plain names");
+}
+
 TEST(ScenarioLimits, QuotedScalarsStayStringsAndDuplicatesAreNamed) {
   const Node root = parse_yaml_text("a: \"1\"\nb: !!str 2\nc: 3\n", "x.yaml");
   EXPECT_TRUE(root.find("a")->value.quoted);
