@@ -17,6 +17,7 @@
 
 #include "commands.hpp"
 #include "output/atomic_file.hpp"
+#include "output/result_folder.hpp"
 #include "scenario/error.hpp"
 #include "stop_signals.hpp"
 #include "summary.hpp"
@@ -172,7 +173,11 @@ int run_sweep(const SweepOptions& o) {
     return exit_usage;
   }
   const fs::path out = o.out_dir.empty() ? fs::path("results") / plan.spec.name : fs::path(o.out_dir);
-  if (!output_dir_usable("sweep", out)) return exit_usage;
+  // The sweep folder is not a result set (it holds cases/, logs/, cases.csv): its own check.
+  if (const std::string why = output::unusable_output_folder(out); !why.empty()) {
+    fmt::print(stderr, "trajopt sweep: --out {}\n", why);
+    return exit_usage;
+  }
   if (o.emit == "slurm") return emit_slurm(plan, out);
 
   if (o.array_task) {  // one Slurm array task: its chunk of cases, no merge

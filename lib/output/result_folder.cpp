@@ -134,6 +134,24 @@ std::size_t remove_stale_temporaries(const fs::path& dir) {
   return removed;
 }
 
+namespace {
+
+// Why no folder can be created in `dir` (or, if it does not exist yet, in its nearest existing
+// ancestor), probed by creating and removing one: access(2) says yes to root even on /proc.
+std::string cannot_create_folders_in(const fs::path& dir, const std::string& shown) {
+  std::error_code ec;
+  fs::path q = dir;
+  while (!fs::exists(q, ec) && q.has_parent_path() && q.parent_path() != q) q = q.parent_path();
+  if (!fs::is_directory(q, ec)) return fmt::format("{}: {} is not a directory", shown, q.string());
+  const fs::path probe = q / staging_name(dir, "probe");
+  if (::mkdir(probe.c_str(), 0700) != 0)
+    return fmt::format("{}: cannot create folders in {}: {}", shown, q.string(), std::strerror(errno));
+  ::rmdir(probe.c_str());
+  return {};
+}
+
+}  // namespace
+
 std::string unusable_result_folder(const fs::path& dir) {
   std::error_code ec;
   const fs::path p = resolved(dir);
@@ -153,14 +171,15 @@ std::string unusable_result_folder(const fs::path& dir) {
                          shown, foreign);
   }
   // The staging folder is created beside the target: probe that a folder can be created there.
-  fs::path q = p.parent_path();
-  while (!fs::exists(q, ec) && q.has_parent_path() && q.parent_path() != q) q = q.parent_path();
-  if (!fs::is_directory(q, ec)) return fmt::format("{}: {} is not a directory", shown, q.string());
-  const fs::path probe = q / staging_name(p, "probe");
-  if (::mkdir(probe.c_str(), 0700) != 0)
-    return fmt::format("{}: cannot create folders in {}: {}", shown, q.string(), std::strerror(errno));
-  ::rmdir(probe.c_str());
-  return {};
+  return cannot_create_folders_in(p.parent_path(), shown);
+}
+
+std::string unusable_output_folder(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path p = resolved(dir);
+  const std::string shown = dir.string();
+  if (fs::exists(p, ec) && !fs::is_directory(p, ec)) return fmt::format("{}: not a directory", shown);
+  return cannot_create_folders_in(p, shown);
 }
 
 void write_result_folder(const fs::path& dir, const FileSet& files,

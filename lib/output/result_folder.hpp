@@ -27,6 +27,10 @@ const std::vector<std::string>& result_file_names();
 // before long work, so that a bad --out is invalid input with nothing written.
 std::string unusable_result_folder(const std::filesystem::path& dir);
 
+// Why `dir` cannot take files written one by one (a folder that is not a result set, e.g. a
+// sweep's): it is not a directory, or no folder can be created in it or where it would go.
+std::string unusable_output_folder(const std::filesystem::path& dir);
+
 // Writes `files` as the new content of `dir` (created with its parents if needed), replacing an
 // earlier result set as a whole. Throws std::runtime_error naming the file on any failure
 // (disk full, I/O error, a folder that became unusable); `dir` is then left as it was and the
