@@ -463,24 +463,35 @@ TEST(Plot, GroundTrackIsBrokenWhereItCrossesTheAntimeridian) {
   }
 }
 
-// Orbits get orbital elements and no Mach or dynamic pressure; an ascent gets both.
+// Orbits get orbital elements and no Mach or dynamic pressure; an ascent gets both; the falling
+// body (no central sphere) neither, but its vertical velocity.
 TEST(Plot, TrajectoryPanelsFitTheTrajectory) {
   if (!matplotlib_available()) GTEST_SKIP() << "/usr/bin/python3 cannot import matplotlib";
-  for (const char* name : {"kepler", "lowthrust_tangential_earth", "mav_open_loop"}) {
+  for (const char* name : {"kepler", "lowthrust_tangential_earth", "mav_open_loop", "falling_body"}) {
     const fs::path dir = temp_dir() / ("panels_" + std::string(name));
     const ScriptRun p = run(std::string(TRAJOPT_EXE) + " propagate " + scenario(name) + " --quiet --out " + dir.string(),
                             std::string("panels_prop_") + name);
     ASSERT_EQ(p.rc, 0) << p.err;
     const auto rows = plot_dump("trajectory " + dir.string(), std::string("panels_") + name);
-    const bool ascent = std::string(name) == "mav_open_loop";
+    const bool ascent = std::string(name) == "mav_open_loop", flat = std::string(name) == "falling_body";
     EXPECT_EQ(has_panel(rows, "Mach"), ascent) << name;
     EXPECT_EQ(has_panel(rows, "dynamic pressure"), ascent) << name;
-    EXPECT_EQ(has_panel(rows, "inclination"), !ascent) << name;
-    EXPECT_EQ(has_panel(rows, "eccentricity"), !ascent) << name;
+    EXPECT_EQ(has_panel(rows, "inclination"), !ascent && !flat) << name;
+    EXPECT_EQ(has_panel(rows, "eccentricity"), !ascent && !flat) << name;
+    EXPECT_EQ(has_panel(rows, "vertical velocity"), flat) << name;
     bool lift_off = false;
     for (const auto& r : rows) lift_off = lift_off || r.x_label.find("lift-off") != std::string::npos;
     EXPECT_EQ(lift_off, ascent) << name;
   }
+  // A scenario that changes Mars's μ: the body's own μ contradicts the unpowered orbit's energy,
+  // so no semi-major axis or eccentricity from it (a wrong number) — unless --mu gives the right one.
+  const fs::path dir = temp_dir() / "panels_kepler_mu";
+  const ScriptRun p = run(std::string(TRAJOPT_EXE) + " propagate " + scenario("kepler") +
+                              " --set body.mu_m3ps2=4.0e13 --quiet --out " + dir.string(),
+                          "panels_prop_kepler_mu");
+  ASSERT_EQ(p.rc, 0) << p.err;
+  EXPECT_FALSE(has_panel(plot_dump("trajectory " + dir.string(), "panels_kepler_mu"), "semi-major axis"));
+  EXPECT_TRUE(has_panel(plot_dump("trajectory " + dir.string() + " --mu 4.0e13", "panels_kepler_mu2"), "semi-major axis"));
 }
 
 // `integrator.order: auto` rows (order column "auto") are their own series, "TSI auto order".
