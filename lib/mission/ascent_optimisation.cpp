@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "mission/ascent_problem.hpp"
+#include "mission/tsi_warmup.hpp"
 #include "optimise/ipopt_solver.hpp"
 #include "optimise/nlopt_slsqp.hpp"
 
@@ -22,7 +23,8 @@ optimise::LocalOptions local_options(const scenario::Optimiser& o) {
   return l;
 }
 
-optimise::MbhOptions mbh_options(const scenario::Optimiser& o, const AscentProblem& p, const OptimisationControl& c) {
+optimise::MbhOptions mbh_options(const scenario::Scenario& s, const AscentProblem& p, const OptimisationControl& c) {
+  const scenario::Optimiser& o = s.optimiser;
   optimise::MbhOptions m;
   m.stop = static_cast<unsigned>(o.stop);
   m.perturb = o.perturb;
@@ -37,6 +39,13 @@ optimise::MbhOptions mbh_options(const scenario::Optimiser& o, const AscentProbl
   m.max_hops = static_cast<std::size_t>(o.hops);
   m.max_evaluations = static_cast<std::size_t>(o.max_evaluations);
   m.max_wall_s = o.max_wall_s;
+  if (s.integrator.method == scenario::Method::tsi && s.integrator.tsi_compile) {
+    // Kernels first met inside the search are compiled there: that time (summed over the
+    // threads that compile) is not charged to max_wall_s, so a cold and a warm kernel cache
+    // give the same search.
+    const double at_start = kernels_compiled_so_far().compile_s;
+    m.uncounted_s = [at_start] { return kernels_compiled_so_far().compile_s - at_start; };
+  }
   m.chains = static_cast<unsigned>(o.chains);
   m.threads = static_cast<unsigned>(c.threads);
   m.seed = o.seed;
@@ -57,7 +66,7 @@ OptimisationResult optimise_ascent(const scenario::Scenario& s, const Optimisati
     local = std::make_unique<optimise::IpoptSolver>(lo);
   else
     local = std::make_unique<optimise::NloptSlsqp>(lo);
-  const optimise::MbhOptions mo = mbh_options(opt, problem, control);
+  const optimise::MbhOptions mo = mbh_options(s, problem, control);
   optimise::Mbh mbh(*local, mo);
   if (control.progress) mbh.set_progress(control.progress);
   OptimisationResult r;

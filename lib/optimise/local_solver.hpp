@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -35,6 +36,16 @@ struct SolveControl {
   const std::atomic<bool>* stop = nullptr;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   std::size_t max_evaluations = std::numeric_limits<std::size_t>::max();
+  // Seconds of wall time so far that do not count against the deadline (MbhOptions::uncounted_s).
+  std::function<double()> uncounted_s;
+  // The deadline, moved on by the uncounted time: whether it has passed.
+  bool past_deadline() const {
+    if (deadline == std::chrono::steady_clock::time_point::max()) return false;
+    auto now = std::chrono::steady_clock::now();
+    if (uncounted_s)
+      now -= std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(uncounted_s()));
+    return now >= deadline;
+  }
 };
 
 enum class LocalStatus {
@@ -175,9 +186,7 @@ class TrackedProblem {
   LocalStatus limit() const {
     if (ctl_.stop && ctl_.stop->load(std::memory_order_relaxed)) return LocalStatus::interrupted;
     if (evaluations_ >= std::min(opt_.max_evaluations, ctl_.max_evaluations)) return LocalStatus::evaluation_limit;
-    if (ctl_.deadline != std::chrono::steady_clock::time_point::max() &&
-        std::chrono::steady_clock::now() >= ctl_.deadline)
-      return LocalStatus::time_limit;
+    if (ctl_.past_deadline()) return LocalStatus::time_limit;
     return LocalStatus::success;
   }
 

@@ -133,7 +133,10 @@ class Chain {
       return end(MbhStatus::target_reached);
     if (rows_.size() >= max_hops_) return end(MbhStatus::hop_limit);
     if (evaluations_ >= max_evals_) return end(MbhStatus::evaluation_limit);
-    if (Clock::now() >= deadline_) return end(MbhStatus::time_limit);
+    SolveControl budget;
+    budget.deadline = deadline_;
+    budget.uncounted_s = o_.uncounted_s;
+    if (budget.past_deadline()) return end(MbhStatus::time_limit);
     return true;
   }
   bool end(MbhStatus s) {
@@ -173,6 +176,7 @@ class Chain {
     SolveControl ctl;
     ctl.stop = o_.stop_flag;
     ctl.deadline = deadline_;
+    ctl.uncounted_s = o_.uncounted_s;
     ctl.max_evaluations = max_evals_ == std::numeric_limits<std::size_t>::max() ? max_evals_ : max_evals_ - evaluations_;
     LocalResult r;
     try {

@@ -40,6 +40,9 @@ struct MbhOptions {
   std::size_t max_hops = 100;              // local solves in total, shared evenly by the chains
   std::size_t max_evaluations = std::numeric_limits<std::size_t>::max();  // total, shared evenly
   double max_wall_s = std::numeric_limits<double>::infinity();            // timing-dependent!
+  // Seconds of wall time since the process started that max_wall_s does not count (compiling
+  // TSI kernels): the budget then measures the search, not the state of a kernel cache.
+  std::function<double()> uncounted_s;
   unsigned chains = 1;
   unsigned threads = 0;                    // 0: min(chains, hardware threads)
   std::uint64_t seed = 0;

@@ -313,23 +313,33 @@ TEST(Mbh, DISABLED_SuccessRates) {
   }
 }
 
+// Rosenbrock in 3-D where every evaluation sleeps 2 ms (and adds that to `slept_us` if given).
+class SlowRosenbrock final : public opt::Problem {
+ public:
+  explicit SlowRosenbrock(std::atomic<long>* slept_us = nullptr) : slept_us_(slept_us) {}
+  std::size_t dimension() const override { return 3; }
+  std::vector<double> lower() const override { return std::vector<double>(3, -2.0); }
+  std::vector<double> upper() const override { return std::vector<double>(3, 2.0); }
+  opt::Evaluation evaluate(const double* x) const override {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (slept_us_)
+      *slept_us_ += std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
+    opt::Evaluation e;
+    e.objective = 100 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1 - x[0], 2) +
+                  100 * std::pow(x[2] - x[1] * x[1], 2) + std::pow(1 - x[1], 2);
+    return e;
+  }
+
+ private:
+  std::atomic<long>* slept_us_;
+};
+
 TEST(Mbh, WallTimeLimitCutsInsideALocalSolve) {
-  // Every evaluation takes ≥ 2 ms and SLSQP needs dozens of iterations on Rosenbrock from a
-  // random start (4 evaluations each with forward differences), so a 0.03 s budget (≤ 15
-  // evaluations) must end the first local solve from inside.
-  class Slow final : public opt::Problem {
-   public:
-    std::size_t dimension() const override { return 3; }
-    std::vector<double> lower() const override { return std::vector<double>(3, -2.0); }
-    std::vector<double> upper() const override { return std::vector<double>(3, 2.0); }
-    opt::Evaluation evaluate(const double* x) const override {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      opt::Evaluation e;
-      e.objective = 100 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1 - x[0], 2) +
-                    100 * std::pow(x[2] - x[1] * x[1], 2) + std::pow(1 - x[1], 2);
-      return e;
-    }
-  } p;
+  // SLSQP needs dozens of iterations on Rosenbrock from a random start (4 evaluations each with
+  // forward differences), so a 0.03 s budget (<= 15 evaluations) must end the first local solve
+  // from inside.
+  const SlowRosenbrock p;
   const auto local = slsqp();
   opt::MbhOptions o;
   o.max_hops = 100000;
@@ -339,6 +349,23 @@ TEST(Mbh, WallTimeLimitCutsInsideALocalSolve) {
   EXPECT_LT(r.wall_s, 0.03 + 0.05);  // at most one finite-difference sweep past the deadline
   EXPECT_EQ(r.hops, 1u);
   EXPECT_EQ(r.log.back().local_status, opt::LocalStatus::time_limit);
+}
+
+TEST(Mbh, UncountedTimeIsNotChargedToTheWallBudget) {
+  // The same budget, but the evaluations' sleep is declared uncounted (as compiling TSI kernels
+  // is): the search is then limited by its hops only, and takes far longer than the budget.
+  std::atomic<long> slept_us{0};
+  const SlowRosenbrock p(&slept_us);
+  const auto local = slsqp();
+  opt::MbhOptions o;
+  o.max_hops = 3;
+  o.max_wall_s = 0.03;
+  o.uncounted_s = [&slept_us] { return 1e-6 * static_cast<double>(slept_us.load()); };
+  const auto r = run(p, local, o);
+  EXPECT_EQ(r.status, opt::MbhStatus::hop_limit);
+  EXPECT_EQ(r.hops, 3u);
+  EXPECT_GT(r.wall_s, 0.03);
+  for (const auto& row : r.log) EXPECT_NE(row.local_status, opt::LocalStatus::time_limit);
 }
 
 TEST(Mbh, FirstFunnelOfChainZeroStartsAtX0AndFixedVariablesStayFixed) {
