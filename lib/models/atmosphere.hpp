@@ -43,7 +43,7 @@ struct MarsGramFitCoefficients {
   double temperature_above_k = 136.5;
 
   // Full-precision values from the author's celestialBody.h (docs/model.md §4.1).
-  static MarsGramFitCoefficients seed000() {
+  static MarsGramFitCoefficients thesis_fit() {
     MarsGramFitCoefficients c;
     c.temperature_boundaries_km = {5.04, 35.53, 75.07, 170.05};
     c.temperature_coefficients = {
@@ -77,7 +77,7 @@ struct AtmosphereTable {
 
 struct AtmosphereConfig {
   AtmosphereKind kind = AtmosphereKind::mars_gram_2005_fit;
-  MarsGramFitCoefficients fit = MarsGramFitCoefficients::seed000();
+  MarsGramFitCoefficients fit = MarsGramFitCoefficients::thesis_fit();
   ExponentialAtmosphereParams exponential;
   AtmosphereTable table;
   double adiabatic_index = constants::mars::adiabatic_index;            // γ = 1.35

@@ -1,6 +1,6 @@
 #pragma once
 // Synthetic Mars-GRAM-like tables for the fit tests and benchmark: the launch curve is the
-// Petrovic-T full-precision fit (models::MarsGramFitCoefficients::seed000(), −0.6…320 km every
+// Petrovic-T full-precision fit (models::MarsGramFitCoefficients::thesis_fit(), −0.6…320 km every
 // 0.01 km, 32 061 rows) plus Gaussian noise of known σ; 8 neighbouring curves (±10° grid) differ
 // from it by smooth perturbations of the size of seed Table 7.1/7.3's "data-curves differences".
 #include <cmath>
@@ -16,7 +16,7 @@
 namespace trajopt::fit::testing {
 
 inline const models::MarsGramFitCoefficients& seed() {
-  static const auto c = models::MarsGramFitCoefficients::seed000();
+  static const auto c = models::MarsGramFitCoefficients::thesis_fit();
   return c;
 }
 inline double horner(const std::vector<double>& c, double x) {

@@ -47,7 +47,7 @@ TEST(MarsGramFit, TemperatureBoundaryValuesOfDigestTable) {
   // double-rounded 153.0575 (exact rational evaluation of the coefficients: 153.0574867).
   for (const auto& c : cases) EXPECT_NEAR(fit().temperature(c.h_km * 1e3, c.sec), c.T, 1e-3) << c.sec << " " << c.h_km;
   // Second method at tight tolerance: the naive power sum in long double, against Horner in double.
-  const auto coeffs = MarsGramFitCoefficients::seed000();
+  const auto coeffs = MarsGramFitCoefficients::thesis_fit();
   for (const auto& c : cases) {
     if (c.sec > 3) continue;
     long double sum = 0, hp = 1, abs_sum = 0;
