@@ -14,6 +14,7 @@
 #include "fit/fit.hpp"
 #include "fit/table.hpp"
 #include "output/atomic_file.hpp"
+#include "output/csv.hpp"
 
 namespace trajopt::app {
 namespace {
@@ -27,12 +28,12 @@ bool set_criterion(fit::FitCriteria& c, const std::string& kv, std::string& err)
     return false;
   }
   const std::string k = kv.substr(0, eq), v = kv.substr(eq + 1);
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size()) {
+  const std::optional<double> number = output::parse_number(v);
+  if (!number) {
     err = k + ": not a number: '" + v + "'";
     return false;
   }
+  const double x = *number;
   if (k == "std_factor") c.std_factor = x;
   else if (k == "max_factor") c.max_factor = x;
   else if (k == "max_order") c.max_order = static_cast<int>(x);

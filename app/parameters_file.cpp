@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "mission/ascent_evaluation.hpp"
@@ -14,18 +14,6 @@
 #include "scenario/text_file.hpp"
 
 namespace trajopt::app {
-
-namespace {
-
-bool finite_number(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  if (b != e && *b == '+') ++b;
-  const auto [ptr, ec] = std::from_chars(b, e, v);
-  return b != e && ec == std::errc() && ptr == e && std::isfinite(v);
-}
-
-}  // namespace
 
 std::vector<ParameterValue> read_parameters_file(const std::string& path) {
   std::string text;
@@ -56,12 +44,12 @@ std::vector<ParameterValue> read_parameters_file(const std::string& path) {
   std::map<std::string, std::size_t> first_line;
   for (const auto& [cells, line] : rows) {
     const std::string& name = cells[0];
-    double v = 0;
-    if (!finite_number(cells[1], v))
+    const std::optional<double> number = output::parse_number(cells[1]);
+    if (!number || !std::isfinite(*number))
       throw std::runtime_error(fmt::format("{}:{}: {}: value '{}' is not a finite number", path, line, name, cells[1]));
     if (const auto [it, fresh] = first_line.emplace(name, line); !fresh)
       throw std::runtime_error(fmt::format("{}:{}: {}: listed twice (first at line {})", path, line, name, it->second));
-    out.push_back({name, v, line});
+    out.push_back({name, *number, line});
   }
   return out;
 }

@@ -1,56 +1,24 @@
 #include "fit/table.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
+
+#include "output/csv.hpp"
 
 namespace trajopt::fit {
 namespace {
 
-std::string trim(const std::string& s) {
-  const char* ws = " \t\r\n\f\v";
-  const auto b = s.find_first_not_of(ws);
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(ws);
-  if (e > b && s[b] == '"' && s[e] == '"') return std::string(s, b + 1, e - b - 1);
-  return std::string(s, b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cur;
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    if (c == ',' && !quoted) {
-      cells.push_back(trim(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  cells.push_back(trim(cur));
-  return cells;
-}
-
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-bool parse_double(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();
 }
 
 enum Col { altitude, temperature, density, latitude, longitude, n_cols };
@@ -76,24 +44,19 @@ std::string where(const AtmosphereCurve& c, bool has_location) {
 AtmosphereTable parse_atmosphere_table(const std::string& text, const std::string& file, const TableReadOptions& options) {
   AtmosphereTable t;
   t.file = file;
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
+  if (const auto zero = text.find('\0'); zero != std::string::npos)
+    throw FitInputError(file, 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(zero), '\n')),
+                        "binary data, not a CSV table");
   int col[n_cols] = {-1, -1, -1, -1, -1};
   double altitude_scale = 1.0;  // to km
   std::size_t ncells = 0;
   bool header = false;
   std::map<std::pair<double, double>, std::size_t> index;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string tl = trim(line);
-    if (tl.empty() || tl[0] == '#') continue;
-    if (tl.find('\0') != std::string::npos) throw FitInputError(file, lineno, "binary data, not a CSV table");
-    const auto cells = split(line);
+  for (const output::CsvLine& record : output::csv_lines(text)) {
+    const int lineno = record.line;
+    const std::vector<std::string>& cells = record.cells;
     if (!header) {
-      double dummy;
-      if (parse_double(cells[0], dummy))
+      if (output::parse_number(cells[0]))
         throw FitInputError(file, lineno,
                             "a header row is required, e.g. altitude_km,temperature_k,density_kgpm3[,latitude_deg,longitude_deg]");
       for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -110,7 +73,7 @@ AtmosphereTable parse_atmosphere_table(const std::string& text, const std::strin
         col[c] = static_cast<int>(i);
       }
       for (int c = 0; c < 3; ++c)
-        if (col[c] < 0) throw FitInputError(file, lineno, fmt::format("missing column '{}' (header: {})", col_name(c), tl));
+        if (col[c] < 0) throw FitInputError(file, lineno, fmt::format("missing column '{}' (header: {})", col_name(c), fmt::join(cells, ",")));
       if ((col[latitude] < 0) != (col[longitude] < 0))
         throw FitInputError(file, lineno, "latitude_deg and longitude_deg must both be present or both absent");
       t.has_location = col[latitude] >= 0;
@@ -125,7 +88,9 @@ AtmosphereTable parse_atmosphere_table(const std::string& text, const std::strin
       if (col[c] < 0) continue;
       const std::string& s = cells[static_cast<std::size_t>(col[c])];
       if (s.empty()) throw FitInputError(file, lineno, fmt::format("empty value in column '{}'", col_name(c)));
-      if (!parse_double(s, v[c])) throw FitInputError(file, lineno, fmt::format("column '{}': not a number: '{}'", col_name(c), s));
+      const std::optional<double> number = output::parse_number(s);
+      if (!number) throw FitInputError(file, lineno, fmt::format("column '{}': not a number: '{}'", col_name(c), s));
+      v[c] = *number;
       if (!std::isfinite(v[c])) throw FitInputError(file, lineno, fmt::format("column '{}': not a finite number: '{}'", col_name(c), s));
     }
     if (!(v[temperature] > 0)) throw FitInputError(file, lineno, fmt::format("temperature_k must be > 0, found {}", cells[static_cast<std::size_t>(col[temperature])]));

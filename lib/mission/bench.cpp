@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <thread>
+#include <optional>
 #include <type_traits>
 
 #include "integrators/propagate.hpp"
@@ -17,6 +18,7 @@
 #include "mission/stepper_factory.hpp"
 #include "mission/systems.hpp"
 #include "mission/trajectory_rows.hpp"
+#include "output/csv.hpp"
 #include "ode/ascent.hpp"
 
 namespace trajopt::mission {
@@ -32,12 +34,9 @@ std::string trim(std::string_view s) {
 }
 
 double parse_positive(const std::string& raw, const char* option, const char* what) {
-  const std::string s = trim(raw);
-  double v = 0.0;
-  const auto* end = s.data() + s.size();
-  const auto r = std::from_chars(s.data(), end, v);
-  if (s.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
-    throw BenchInputError(fmt::format("{}: '{}' is not a number", option, raw));
+  const std::optional<double> number = output::parse_number(raw);
+  if (!number || !std::isfinite(*number)) throw BenchInputError(fmt::format("{}: '{}' is not a number", option, raw));
+  const double v = *number;
   if (!(v > 0.0)) throw BenchInputError(fmt::format("{}: {} must be > 0, got {}", option, what, raw));
   return v;
 }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -149,6 +150,61 @@ CsvDocument parse_csv(std::string_view text) {
   if (in_quotes) throw std::runtime_error(fmt::format("{}: unterminated quoted field", row_line));
   if (!row.empty() || !cell.empty() || cell_started) end_row();  // last line without newline
   return doc;
+}
+
+namespace {
+
+std::string_view trim_blanks(std::string_view s) {
+  const auto b = s.find_first_not_of(" \t\f\v");
+  if (b == std::string_view::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t\f\v") - b + 1);
+}
+
+std::string unquote(std::string_view s) {
+  s = trim_blanks(s);
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
+  return std::string(s);
+}
+
+}  // namespace
+
+std::vector<CsvLine> csv_lines(std::string_view text) {
+  std::vector<CsvLine> out;
+  int lineno = 0;
+  while (!text.empty()) {
+    const auto nl = text.find('\n');
+    std::string_view line = text.substr(0, nl);
+    text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::string_view t = trim_blanks(line);
+    if (t.empty() || t.front() == '#') continue;
+    CsvLine r;
+    r.line = lineno;
+    bool quoted = false;
+    std::size_t start = 0;
+    for (std::size_t i = 0; i <= line.size(); ++i) {
+      if (i < line.size() && line[i] == '"') quoted = !quoted;
+      if (i == line.size() || (line[i] == ',' && !quoted)) {
+        r.cells.push_back(unquote(line.substr(start, i - start)));
+        start = i + 1;
+      }
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::optional<double> parse_number(std::string_view cell) {
+  std::string_view s = trim_blanks(cell);
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return std::nullopt;  // "+-1"
+  }
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::general);
+  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
+  return v;
 }
 
 }  // namespace trajopt::output

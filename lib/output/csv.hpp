@@ -1,6 +1,7 @@
 #pragma once
 // RFC 4180 CSV: a table builder that formats doubles round-trip (%.17g), and a reader used by
 // the golden-output comparison. Writing to disk goes through atomic_file.hpp.
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,5 +64,19 @@ struct CsvDocument {
 // Parses RFC 4180 text; throws std::runtime_error("LINE: message") on malformed input
 // (unterminated quote, ragged row).
 CsvDocument parse_csv(std::string_view text);
+
+// A hand-written data table (thrust tables, atmosphere tables): one record per line, blank lines
+// and lines starting with '#' skipped, CR before LF dropped, cells split at commas outside double
+// quotes, each cell trimmed of blanks and its enclosing quotes. No quoted line breaks; the
+// records may be ragged (the reader of each table says what it needs).
+struct CsvLine {
+  int line = 0;  // 1-based line number in the text
+  std::vector<std::string> cells;
+};
+std::vector<CsvLine> csv_lines(std::string_view text);
+
+// The number a whole cell spells (blanks around it allowed, a leading '+', "inf", "nan"), or
+// nothing: "1e3x", "", "0x10" are not numbers. Callers decide whether non-finite values are valid.
+std::optional<double> parse_number(std::string_view cell);
 
 }  // namespace trajopt::output

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/constants.hpp"
+#include "output/csv.hpp"
 #include "scenario/text_file.hpp"
 #include "models/vehicle.hpp"
 #include "scenario/element_model.hpp"
@@ -356,24 +357,11 @@ std::vector<Row> read_csv(const Node& n, const std::string& key, std::size_t min
   } catch (const FileReadError& e) {
     fail(n.pos, key, e.unopenable() ? "cannot open table file '" + file + "'" : "table file '" + file + "' " + e.what());
   }
-  std::istringstream in(text);
   std::vector<Row> rows;
-  std::string line;
-  int lineno = 0;
   bool header_allowed = true;
-  while (std::getline(in, line)) {
-    ++lineno;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::size_t start = 0;
-    while (true) {
-      const auto c = t.find(',', start);
-      cells.push_back(trim(t.substr(start, c == std::string::npos ? std::string::npos : c - start)));
-      if (c == std::string::npos) break;
-      start = c + 1;
-    }
-    SourcePos rp{file, lineno, n.pos.dir};
+  for (const output::CsvLine& record : output::csv_lines(text)) {
+    const std::vector<std::string>& cells = record.cells;
+    SourcePos rp{file, record.line, n.pos.dir};
     double first = 0;
     if (header_allowed && !parse_double(cells[0], first)) {  // a header row names the columns
       header_allowed = false;

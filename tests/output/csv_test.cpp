@@ -63,6 +63,28 @@ TEST(Csv, ParseRejectsRaggedAndUnterminated) {
   EXPECT_THROW(parse_csv("a,b\n\"1,2\n"), std::runtime_error);
 }
 
+TEST(Csv, DataTableLinesSkipCommentsAndBlanksAndKeepLineNumbers) {
+  const auto lines = csv_lines("# thrust table\r\n\n t_s , thrust_n\r\n0,  1e3\n\"1,5\",\"2\"\n  # end\n3");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0].line, 3);
+  EXPECT_EQ(lines[0].cells, (std::vector<std::string>{"t_s", "thrust_n"}));
+  EXPECT_EQ(lines[1].line, 4);
+  EXPECT_EQ(lines[1].cells, (std::vector<std::string>{"0", "1e3"}));
+  EXPECT_EQ(lines[2].cells, (std::vector<std::string>{"1,5", "2"}));  // a quoted comma stays in its cell
+  EXPECT_EQ(lines[3].line, 7);
+  EXPECT_EQ(lines[3].cells, (std::vector<std::string>{"3"}));
+}
+
+TEST(Csv, ANumberIsTheWholeCell) {
+  EXPECT_EQ(parse_number(" 2.5 "), 2.5);
+  EXPECT_EQ(parse_number("+1e3"), 1000.0);
+  EXPECT_EQ(parse_number("-0.125"), -0.125);
+  EXPECT_TRUE(std::isinf(*parse_number("inf")));
+  EXPECT_TRUE(std::isnan(*parse_number("nan")));
+  for (const char* bad : {"", " ", "1e3x", "x1", "+-1", "++1", "1 2", "0x10", "1,5", "1e400"})
+    EXPECT_FALSE(parse_number(bad).has_value()) << "'" << bad << "'";
+}
+
 TEST(KeyValue, KeepsInsertionOrderAndOverwrites) {
   KeyValueTable kv;
   kv.set("status", "ok").set("objective", 227.5).set("hops", 3).set("status", "infeasible");
