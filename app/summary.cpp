@@ -124,9 +124,31 @@ void add_ascent_summary(output::KeyValueTable& kv, const scenario::Scenario& s, 
 }
 
 void add_objective_summary(output::KeyValueTable& kv, const optimise::Assessment& a) {
+  add_objective_summary(kv, a, fmt::format("GLOM / {} kg", mission::AscentProblem::objective_scale_kg));
+}
+
+void add_objective_summary(output::KeyValueTable& kv, const optimise::Assessment& a, const std::string& unit) {
   kv.set("feasible", a.feasible ? "true" : "false");
   kv.set("objective", a.objective);
-  kv.set("objective_unit", fmt::format("GLOM / {} kg", mission::AscentProblem::objective_scale_kg));
+  kv.set("objective_unit", unit);
+}
+
+void add_program_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const mission::ProgramEvaluation& ev) {
+  kv.set("GLOM_kg", ev.glom_kg);
+  if (ev.propagated) {
+    kv.set("final_mass_kg", ev.final_mass_kg);
+    kv.set("propellant_kg", ev.propellant_kg());  // burned (dropped inert masses not counted)
+    kv.set("dropped_kg", ev.dropped_kg);
+  }
+  kv.set("cutoff_s", ev.end_time_s);
+  if (!ev.failure.empty()) kv.set("failure", ev.failure);
+  if (!ev.propagated) return;
+  add_orbit_summary(kv, s.body, ev.propagation.final_x);
+  const auto& e = ev.elements;
+  kv.set("final_semi_major_axis_m", e.semi_major_axis_m);
+  kv.set("final_eccentricity", e.eccentricity);
+  kv.set("final_raan_deg", e.raan_rad / constants::deg);
+  kv.set("final_arg_periapsis_deg", e.argument_of_periapsis_rad / constants::deg);
 }
 
 void add_violation_summary(output::KeyValueTable& kv, const optimise::Assessment& a, double constraint_tolerance) {

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "mission/ascent_evaluation.hpp"
 #include "mission/ascent_problem.hpp"
+#include "mission/program_evaluation.hpp"
 #include "mission/propagation_run.hpp"
 #include "mission/tsi_warmup.hpp"
 #include "optimise/problem.hpp"
@@ -48,6 +49,12 @@ void add_ascent_summary(output::KeyValueTable& kv, const scenario::Scenario& s, 
 // (GLOM / AscentProblem::objective_scale_kg) with its unit; then `constraint_violation` and the
 // tolerance it is judged by.
 void add_objective_summary(output::KeyValueTable& kv, const optimise::Assessment& a);
+// The same with another problem's objective unit (program mode: "final_mass / 6644 kg, negated").
+void add_objective_summary(output::KeyValueTable& kv, const optimise::Assessment& a, const std::string& unit);
+// A program-mode point: GLOM_kg, final_mass_kg, propellant_kg, cutoff_s, the final orbit's
+// elements (final_semi_major_axis_m, final_eccentricity, final_inclination_deg, final_raan_deg,
+// final_arg_periapsis_deg) and apsides, failure.
+void add_program_summary(output::KeyValueTable& kv, const scenario::Scenario& s, const mission::ProgramEvaluation& ev);
 void add_violation_summary(output::KeyValueTable& kv, const optimise::Assessment& a, double constraint_tolerance);
 // Each constraint: constraint.<name>.value, .relation, .target, .tolerance, .unit, .violation
 // (all in .unit; value and violation "unknown" where the evaluation cannot tell) and .status

@@ -64,6 +64,7 @@ models::SteeringLaw law_from(scenario::Steering s) {
     case scenario::Steering::angles: return models::SteeringLaw::angles;
     case scenario::Steering::along_ground_velocity: return models::SteeringLaw::along_ground_velocity;
     case scenario::Steering::gimbal: return models::SteeringLaw::gimbal;
+    case scenario::Steering::linear_tangent: return models::SteeringLaw::linear_tangent;
   }
   return models::SteeringLaw::vertical;
 }
@@ -153,6 +154,9 @@ void apply_end(const scenario::Scenario& s, ode::AscentConfig& c) {
       c.end.end_time_s = p.max_time_s;
       c.end.stop_at_apoapsis = true;
       break;
+    case scenario::StopAt::cutoff:  // the end of the last burn as flown now (design variables move it)
+      c.end.end_time_s = c.burns.empty() ? p.end_time_s : c.burns.back().start_s + c.burns.back().duration_s;
+      break;
     case scenario::StopAt::insertion:
       c.end.end_time_s = p.max_time_s;
       c.end.stop_at_apoapsis = true;
@@ -237,6 +241,8 @@ ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s) {
       g.elevation = angle_program(ph.elevation_deg, 90.0);
       g.azimuth = angle_program(ph.azimuth_deg, 0.0);
     }
+    g.tan_a = ph.tan_a;
+    g.tan_b_per_s = ph.tan_b_per_s;
     c.phases.push_back(std::move(g));
     start = ph.until_s;
   }

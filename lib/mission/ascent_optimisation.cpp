@@ -23,7 +23,7 @@ optimise::LocalOptions local_options(const scenario::Optimiser& o) {
   return l;
 }
 
-optimise::MbhOptions mbh_options(const scenario::Scenario& s, const AscentProblem& p, const OptimisationControl& c) {
+optimise::MbhOptions mbh_options(const scenario::Scenario& s, const optimise::Problem& p, const OptimisationControl& c) {
   const scenario::Optimiser& o = s.optimiser;
   optimise::MbhOptions m;
   m.stop = static_cast<unsigned>(o.stop);
@@ -51,14 +51,13 @@ optimise::MbhOptions mbh_options(const scenario::Scenario& s, const AscentProble
   m.seed = o.seed;
   m.constraint_tolerance = o.constraint_tolerance;
   m.stop_flag = c.stop_flag;
-  m.x0 = p.nominal_point();  // chain 0 starts its first funnel from the scenario's values
   return m;
 }
 
 }  // namespace
 
-OptimisationResult optimise_ascent(const scenario::Scenario& s, const OptimisationControl& control) {
-  const AscentProblem problem(s);
+SearchResult search(const optimise::Problem& problem, std::vector<double> x0, const scenario::Scenario& s,
+                    const OptimisationControl& control) {
   const auto& opt = s.optimiser;
   const optimise::LocalOptions lo = local_options(opt);
   std::unique_ptr<optimise::LocalSolver> local;
@@ -66,16 +65,27 @@ OptimisationResult optimise_ascent(const scenario::Scenario& s, const Optimisati
     local = std::make_unique<optimise::IpoptSolver>(lo);
   else
     local = std::make_unique<optimise::NloptSlsqp>(lo);
-  const optimise::MbhOptions mo = mbh_options(s, problem, control);
+  optimise::MbhOptions mo = mbh_options(s, problem, control);
+  mo.x0 = std::move(x0);  // chain 0 starts its first funnel from the scenario's values
   optimise::Mbh mbh(*local, mo);
   if (control.progress) mbh.set_progress(control.progress);
-  OptimisationResult r;
+  SearchResult r;
   r.local_solver = local->name();
   r.mbh = mbh.evolve(problem);
   r.x = r.mbh.x.empty() ? mo.x0 : r.mbh.x;  // interrupted before the first local solve finished
+  return r;
+}
+
+OptimisationResult optimise_ascent(const scenario::Scenario& s, const OptimisationControl& control) {
+  const AscentProblem problem(s);
+  SearchResult found = search(problem, problem.nominal_point(), s, control);
+  OptimisationResult r;
+  r.mbh = std::move(found.mbh);
+  r.x = std::move(found.x);
+  r.local_solver = std::move(found.local_solver);
   r.best = problem.ascent(r.x.data(), control.record_best_trajectory);
   r.best_evaluation = problem.evaluation_of(r.x.data(), r.best);
-  r.assessment = optimise::assess(r.best_evaluation, opt.constraint_tolerance);
+  r.assessment = optimise::assess(r.best_evaluation, s.optimiser.constraint_tolerance);
   r.constraints = problem.constraint_records(r.x.data(), r.best);
   r.parameters = problem.parameter_rows(r.x.data());
   return r;

@@ -23,6 +23,16 @@ struct OptimisationControl {
   bool record_best_trajectory = true;           // re-propagate the best point with its rows
 };
 
+// MBH (scenario.optimiser) around the local solver on any problem, chain 0 starting from x0.
+struct SearchResult {
+  optimise::MbhResult mbh;
+  std::vector<double> x;                        // best point (problem variables)
+  std::string local_solver;                     // "slsqp" | "ipopt"
+};
+// Throws std::invalid_argument for unusable optimiser options.
+SearchResult search(const optimise::Problem& p, std::vector<double> x0, const scenario::Scenario& s,
+                    const OptimisationControl& control);
+
 struct OptimisationResult {
   optimise::MbhResult mbh;
   std::vector<double> x;                        // best point (problem variables)

@@ -9,6 +9,7 @@
 
 #include "core/constants.hpp"
 #include "mission/ascent_from_scenario.hpp"
+#include "mission/fd_noise.hpp"
 #include "scenario/load.hpp"
 
 namespace trajopt::mission {
@@ -17,15 +18,6 @@ namespace {
 std::size_t index_of(const std::string& name) {
   const auto& names = scenario::ascent_parameter_names();
   return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-}
-
-// Accuracy ε_A of one evaluation (see AscentProblem::scale()): the relative tolerance of the
-// adaptive methods; RK4 has a fixed step sequence, so its result is smooth in the parameters
-// up to the event root finding (1e-12 s).
-double evaluation_accuracy(const scenario::Integrator& in) {
-  constexpr double eps = std::numeric_limits<double>::epsilon();
-  if (in.method == scenario::Method::rk4) return 1e-12;
-  return std::max(in.tolerance, 4.0 * eps);
 }
 
 // Names of the constraint records, in the order of the eq and ineq values.
@@ -64,10 +56,7 @@ AscentProblem::AscentProblem(scenario::Scenario s) : s_(std::move(s)) {
   i_index_ = index_of("i");
   const double max_tilt = s_.target->max_launch_angle_from_vertical_deg;
 
-  constexpr double eps = std::numeric_limits<double>::epsilon();
-  const double acc = evaluation_accuracy(s_.integrator);
-  noise_factor_ = s_.optimiser.gradient == scenario::Gradient::central ? std::cbrt(acc / eps) : std::sqrt(acc / eps);
-  noise_factor_ = std::max(noise_factor_, 1.0);
+  noise_factor_ = mission::fd_noise_factor(s_.integrator, s_.optimiser.gradient);
 
   for (std::size_t k = 0; k < names.size(); ++k) {
     const scenario::Parameter* p = s_.parameter(names[k]);

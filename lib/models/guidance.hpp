@@ -11,6 +11,9 @@
 //                          (Petrovic-T eqs. 6.25/6.27 with erratum PT-E4): x_B = V̂_G,
 //                          y_B ∝ V_G × r, z_B = x_B × y_B (down at γ_G = 0), and the thrust in B
 //                          (cψ cε, sψ cε, −sε).
+//   linear_tangent         tan θ = a + b (t − t_start) with θ above the local horizontal and the
+//                          azimuth ψ of `angles`: û = (cosψ N + sinψ E + tanθ U)/sqrt(1 + tan²θ)
+//                          (no arctangent: the direction is algebraic in tan θ; docs/model.md §7)
 //
 // Angles are programmes in absolute time (seconds since lift-off): constant with one node,
 // piecewise linear between nodes, constant before the first and after the last node. Each node
@@ -26,7 +29,7 @@
 
 namespace trajopt::models {
 
-enum class SteeringLaw { vertical, angles, along_ground_velocity, gimbal };
+enum class SteeringLaw { vertical, angles, along_ground_velocity, gimbal, linear_tangent };
 
 struct AngleProgram {
   std::vector<double> time_s;     // nodes, strictly increasing (one node = constant)
@@ -63,6 +66,8 @@ struct GuidancePhase {
   AngleProgram elevation = AngleProgram::constant(90.0);  // angles: θ; gimbal: ε_T
   AngleProgram azimuth = AngleProgram::constant(0.0);     // angles: ψ; gimbal: ψ_T
   std::optional<double> thrust_n;  // replaces the burning stage's thrust in this phase (T_T1, T_T2)
+  double tan_a = 0;  // linear_tangent: tan θ = tan_a + tan_b_per_s (t − start_s)
+  double tan_b_per_s = 0;
 };
 
 template <class S>
@@ -75,6 +80,14 @@ Vec3<S> thrust_direction_angles(const Vec3<S>& r, const S& elevation_rad, const 
   const auto f = frames::local_neu(r);
   const S ce = sm::cos(elevation_rad);
   return f.north * (ce * sm::cos(azimuth_rad)) + f.east * (ce * sm::sin(azimuth_rad)) + f.up * sm::sin(elevation_rad);
+}
+
+// û of the linear-tangent law for tan θ = tan_elevation (any real) and azimuth ψ.
+template <class S>
+Vec3<S> thrust_direction_linear_tangent(const Vec3<S>& r, const S& tan_elevation, const S& azimuth_rad) {
+  const auto f = frames::local_neu(r);
+  const Vec3<S> u = f.north * sm::cos(azimuth_rad) + f.east * sm::sin(azimuth_rad) + f.up * tan_elevation;
+  return u / sm::sqrt(1.0 + tan_elevation * tan_elevation);
 }
 
 template <class S>

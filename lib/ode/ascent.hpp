@@ -548,6 +548,10 @@ class AscentSystem {
         u = models::thrust_direction_angles(r, ph.elevation.value_rad(t, m.elevation_segment), ph.azimuth.value_rad(t, m.azimuth_segment));
         break;
       case models::SteeringLaw::along_ground_velocity: u = models::thrust_direction_along(vg, vgs); break;
+      case models::SteeringLaw::linear_tangent:
+        u = models::thrust_direction_linear_tangent(r, ph.tan_a + ph.tan_b_per_s * (t - ph.start_s),
+                                                    ph.azimuth.value_rad(t, m.azimuth_segment));
+        break;
       case models::SteeringLaw::gimbal:
         u = models::thrust_direction_gimbal(r, vg, vgs, ph.elevation.value_rad(t, m.elevation_segment),
                                             ph.azimuth.value_rad(t, m.azimuth_segment));
@@ -635,6 +639,10 @@ class AscentSystem {
       if (p.law == models::SteeringLaw::angles || p.law == models::SteeringLaw::gimbal) {
         p.elevation.validate(where + " elevation");
         p.azimuth.validate(where + " azimuth");
+      }
+      if (p.law == models::SteeringLaw::linear_tangent) {
+        p.azimuth.validate(where + " azimuth");
+        if (!std::isfinite(p.tan_a) || !std::isfinite(p.tan_b_per_s)) fail(where + ": tan_a and tan_b_per_s must be finite");
       }
       if (p.thrust_n && !(*p.thrust_n >= 0)) fail(where + ": thrust_n must be ≥ 0");
     }
@@ -745,7 +753,8 @@ class AscentSystem {
       const double t0 = p.start_s;
       const double t1 = i + 1 < cfg_.phases.size() ? cfg_.phases[i + 1].start_s : never;
       if (t0 > 0) ev.push_back(t0);
-      if (p.law == models::SteeringLaw::angles || p.law == models::SteeringLaw::gimbal) {
+      if (p.law == models::SteeringLaw::angles || p.law == models::SteeringLaw::gimbal ||
+          p.law == models::SteeringLaw::linear_tangent) {
         for (const auto* prog : {&p.elevation, &p.azimuth})
           for (double tn : prog->time_s)
             if (tn > t0 && tn < t1 && prog->time_s.size() > 1) ev.push_back(tn);

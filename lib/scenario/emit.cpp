@@ -1,5 +1,6 @@
 #include "scenario/emit.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -122,7 +123,12 @@ std::string to_yaml(const Scenario& s) {
     o.kv(1, "payload_kg", num(v.payload_kg));
     if (v.initial_mass_kg) o.kv(1, "initial_mass_kg", num(*v.initial_mass_kg));
     o.line(1, "stages:");
-    for (const auto& st : v.stages) {
+    for (std::size_t k = 0; k < v.stages.size(); ++k) {
+      const Stage& st = v.stages[k];
+      // A separation that follows the burns of a design variable is not a fixed time.
+      const bool follows = s.design && std::find(s.design->separation_follows_burns.begin(),
+                                                 s.design->separation_follows_burns.end(), k) !=
+                                           s.design->separation_follows_burns.end();
       o.line(2, "- name: " + quote(st.name));
       o.kv(3, "inert_kg", num(st.inert_kg));
       if (st.propellant_kg) o.kv(3, "propellant_kg", num(*st.propellant_kg));
@@ -132,7 +138,7 @@ std::string to_yaml(const Scenario& s) {
         o.line(3, "thrust_table:  # [time_s, thrust_n, isp_s]");
         for (const auto& p : st.thrust_table) o.line(4, "- " + list({p.time_s, p.thrust_n, p.isp_s}));
       }
-      if (st.separation_s) o.kv(3, "separation_s", num(*st.separation_s));
+      if (st.separation_s && !follows) o.kv(3, "separation_s", num(*st.separation_s));
       if (st.reference_area_m2) o.kv(3, "reference_area_m2", num(*st.reference_area_m2));
       if (st.inert_per_propellant != 0) o.kv(3, "inert_per_propellant", num(st.inert_per_propellant));
       if (!st.element_groups.empty()) {
@@ -171,6 +177,10 @@ std::string to_yaml(const Scenario& s) {
         if (p.azimuth_deg.used()) o.kv(3, "azimuth_deg", angle(p.azimuth_deg));
         if (p.epsilon_deg.used()) o.kv(3, "epsilon_deg", angle(p.epsilon_deg));
         if (p.psi_deg.used()) o.kv(3, "psi_deg", angle(p.psi_deg));
+        if (p.steering == Steering::linear_tangent) {
+          o.kv(3, "tan_a", num(p.tan_a));
+          o.kv(3, "tan_b_per_s", num(p.tan_b_per_s));
+        }
       }
     }
     if (!s.ascent_parameters.empty()) {
@@ -181,7 +191,19 @@ std::string to_yaml(const Scenario& s) {
                  ", active: " + (p.active ? "true" : "false") + ", unit: " + quote(p.unit) +
                  ", scale: " + num(p.scale) + "}");
     }
-    if (s.target) {
+    if (s.target && s.target->elements) {
+      const ElementsTarget& e = *s.target->elements;
+      o.line(0, "target:");
+      o.line(1, "elements:");
+      auto one = [&](const char* k, const std::optional<ElementTarget>& x) {
+        if (x) o.kv(2, k, "{value: " + num(x->value) + ", tolerance: " + num(x->tolerance) + "}");
+      };
+      one("semi_major_axis_m", e.semi_major_axis_m);
+      one("eccentricity", e.eccentricity);
+      one("inclination_deg", e.inclination_deg);
+      one("raan_deg", e.raan_deg);
+      one("arg_periapsis_deg", e.arg_periapsis_deg);
+    } else if (s.target) {
       const Target& t = *s.target;
       o.line(0, "target:");
       o.kv(1, "periapsis_altitude_m", num(t.periapsis_altitude_m));
@@ -191,6 +213,15 @@ std::string to_yaml(const Scenario& s) {
       o.kv(1, "max_launch_angle_from_vertical_deg", num(t.max_launch_angle_from_vertical_deg));
       if (t.max_dynamic_pressure_pa) o.kv(1, "max_dynamic_pressure_pa", num(*t.max_dynamic_pressure_pa));
     }
+  }
+
+  if (s.design) {
+    o.line(0, "design:");
+    o.kv(1, "objective", std::string(to_string(s.design->objective)));
+    o.line(1, "variables:");
+    for (const auto& x : s.design->variables)
+      o.line(2, "- {name: " + quote(x.name) + ", bind: " + binding_key(x.target) + ", value: " + num(x.value) +
+                    ", lower: " + num(x.lower) + ", upper: " + num(x.upper) + ", scale: " + num(x.scale) + "}");
   }
 
   const Propagation& p = s.propagation;

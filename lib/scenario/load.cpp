@@ -46,9 +46,11 @@ constexpr EnumName<Steering> steering_names[] = {
     {"vertical", Steering::vertical},
     {"angles", Steering::angles},
     {"along_ground_velocity", Steering::along_ground_velocity},
-    {"gimbal", Steering::gimbal}};
+    {"gimbal", Steering::gimbal},
+    {"linear_tangent", Steering::linear_tangent}};
 constexpr EnumName<StopAt> stop_names[] = {
-    {"time", StopAt::time}, {"apoapsis", StopAt::apoapsis}, {"insertion", StopAt::insertion}};
+    {"time", StopAt::time}, {"apoapsis", StopAt::apoapsis}, {"insertion", StopAt::insertion},
+    {"cutoff", StopAt::cutoff}};
 constexpr EnumName<Method> method_names[] = {{"rk4", Method::rk4},
                                              {"rkf45", Method::rkf45},
                                              {"rkf78", Method::rkf78},
@@ -818,7 +820,7 @@ Guidance read_guidance(const Section& s) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section p(&items[i], s.key("phases") + "." + std::to_string(i + 1), items[i].pos);
     p.allow({"name", "until_s", "steering", "elevation_deg", "azimuth_deg", "epsilon_deg",
-             "psi_deg"});
+             "psi_deg", "tan_a", "tan_b_per_s"});
     Phase ph;
     ph.name = p.str("name", "phase" + std::to_string(i + 1));
     const bool last = i + 1 == items.size();
@@ -847,8 +849,16 @@ Guidance read_guidance(const Section& s) {
     };
     const bool ang = ph.steering == Steering::angles;
     const bool gim = ph.steering == Steering::gimbal;
+    const bool lin = ph.steering == Steering::linear_tangent;
     ph.elevation_deg = angle("elevation_deg", ang, true, 0);
-    ph.azimuth_deg = angle("azimuth_deg", ang, true, 0);
+    ph.azimuth_deg = angle("azimuth_deg", ang || lin, true, 0);
+    if (lin) {
+      ph.tan_a = p.num("tan_a");
+      ph.tan_b_per_s = p.num("tan_b_per_s", 0.0);
+    } else {
+      p.forbid("tan_a", "not used by steering '" + sname + "'");
+      p.forbid("tan_b_per_s", "not used by steering '" + sname + "'");
+    }
     ph.epsilon_deg = angle("epsilon_deg", gim, false, 0);
     ph.psi_deg = angle("psi_deg", gim, false, 0);
     g.phases.push_back(std::move(ph));
@@ -856,8 +866,45 @@ Guidance read_guidance(const Section& s) {
   return g;
 }
 
-Target read_target(const Section& s) {
-  s.allow({"periapsis_altitude_m", "apoapsis_altitude_m", "inclination_deg",
+// target.elements: any subset of the Kepler elements, each {value, tolerance}.
+ElementsTarget read_elements_target(const Section& s) {
+  s.allow({"semi_major_axis_m", "eccentricity", "inclination_deg", "raan_deg", "arg_periapsis_deg"});
+  ElementsTarget t;
+  auto one = [&](const char* k, std::optional<ElementTarget>& out, double lo, double hi, const char* what) {
+    if (!s.has(k)) return;
+    const Section e = s.sub(k);
+    e.allow({"value", "tolerance"});
+    ElementTarget x;
+    x.value = e.num("value");
+    check(x.value >= lo && x.value <= hi, e, "value", std::string("must be ") + what + ", found " + fmt_num(x.value));
+    x.tolerance = positive(e, "tolerance", e.num("tolerance"));
+    out = x;
+  };
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  one("semi_major_axis_m", t.semi_major_axis_m, 0, inf, ">= 0");  // > R checked with the body
+  one("eccentricity", t.eccentricity, 0, 0.999999, "in [0, 1) (an ellipse)");
+  one("inclination_deg", t.inclination_deg, 0, 180, "in [0, 180]");
+  one("raan_deg", t.raan_deg, -360, 360, "in [-360, 360]");
+  one("arg_periapsis_deg", t.arg_periapsis_deg, -360, 360, "in [-360, 360]");
+  if (!t.semi_major_axis_m && !t.eccentricity && !t.inclination_deg && !t.raan_deg && !t.arg_periapsis_deg)
+    fail(s.where(), s.path(), "needs at least one element (semi_major_axis_m, eccentricity, inclination_deg, raan_deg, "
+                              "arg_periapsis_deg)");
+  return t;
+}
+
+Target read_target(const Section& s, const Body& body) {
+  if (s.has("elements")) {
+    s.allow({"elements"});
+    Target t;
+    t.elements = read_elements_target(s.sub("elements"));
+    if (const auto& a = t.elements->semi_major_axis_m) {
+      const Section e = s.sub("elements").sub("semi_major_axis_m");
+      check(a->value > body.radius_m, e, "value",
+            "must be > body.radius_m " + fmt_num(body.radius_m) + ", found " + fmt_num(a->value));
+    }
+    return t;
+  }
+  s.allow({"elements", "periapsis_altitude_m", "apoapsis_altitude_m", "inclination_deg",
            "inclination_tolerance_deg", "max_launch_angle_from_vertical_deg",
            "max_dynamic_pressure_pa"});
   Target t;
@@ -916,6 +963,10 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
          "the ascent parameters describe a two-stage vehicle; vehicle.stages has " +
              std::to_string(v.stages.size()));
   if (!target) fail(s.where(), "target", "missing required section (needed by ascent_parameters)");
+  if (target->elements)
+    fail(s.where(), "target.elements",
+         "parameter mode targets periapsis/apoapsis altitude and inclination; target.elements needs explicit mode "
+         "(burns, guidance and a design section)");
   const double rp = body.radius_m + target->periapsis_altitude_m;
   const double ra = body.radius_m + target->apoapsis_altitude_m;
   std::map<std::string, double> defaults{
@@ -984,6 +1035,68 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
     }
   }
   return out;
+}
+
+constexpr EnumName<Objective> objective_names[] = {{"max_final_mass", Objective::max_final_mass},
+                                                   {"min_propellant", Objective::min_propellant},
+                                                   {"min_glom", Objective::min_glom}};
+
+// design: {objective, variables: [{name, bind, value, lower, upper, scale}]} over the explicit
+// scenario sc (burns and guidance already read). Each binding is resolved here, once; the
+// variable's value (default: the bound quantity's) is written into sc, so that `propagate`
+// flies the start of the search.
+Design read_design(const Section& s, const Section& vehicle, Scenario& sc) {
+  s.allow({"objective", "variables"});
+  Design d;
+  if (const Node* n = s.get("objective")) d.objective = to_enum(*n, s.key("objective"), objective_names, "objective");
+  if (!sc.target || !sc.target->elements)
+    fail(s.where(), "target.elements", "missing required section (program mode constrains the final orbit by its elements)");
+  const Node& list = s.require("variables");
+  const auto items = to_list(list, s.key("variables"));
+  if (items.empty()) fail(list.pos, s.key("variables"), "needs at least one variable");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Section v(&items[i], s.key("variables") + "." + std::to_string(i + 1), items[i].pos);
+    v.allow({"name", "bind", "value", "lower", "upper", "scale"});
+    DesignVariable x;
+    x.name = v.str("name");
+    check(!x.name.empty(), v, "name", "must not be empty");
+    for (const auto& other : d.variables)
+      check(other.name != x.name, v, "name", "'" + x.name + "' names two design variables");
+    const std::string key = v.str("bind");
+    std::string why;
+    const std::optional<Binding> b = resolve_binding(key, sc, why);
+    check(b.has_value(), v, "bind", why);
+    x.target = *b;
+    for (const auto& other : d.variables)
+      check(!(other.target == x.target), v, "bind", "'" + key + "' is already bound by design variable '" + other.name + "'");
+    x.value = v.num("value", bound_value(sc, x.target));
+    x.lower = v.num("lower");
+    x.upper = v.num("upper");
+    const Domain dom = binding_domain(x.target);
+    for (const char* f : {"value", "lower", "upper"}) {
+      const double y = std::string(f) == "value" ? x.value : std::string(f) == "lower" ? x.lower : x.upper;
+      check(dom.strict ? y > dom.lower : y >= dom.lower, v, v.has(f) ? f : "bind",
+            std::string("must be ") + (dom.strict ? "> " : ">= ") + fmt_num(dom.lower) + " (" + dom.what + "), found " +
+                fmt_num(y));
+    }
+    check(x.lower < x.upper, v, "upper",
+          "lower bound " + fmt_num(x.lower) + " must be less than upper bound " + fmt_num(x.upper));
+    check(x.value >= x.lower && x.value <= x.upper, v, v.has("value") ? "value" : "bind",
+          "value " + fmt_num(x.value) + " is outside the bounds [" + fmt_num(x.lower) + ", " + fmt_num(x.upper) + "]");
+    x.scale = positive(v, "scale", v.num("scale", x.upper - x.lower));
+    bound_value(sc, x.target) = x.value;
+    const std::string order = order_problem(sc, x.target);
+    check(order.empty(), v, v.has("value") ? "value" : "bind", order);
+    d.variables.push_back(std::move(x));
+  }
+  // A stage whose separation follows its burns (no separation_s given) keeps following them.
+  const auto stages = to_list(vehicle.require("stages"), vehicle.key("stages"));
+  for (std::size_t k = 0; k + 1 < stages.size(); ++k)
+    if (!(stages[k].is_map() && stages[k].find("separation_s"))) d.separation_follows_burns.push_back(k);
+  std::vector<double> values;
+  for (const auto& x : d.variables) values.push_back(x.value);
+  apply_design(sc, d, values.data());
+  return d;
 }
 
 std::array<double, 3> read_vec3(const Section& s, std::string_view k) {
@@ -1234,7 +1347,7 @@ void check_output_rows(const Section& root, const Scenario& sc) {
 
 const std::vector<std::string> all_sections{
     "name",   "kind",     "body",   "atmosphere",        "aerodynamics", "launch",
-    "vehicle", "burns",   "guidance", "ascent_parameters", "target",      "propagation",
+    "vehicle", "burns",   "guidance", "ascent_parameters", "target",      "propagation", "design",
     "integrator", "optimiser", "output"};
 
 }  // namespace
@@ -1258,7 +1371,7 @@ Scenario scenario_from_tree(const Node& root) {
 
   if (sc.kind != Kind::ascent)
     for (const char* k : {"atmosphere", "aerodynamics", "launch", "vehicle", "burns", "guidance",
-                          "ascent_parameters", "target"})
+                          "ascent_parameters", "target", "design"})
       r.forbid(k, "section not used by kind '" + kind + "'");
 
   if (sc.kind == Kind::falling_body) {
@@ -1274,9 +1387,9 @@ Scenario scenario_from_tree(const Node& root) {
       sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"), sc.atmosphere);
     sc.launch = read_launch(r.require_sub("launch"));
     sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"));
-    if (r.has("target")) sc.target = read_target(r.sub("target"));
+    if (r.has("target")) sc.target = read_target(r.sub("target"), sc.body);
     if (r.has("ascent_parameters")) {
-      for (const char* k : {"burns", "guidance"})
+      for (const char* k : {"burns", "guidance", "design"})
         r.forbid(k, "not allowed together with ascent_parameters (the parameters define the "
                     "burns and guidance phases, docs/formulation.md)");
       sc.ascent_parameters =
@@ -1287,6 +1400,10 @@ Scenario scenario_from_tree(const Node& root) {
       sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);
       sc.guidance = read_guidance(r.require_sub("guidance"));
       check_explicit_liftoff_mass(r.sub("vehicle"), sc.vehicle);
+      if (r.has("design")) {
+        sc.design = read_design(r.sub("design"), r.sub("vehicle"), sc);
+        n_active = sc.design->variables.size();
+      }
     }
   }
 
@@ -1297,6 +1414,9 @@ Scenario scenario_from_tree(const Node& root) {
     Propagation& pr = sc.propagation;
     pr.stop_at = sc.parameter_mode() ? StopAt::insertion : StopAt::time;
     if (const Node* n = p.get("stop_at")) pr.stop_at = to_enum(*n, p.key("stop_at"), stop_names, "stop condition");
+    if (pr.stop_at == StopAt::cutoff)
+      check(sc.kind == Kind::ascent && !sc.parameter_mode(), p, "stop_at",
+            "cutoff (the end of the last burn) needs an explicit-mode ascent (burns)");
     if (sc.kind != Kind::ascent)
       check(pr.stop_at == StopAt::time, p, "stop_at", "kind '" + kind + "' stops at a time only");
     pr.max_time_s = positive(p, "max_time_s", p.num("max_time_s", pr.max_time_s));
@@ -1325,10 +1445,17 @@ Scenario scenario_from_tree(const Node& root) {
       pr.end_time_s = o.periods * 2.0 * 3.14159265358979323846 * std::sqrt(a * a * a / sc.body.mu_m3ps2);
     } else if (pr.stop_at == StopAt::time) {
       pr.end_time_s = positive(p, "end_time_s", p.num("end_time_s"));
+    } else if (pr.stop_at == StopAt::cutoff) {
+      p.forbid("end_time_s", "not used with stop_at 'cutoff' (the end of the last burn)");
+      pr.end_time_s = sc.burns.back().start_s + sc.burns.back().duration_s;  // nominal; follows the burns
     } else {
       p.forbid("end_time_s", "not used with stop_at '" + std::string(to_string(pr.stop_at)) +
                                  "' (use max_time_s for the time limit)");
     }
+    if (sc.design)
+      check(pr.stop_at == StopAt::time || pr.stop_at == StopAt::cutoff, p, "stop_at",
+            "program mode (design) evaluates the final state at the end: stop_at time or cutoff, found '" +
+                std::string(to_string(pr.stop_at)) + "'");
     if (sc.kind == Kind::lowthrust) pr.lowthrust = read_lowthrust(p.require_sub("lowthrust"));
     if (sc.kind == Kind::falling_body) {
       const Section f = p.require_sub("falling_body");

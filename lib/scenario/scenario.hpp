@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "scenario/design.hpp"
+
 namespace trajopt::scenario {
 
 inline constexpr double unbounded = std::numeric_limits<double>::infinity();
@@ -170,14 +172,18 @@ struct AngleProgram {
   friend bool operator==(const AngleProgram&, const AngleProgram&) = default;
 };
 
-enum class Steering { vertical, angles, along_ground_velocity, gimbal };
+enum class Steering { vertical, angles, along_ground_velocity, gimbal, linear_tangent };
 
 struct Phase {
   std::string name;
   double until_s = unbounded;  // phase ends at this time (the last phase may be unbounded)
   Steering steering = Steering::vertical;
   AngleProgram elevation_deg;  // angles: above local horizontal
-  AngleProgram azimuth_deg;    // angles: clockwise from north
+  AngleProgram azimuth_deg;    // angles, linear_tangent: clockwise from north
+  // linear_tangent: tan(elevation above the local horizontal) = tan_a + tan_b_per_s (t − start),
+  // start = the phase's start (the previous phase's until_s, 0 for the first).
+  double tan_a = 0;
+  double tan_b_per_s = 0;
   AngleProgram epsilon_deg;    // gimbal: seed ε_T relative to V_G
   AngleProgram psi_deg;        // gimbal: seed ψ_T relative to V_G
   friend bool operator==(const Phase&, const Phase&) = default;
@@ -200,7 +206,26 @@ struct Parameter {
   friend bool operator==(const Parameter&, const Parameter&) = default;
 };
 
+// One orbital element to reach within ± tolerance (angles in degrees, compared modulo 360).
+struct ElementTarget {
+  double value = 0;
+  double tolerance = 0;
+  friend bool operator==(const ElementTarget&, const ElementTarget&) = default;
+};
+
+// Program mode's target: any subset of the Kepler elements of the final state (frame I).
+struct ElementsTarget {
+  std::optional<ElementTarget> semi_major_axis_m;
+  std::optional<ElementTarget> eccentricity;
+  std::optional<ElementTarget> inclination_deg;
+  std::optional<ElementTarget> raan_deg;
+  std::optional<ElementTarget> arg_periapsis_deg;
+  friend bool operator==(const ElementsTarget&, const ElementsTarget&) = default;
+};
+
 struct Target {
+  // Program mode: the elements at the end of the propagation (the other fields are unused).
+  std::optional<ElementsTarget> elements;
   double periapsis_altitude_m = 0;
   double apoapsis_altitude_m = 0;
   double inclination_deg = 0;
@@ -210,7 +235,8 @@ struct Target {
   friend bool operator==(const Target&, const Target&) = default;
 };
 
-enum class StopAt { time, apoapsis, insertion };
+// cutoff: at the end of the last burn (start_s + duration_s of the last entry of `burns`).
+enum class StopAt { time, apoapsis, insertion, cutoff };
 
 struct KeplerOrbit {
   double periapsis_altitude_m = 0;
@@ -344,6 +370,7 @@ struct Scenario {
   Guidance guidance;            // ascent, explicit mode (empty in parameter mode)
   std::vector<Parameter> ascent_parameters;  // ascent, parameter mode: all 14, seed order
   std::optional<Target> target;              // required in parameter mode
+  std::optional<Design> design;              // ascent, explicit mode: program mode (design.hpp)
   Propagation propagation;
   Integrator integrator;
   Optimiser optimiser;
@@ -352,6 +379,8 @@ struct Scenario {
   // Explicit mode: burns + guidance.phases given; parameter mode: the phase structure of
   // docs/formulation.md §1, driven by ascent_parameters.
   bool parameter_mode() const { return !ascent_parameters.empty(); }
+  // Program mode: explicit mode with design variables (what `run` optimises there).
+  bool program_mode() const { return design.has_value(); }
   const Parameter* parameter(const std::string& n) const {
     for (const auto& p : ascent_parameters)
       if (p.name == n) return &p;

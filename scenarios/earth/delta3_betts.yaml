@@ -2,11 +2,16 @@
 # Nonlinear Programming, 2nd ed., SIAM, Example 6.15: nine strap-on solids (six at lift-off,
 # three at their burnout), a first stage burning 261 s, a second stage burning the rest.
 #
-# This file PROPAGATES the published vehicle with a simple steering guess (vertical rise, a
-# pitch-over to the east, then along the ground velocity): `trajopt propagate` on it shows the
+# `trajopt run` OPTIMISES it in program mode (docs/formulation.md "Program mode"): maximum mass
+# at the second-stage cutoff, the five target elements within the tolerances below, 11 design
+# variables with a parametrised steering:
+#   0-5 s vertical; 5-261 s elevation above the local horizontal piecewise linear through nodes
+#   at 5, 75.2, 150.4, 261 s and azimuth linear between 5 and 261 s (6 variables); from 261 s the
+#   linear-tangent law tan(elevation) = a + b (t - 261 s) with a linear azimuth (4 variables);
+#   the stage-2 burn time (1 variable).
+# `trajopt propagate` flies the design variables' values (the start of the search) and shows the
 # element-group bookkeeping (lift-off 301454 kg, casings dropped at 75.2 s and 150.4 s, stage-1
-# dry mass at 261 s). The optimisation of the example (target orbit by elements, maximum final
-# mass, free second-stage cutoff, linear-tangent steering) needs keys that do not exist yet.
+# dry mass at 261 s).
 #
 # Data (Betts, and the same problem in GPOPS-II, PSOPT `examples/launch`):
 #   Earth: mu = 3.986012e14 m^3/s^2, R = 6378145 m, omega = 7.29211585e-5 rad/s, no J2
@@ -23,6 +28,7 @@
 #     passes through the launch meridian at t = 0: launch longitude 0 here).
 #   Published optimum (free steering): m(t_f) = 7529.71 kg at t_f = 924.14 s. Since stage 2 burns
 #     at a constant rate, m(t_f) only depends on its burn time: 663.14 s gives 7529.7 kg.
+#   With the parametrised steering here, run finds about 7509 kg (docs/formulation.md).
 name: delta3_betts
 kind: ascent
 include:
@@ -72,18 +78,52 @@ vehicle:
 
 burns:
   - {stage: 1, start_s: 0.0, duration_s: 261.0}
-  - {stage: 2, start_s: 261.0, duration_s: 663.14}   # the published optimum's cutoff
+  - {stage: 2, start_s: 261.0, duration_s: 663.14}   # design variable t2 below (its start value)
 
-# A steering guess, not the optimum: it ends 1876 km up, climbing at 23 deg with 6.1 km/s
-# (the target's periapsis is 180 km), with the published final mass 7529.7 kg.
 guidance:
   phases:
-    - {name: vertical_rise, until_s: 10.0, steering: vertical}
-    - {name: pitch_over, until_s: 20.0, steering: angles, elevation_deg: 87.0, azimuth_deg: 90.0}
-    - {name: gravity_turn, steering: along_ground_velocity}
+    - {name: vertical_rise, until_s: 5.0, steering: vertical}
+    - name: boost
+      until_s: 261.0
+      steering: angles
+      elevation_deg: {t_s: [5.0, 75.2, 150.4, 261.0], deg: [88.0, 50.0, 30.0, 20.0]}
+      azimuth_deg: {t_s: [5.0, 261.0], deg: [90.0, 90.0]}
+    - name: stage2
+      steering: linear_tangent
+      tan_a: 0.3
+      tan_b_per_s: -0.001
+      azimuth_deg: {t_s: [261.0, 924.0], deg: [90.0, 90.0]}
+
+target:
+  elements:
+    semi_major_axis_m: {value: 24361140.0, tolerance: 100.0}
+    eccentricity: {value: 0.7308, tolerance: 1.0e-5}
+    inclination_deg: {value: 28.5, tolerance: 0.01}
+    raan_deg: {value: 269.8, tolerance: 0.01}
+    arg_periapsis_deg: {value: 130.5, tolerance: 0.01}
+
+design:
+  objective: max_final_mass
+  variables:
+    - {name: t2, bind: burns.2.duration_s, lower: 500.0, upper: 700.0, scale: 10.0}
+    - {name: el_0, bind: guidance.phases.2.elevation_deg.deg.1, lower: 60.0, upper: 90.0, scale: 1.0}
+    - {name: el_75, bind: guidance.phases.2.elevation_deg.deg.2, lower: 0.0, upper: 90.0, scale: 1.0}
+    - {name: el_150, bind: guidance.phases.2.elevation_deg.deg.3, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_261, bind: guidance.phases.2.elevation_deg.deg.4, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: az_0, bind: guidance.phases.2.azimuth_deg.deg.1, lower: 60.0, upper: 120.0, scale: 1.0}
+    - {name: az_261, bind: guidance.phases.2.azimuth_deg.deg.2, lower: 60.0, upper: 120.0, scale: 1.0}
+    - {name: tan_a, bind: guidance.phases.3.tan_a, lower: -2.0, upper: 2.0, scale: 0.1}
+    - {name: tan_b, bind: guidance.phases.3.tan_b_per_s, lower: -0.02, upper: 0.02, scale: 0.001}
+    - {name: az2_261, bind: guidance.phases.3.azimuth_deg.deg.1, lower: 60.0, upper: 120.0, scale: 1.0}
+    - {name: az2_924, bind: guidance.phases.3.azimuth_deg.deg.2, lower: 60.0, upper: 120.0, scale: 1.0}
 
 propagation:
-  end_time_s: 924.14
+  stop_at: cutoff
+
+optimiser:                     # a few seconds on one core
+  hops: 100
+  stop: 5
+  max_wall_s: 120
 
 output:
   sample_step_s: 5.0
