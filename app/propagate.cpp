@@ -17,6 +17,7 @@
 #include "mission/ascent_evaluation.hpp"
 #include "mission/ascent_from_scenario.hpp"
 #include "mission/ascent_problem.hpp"
+#include "mission/program_problem.hpp"
 #include "mission/propagation_run.hpp"
 #include "mission/systems.hpp"
 #include "optimise/problem.hpp"
@@ -125,6 +126,21 @@ int run_propagate(const PropagateOptions& o) {
       }
       if (!ev.reached_insertion) add_orbit_summary(summary, sc.body, ev.propagation.final_x);  // where it ended
       param_rows = mission::parameter_rows(sc, values, ev.insertion_reserve_kg);
+    } else if (sc.program_mode()) {
+      // The design variables' values, assessed as `run` assesses its optimum.
+      const mission::ProgramProblem problem(sc);
+      const std::vector<double> x = problem.nominal_point();
+      const auto ev = mission::evaluate_program(sc, x.data(), true, &stop_flag());
+      if (!ev.configured) throw std::invalid_argument(ev.failure);  // inconsistent configuration: invalid input
+      rep = ev.propagation;
+      const auto records = problem.constraint_records(ev);
+      const auto a = optimise::assess(problem.evaluation_of(ev), sc.optimiser.constraint_tolerance);
+      assessed = AssessedPoint{a, records};
+      add_objective_summary(summary, a, problem.objective_unit());
+      add_program_summary(summary, sc, ev);
+      add_violation_summary(summary, a, sc.optimiser.constraint_tolerance);
+      add_constraint_summary(summary, records);
+      param_rows = problem.parameter_rows(x.data());
     } else {
       mission::visit_system(sc, [&](const auto& sys, const auto& x0, double t_end) {
         rep = mission::run_propagation(sys, sc.integrator, 0.0, x0, t_end, sc.output.sample_step_s, true, sc.output.times_s,

@@ -198,8 +198,7 @@ int run_optimise(const RunOptions& o) {
       r.assessment = p.assessment;
       r.constraints = &p.constraints;
       r.parameters = &p.parameters;
-      r.objective_unit = fmt::format("{} / {} kg{}", problem.objective_label(), problem.mass_reference_kg(),
-                                     sc.design->objective == scenario::Objective::max_final_mass ? ", negated" : "");
+      r.objective_unit = problem.objective_unit();
       r.objective_kg = problem.objective_kg(p.assessment.objective);
       r.add_problem_summary = [&](output::KeyValueTable& kv) { add_program_summary(kv, sc, p.best); };
       return write_run(o, sc, *kernels, signals, r, wall0, cpu0);

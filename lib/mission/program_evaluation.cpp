@@ -24,6 +24,7 @@ ProgramEvaluation evaluate_program(const scenario::Scenario& s, const double* x,
   try {
     const scenario::Scenario c = program_scenario(s, x);
     const ode::AscentSystem sys(ascent_config_explicit(c));
+    ev.configured = true;
     ev.glom_kg = sys.config().initial_mass_kg;
     ev.end_time_s = sys.config().end.end_time_s;
     for (const auto& sep : sys.config().separations)

@@ -15,6 +15,7 @@ namespace trajopt::mission {
 
 struct ProgramEvaluation {
   PropagationReport propagation;
+  bool configured = false;  // the scenario at x gave a consistent ODE configuration
   bool propagated = false;  // the propagation reached its end time (no failure, no impact)
   std::string failure;      // why not
   double glom_kg = 0;

@@ -1,6 +1,7 @@
 #include "mission/program_problem.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <stdexcept>
 
@@ -88,6 +89,13 @@ const char* ProgramProblem::objective_label() const {
     case scenario::Objective::min_glom: return "GLOM";
   }
   return "objective";
+}
+
+std::string ProgramProblem::objective_unit() const {
+  char m[32];
+  std::snprintf(m, sizeof m, "%.10g", m_ref_);
+  return std::string(objective_label()) + " / " + m + " kg" +
+         (s_.design->objective == scenario::Objective::max_final_mass ? ", negated" : "");
 }
 
 std::vector<double> ProgramProblem::nominal_point() const {

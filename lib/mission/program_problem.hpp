@@ -62,6 +62,7 @@ class ProgramProblem final : public optimise::Problem {
   // Objective value → kg (the objective's own mass: final mass, propellant or GLOM).
   double objective_kg(double objective) const;
   const char* objective_label() const;  // final_mass | propellant | GLOM
+  std::string objective_unit() const;    // summary.csv: e.g. "final_mass / 6644 kg, negated"
 
   std::vector<double> nominal_point() const;  // every variable at its value
   ProgramEvaluation program(const double* x, bool record_trajectory) const { return evaluate_program(s_, x, record_trajectory); }

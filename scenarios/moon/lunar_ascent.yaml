@@ -42,12 +42,12 @@ vehicle:
       isp_s: 311.0
 
 burns:
-  - {stage: 1, start_s: 0.0, duration_s: 430.0}
+  - {stage: 1, start_s: 0.0, duration_s: 420.0}   # design variable t_burn (its start value)
 
 guidance:
   phases:
     - {name: vertical_rise, until_s: 10.0, steering: vertical}
-    - {name: ascent, steering: linear_tangent, tan_a: 1.0, tan_b_per_s: -0.005, azimuth_deg: 90.0}
+    - {name: ascent, steering: linear_tangent, tan_a: 0.8, tan_b_per_s: -0.0025, azimuth_deg: 90.0}
 
 target:
   elements:

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "mission/ascent_from_scenario.hpp"
+#include "mission/program_problem.hpp"
 #include "scenario/emit.hpp"
 #include "scenario/load.hpp"
 #include "scenario/scenario_test_util.hpp"
@@ -135,6 +137,8 @@ const std::vector<Bad> bad_inputs{
      "missing required section (program mode constrains the final orbit by its elements)", 4},
     {17, "    - {name: lt, steering: linear_tangent, tan_b_per_s: -0.002, azimuth_deg: 90}", 17,
      "guidance.phases.3.tan_a", "missing required key"},
+    {17, "    - {name: lt, steering: linear_tangent, tan_a: 0.7, tan_b_per_s: fast, azimuth_deg: 90}", 17,
+     "guidance.phases.3.tan_b_per_s", "expected a number"},
     {17, "    - {name: lt, steering: linear_tangent, tan_a: 0.7}", 17, "guidance.phases.3.azimuth_deg",
      "missing required key"},
     {17, "    - {name: lt, steering: angles, tan_a: 0.7, elevation_deg: 10, azimuth_deg: 90}", 17,
@@ -158,6 +162,20 @@ TEST(ProgramKeys, EveryBadInputStopsCheckAndRunWithFileLineAndKeyAndWritesNothin
       EXPECT_EQ(r.out, "") << cmd;
       EXPECT_FALSE(std::filesystem::exists(cwd.dir() / "out")) << cmd << " wrote results for " << b.key;
     }
+  }
+}
+
+TEST(ProgramKeys, CutoffIsNotAStopOfParameterModeInCheckAndRun) {
+  for (const std::string cmd : {"check", "run"}) {
+    TempDir cwd, logs;
+    const CliRun r = run_in(cwd.dir(), cmd + " " + src + "/scenarios/mav_baseline.yaml --set propagation.stop_at=cutoff" +
+                                           (cmd == "check" ? "" : " --quiet --out out"),
+                            logs);
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("propagation.stop_at: cutoff (the end of the last burn) needs an explicit-mode ascent"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::filesystem::exists(cwd.dir() / "out"));
   }
 }
 
@@ -214,3 +232,64 @@ TEST(ProgramKeys, BindingsResolveToTypedTargetsAndPrintBack) {
 
 }  // namespace
 }  // namespace trajopt::scenario
+
+namespace trajopt::mission {
+namespace {
+
+TEST(ProgramDesign, BurnStartThrustAndASeparationThatFollowsAMovedBurn) {
+  scenario::testing::TempDir dir;
+  std::string y = R"(name: two
+kind: ascent
+include: BODIES/moon.yaml
+atmosphere: {model: none}
+launch: {latitude_deg: 0, longitude_deg: 0, altitude_m: 0}
+vehicle:
+  payload_kg: 100
+  stages:
+    - {name: s1, inert_kg: 500, propellant_kg: 2000, thrust_n: 20000, isp_s: 300}
+    - {name: s2, inert_kg: 200, propellant_kg: 800, thrust_n: 5000, isp_s: 320}
+burns:
+  - {stage: 1, start_s: 0, duration_s: 100}
+  - {stage: 2, start_s: 120, duration_s: 150}
+guidance:
+  phases:
+    - {name: rise, until_s: 10, steering: vertical}
+    - {name: lt, steering: linear_tangent, tan_a: 0.5, azimuth_deg: 90}
+target:
+  elements:
+    eccentricity: {value: 0.01, tolerance: 0.001}
+design:
+  variables:
+    - {name: t1, bind: burns.1.duration_s, lower: 50, upper: 110}
+    - {name: s2, bind: burns.2.start_s, lower: 115, upper: 140}
+    - {name: T2, bind: vehicle.stages.2.thrust_n, lower: 1000, upper: 9000}
+propagation: {stop_at: cutoff}
+)";
+  y.replace(y.find("BODIES"), 6, std::string(TRAJOPT_SOURCE_DIR) + "/configs/bodies");
+  const scenario::Scenario s = scenario::load_scenario(dir.write("s.yaml", y));
+  ASSERT_TRUE(s.design);
+  EXPECT_TRUE(std::holds_alternative<scenario::BurnStart>(s.design->variables[1].target));
+  EXPECT_TRUE(std::holds_alternative<scenario::StageThrust>(s.design->variables[2].target));
+  EXPECT_EQ(s.design->separation_follows_burns, std::vector<std::size_t>{0});
+  const double x[3] = {110, 130, 9000};
+  const scenario::Scenario c = program_scenario(s, x);
+  EXPECT_EQ(c.burns[0].duration_s, 110.0);
+  EXPECT_EQ(c.burns[1].start_s, 130.0);
+  EXPECT_EQ(c.vehicle.stages[1].thrust_n, 9000.0);
+  ASSERT_TRUE(c.vehicle.stages[0].separation_s);
+  EXPECT_EQ(*c.vehicle.stages[0].separation_s, 110.0);  // follows the longer burn
+  const auto cfg = ascent_config_explicit(c);
+  EXPECT_EQ(cfg.end.end_time_s, 280.0);  // cutoff: 130 + 150 s
+  // The point propagates; the burn of stage 2 at 9 kN runs dry after 800 kg / (9000 N / (g0 · 320 s)).
+  const ProgramEvaluation ev = evaluate_program(s, x, false);
+  EXPECT_TRUE(ev.failure.empty() || ev.failure.find("inconsistent") == std::string::npos) << ev.failure;
+  // An infeasible order at a point is a failure of that point, not an exception.
+  const double bad[3] = {110, 105, 5000};  // stage 2 ignites before stage 1 has burnt out
+  const ProgramProblem p(s);
+  const optimise::Evaluation e = p.evaluate(bad);
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.reason.find("inconsistent"), std::string::npos) << e.reason;
+}
+
+}  // namespace
+}  // namespace trajopt::mission

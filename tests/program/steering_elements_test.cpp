@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "core/constants.hpp"
 #include "core/elements.hpp"
@@ -114,6 +116,25 @@ TEST(ElementTargets, KeplerOrbitMeetsItsElementsWithAnglesWrapped) {
   const optimise::Evaluation e = p.evaluation_of(ev);
   EXPECT_TRUE(e.ok);
   EXPECT_NEAR(optimise::constraint_violation(e), 0.1, 1e-8);
+}
+
+TEST(ProgramObjectives, EachObjectiveIsItsMassOverTheDryMassAtCutoff) {
+  scenario::testing::TempDir dir;
+  std::string y = vacuum_yaml;
+  y.replace(y.find("BODIES"), 6, std::string(TRAJOPT_SOURCE_DIR) + "/configs/bodies");
+  ProgramEvaluation ev;
+  ev.propagated = ev.bound = true;
+  ev.glom_kg = 1600;
+  ev.final_mass_kg = 900;
+  ev.dropped_kg = 50;
+  const double m_ref = 100 + 500;  // payload + the last stage's inert mass
+  for (const auto& [name, f] : std::vector<std::pair<std::string, double>>{
+           {"max_final_mass", -900 / m_ref}, {"min_propellant", (1600 - 900 - 50) / m_ref}, {"min_glom", 1600 / m_ref}}) {
+    const scenario::Scenario s = scenario::load_scenario(dir.write("s.yaml", y), {"design.objective=" + name});
+    const ProgramProblem p(s);
+    EXPECT_EQ(p.mass_reference_kg(), m_ref);
+    EXPECT_NEAR(p.evaluation_of(ev).objective, f, 1e-15) << name;
+  }
 }
 
 }  // namespace
