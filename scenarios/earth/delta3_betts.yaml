@@ -3,12 +3,12 @@
 # three at their burnout), a first stage burning 261 s, a second stage burning the rest.
 #
 # `trajopt run` OPTIMISES it in program mode (docs/formulation.md "Program mode"): maximum mass
-# at the second-stage cutoff, the five target elements within the tolerances below, 11 design
+# at the second-stage cutoff, the five target elements within the tolerances below, 17 design
 # variables with a parametrised steering:
-#   0-5 s vertical; 5-261 s elevation above the local horizontal piecewise linear through nodes
-#   at 5, 75.2, 150.4, 261 s and azimuth linear between 5 and 261 s (6 variables); from 261 s the
-#   linear-tangent law tan(elevation) = a + b (t - 261 s) with a linear azimuth (4 variables);
-#   the stage-2 burn time (1 variable).
+#   0-2 s vertical; 2-261 s elevation above the local horizontal piecewise linear through nodes
+#   at 2, 25, 50, 75.2, 100, 125, 150.4, 200, 261 s and azimuth through nodes at 2, 130, 261 s
+#   (12 variables); from 261 s the linear-tangent law tan(elevation) = a + b (t - 261 s) with an
+#   azimuth linear in time (4 variables); the stage-2 burn time (1 variable).
 # `trajopt propagate` flies the design variables' values (the start of the search) and shows the
 # element-group bookkeeping (lift-off 301454 kg, casings dropped at 75.2 s and 150.4 s, stage-1
 # dry mass at 261 s).
@@ -28,7 +28,7 @@
 #     passes through the launch meridian at t = 0: launch longitude 0 here).
 #   Published optimum (free steering): m(t_f) = 7529.71 kg at t_f = 924.14 s. Since stage 2 burns
 #     at a constant rate, m(t_f) only depends on its burn time: 663.14 s gives 7529.7 kg.
-#   With the parametrised steering here, run finds about 7509 kg (docs/formulation.md).
+#   With the parametrised steering here, run finds about 7522 kg (docs/formulation.md §7).
 name: delta3_betts
 kind: ascent
 include:
@@ -82,12 +82,14 @@ burns:
 
 guidance:
   phases:
-    - {name: vertical_rise, until_s: 5.0, steering: vertical}
+    - {name: vertical_rise, until_s: 2.0, steering: vertical}
     - name: boost
       until_s: 261.0
       steering: angles
-      elevation_deg: {t_s: [5.0, 75.2, 150.4, 261.0], deg: [88.0, 50.0, 30.0, 20.0]}
-      azimuth_deg: {t_s: [5.0, 261.0], deg: [90.0, 90.0]}
+      elevation_deg:         # a guess: linear from 88 deg at 2 s to 50, 30, 20 deg at 75.2, 150.4, 261 s
+        t_s: [2.0, 25.0, 50.0, 75.2, 100.0, 125.0, 150.4, 200.0, 261.0]
+        deg: [88.0, 76.1, 63.1, 50.0, 43.4, 36.8, 30.0, 25.5, 20.0]
+      azimuth_deg: {t_s: [2.0, 130.0, 261.0], deg: [90.0, 90.0, 90.0]}
     - name: stage2
       steering: linear_tangent
       tan_a: 0.3
@@ -106,12 +108,18 @@ design:
   objective: max_final_mass
   variables:
     - {name: t2, bind: burns.2.duration_s, lower: 500.0, upper: 700.0, scale: 10.0}
-    - {name: el_0, bind: guidance.phases.2.elevation_deg.deg.1, lower: 60.0, upper: 90.0, scale: 1.0}
-    - {name: el_75, bind: guidance.phases.2.elevation_deg.deg.2, lower: 0.0, upper: 90.0, scale: 1.0}
-    - {name: el_150, bind: guidance.phases.2.elevation_deg.deg.3, lower: -30.0, upper: 90.0, scale: 1.0}
-    - {name: el_261, bind: guidance.phases.2.elevation_deg.deg.4, lower: -30.0, upper: 90.0, scale: 1.0}
-    - {name: az_0, bind: guidance.phases.2.azimuth_deg.deg.1, lower: 60.0, upper: 120.0, scale: 1.0}
-    - {name: az_261, bind: guidance.phases.2.azimuth_deg.deg.2, lower: 60.0, upper: 120.0, scale: 1.0}
+    - {name: el_1, bind: guidance.phases.2.elevation_deg.deg.1, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_2, bind: guidance.phases.2.elevation_deg.deg.2, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_3, bind: guidance.phases.2.elevation_deg.deg.3, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_4, bind: guidance.phases.2.elevation_deg.deg.4, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_5, bind: guidance.phases.2.elevation_deg.deg.5, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_6, bind: guidance.phases.2.elevation_deg.deg.6, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_7, bind: guidance.phases.2.elevation_deg.deg.7, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_8, bind: guidance.phases.2.elevation_deg.deg.8, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: el_9, bind: guidance.phases.2.elevation_deg.deg.9, lower: -30.0, upper: 90.0, scale: 1.0}
+    - {name: az_1, bind: guidance.phases.2.azimuth_deg.deg.1, lower: 60.0, upper: 120.0, scale: 1.0}
+    - {name: az_2, bind: guidance.phases.2.azimuth_deg.deg.2, lower: 60.0, upper: 120.0, scale: 1.0}
+    - {name: az_3, bind: guidance.phases.2.azimuth_deg.deg.3, lower: 60.0, upper: 120.0, scale: 1.0}
     - {name: tan_a, bind: guidance.phases.3.tan_a, lower: -2.0, upper: 2.0, scale: 0.1}
     - {name: tan_b, bind: guidance.phases.3.tan_b_per_s, lower: -0.02, upper: 0.02, scale: 0.001}
     - {name: az2_261, bind: guidance.phases.3.azimuth_deg.deg.1, lower: 60.0, upper: 120.0, scale: 1.0}
