@@ -1,6 +1,7 @@
 // `trajopt run SCENARIO [--out DIR] [--set K=V]... [--seed N] [--threads N] [--quiet]`: the
 // lowest-GLOM ascent of docs/formulation.md by monotonic basin hopping (lib/optimise/mbh) around NLopt
-// SLSQP (default) or Ipopt (optimiser.local: ipopt) on mission::AscentProblem.
+// SLSQP (default) or Ipopt (optimiser.local: ipopt) on mission::AscentProblem, or, for a scenario
+// with a design section, the program-mode problem mission::ProgramProblem (formulation.md §7).
 //
 // Reproducibility: the result depends on the scenario, optimiser.seed (or --seed) and
 // optimiser.chains — never on --threads: each chain has its own seed and budget share, and the
