@@ -48,7 +48,8 @@ const char* to_string(ConstraintRecord::Relation r) {
 
 AscentProblem::AscentProblem(scenario::Scenario s) : s_(std::move(s)) {
   if (s_.kind != scenario::Kind::ascent || !s_.parameter_mode())
-    throw std::invalid_argument("the optimisation problem needs an ascent scenario in parameter mode (ascent_parameters)");
+    throw std::invalid_argument("the optimisation problem needs an ascent scenario in parameter mode (ascent_parameters) "
+                                "or in program mode (burns, guidance and a design section)");
   if (!s_.target) throw std::invalid_argument("the optimisation problem needs a target");
   if (s_.vehicle.stages.size() != 2) throw std::invalid_argument("parameter mode needs exactly 2 stages");
   const auto& names = scenario::ascent_parameter_names();

@@ -64,8 +64,8 @@ double element_value(Element e, const elements::KeplerElements& el, double near)
 
 ProgramProblem::ProgramProblem(scenario::Scenario s) : s_(std::move(s)) {
   if (s_.kind != scenario::Kind::ascent || !s_.program_mode())
-    throw std::invalid_argument("the optimisation problem needs an ascent in parameter mode (ascent_parameters) or in "
-                                "program mode (burns, guidance and a design section)");
+    throw std::invalid_argument("the optimisation problem needs an ascent scenario in parameter mode (ascent_parameters) "
+                                "or in program mode (burns, guidance and a design section)");
   if (s_.target && s_.target->elements) goals_ = element_goals(*s_.target->elements);
   const double noise = fd_noise_factor(s_.integrator, s_.optimiser.gradient);
   for (const auto& v : s_.design->variables) {
