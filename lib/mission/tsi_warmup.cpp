@@ -23,6 +23,8 @@ KernelWarmup warm_up_tsi_kernels(const scenario::Scenario& s) {
   }
   const KernelWarmup before = kernels_compiled_so_far();
   const auto w0 = std::chrono::steady_clock::now();
+  // the interpreter expands while the kernels compile in parallel (their results are not used)
+  taylor::defer_kernel_compilation(true);
   if (s.kind == scenario::Kind::ascent && s.parameter_mode()) {
     (void)evaluate_ascent(s, nominal_parameters(s), 0.0, false, nullptr);
   } else {
@@ -30,6 +32,7 @@ KernelWarmup warm_up_tsi_kernels(const scenario::Scenario& s) {
       (void)run_propagation(sys, s.integrator, 0.0, x0, t_end, 0.0, false);
     });
   }
+  taylor::defer_kernel_compilation(false);
   KernelWarmup w = kernels_compiled_so_far();
   w.total_compile_s = w.compile_s;
   w.compiled -= before.compiled;

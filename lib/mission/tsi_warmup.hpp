@@ -3,8 +3,9 @@
 // a tape structure is met, which can take minutes on a cold cache. Compiling them inside a
 // timed run would make its result depend on the state of that cache (an optimisation with a
 // wall-time budget stops earlier), so commands compile them first: one untimed propagation of
-// the scenario's nominal point meets the modes of the nominal trajectory and compiles their
-// kernels. Modes that only other points meet are compiled when first met (counted apart).
+// the scenario's nominal point (interpreted) meets the modes of the nominal trajectory, whose
+// kernels compile in parallel meanwhile (taylor::defer_kernel_compilation); it returns when all
+// are built. Modes that only other points meet are compiled when first met (counted apart).
 #include <cstdint>
 
 #include "scenario/scenario.hpp"

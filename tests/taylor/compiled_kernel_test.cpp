@@ -165,5 +165,49 @@ TEST(CompiledKernel, KernelsAreKeptInTheCacheByTheirSource) {
   EXPECT_EQ(load_kernel(a.kernel_source(), error), load_kernel(a.kernel_source(), error));  // loaded once
 }
 
+// Deferred compilation (the warm-up's): the interpreter expands while the kernels compile in the
+// background, in parallel; once the compilations are waited for, the kernels are used and give
+// the interpreter's coefficients bit for bit. Orders 3 and 4: structures no other test compiles.
+TEST(CompiledKernel, DeferredKernelsCompileInTheBackgroundAndAreUsedOnceBuilt) {
+  KernelEnv env;
+  const Tape tape = every_operation();
+  TaylorTape a(tape, 0, 3), b(tape, 0, 4);
+  a.set_compiled(true);
+  b.set_compiled(true);
+  const std::int64_t compiled0 = kernel_compile_stats().compiled;
+  defer_kernel_compilation(true);
+  ASSERT_EQ(a.expand(0.3, nullptr, true), TaylorStatus::ok);
+  ASSERT_EQ(b.expand(0.3, nullptr, true), TaylorStatus::ok);
+  EXPECT_FALSE(a.kernel_loaded());  // still compiling: the interpreter expanded
+  EXPECT_FALSE(b.kernel_loaded());
+  EXPECT_TRUE(a.kernel_error().empty()) << a.kernel_error();
+  defer_kernel_compilation(false);  // waits for both
+  EXPECT_EQ(kernel_compile_stats().compiled - compiled0, 2);
+  ASSERT_EQ(a.expand(0.3, nullptr, true), TaylorStatus::ok);
+  ASSERT_EQ(b.expand(0.3, nullptr, true), TaylorStatus::ok);
+  EXPECT_TRUE(a.kernel_loaded()) << a.kernel_error();
+  EXPECT_TRUE(b.kernel_loaded()) << b.kernel_error();
+  expect_same_expansion(tape, 0, 3, 0.3, nullptr);
+  expect_same_expansion(tape, 0, 4, 0.3, nullptr);
+}
+
+// A kernel that fails to compile in the background: the next expansion reports the failure and
+// the interpreter is used from there on (order 9: a structure no other test compiles).
+TEST(CompiledKernel, ADeferredKernelThatFailsToCompileFallsBackToTheInterpreter) {
+  KernelEnv env("/nonexistent/c++");
+  const Tape tape = every_operation();
+  TaylorTape interp(tape, 0, 9), comp(tape, 0, 9);
+  comp.set_compiled(true);
+  defer_kernel_compilation(true);
+  ASSERT_EQ(comp.expand(0.3, nullptr, true), TaylorStatus::ok);
+  defer_kernel_compilation(false);
+  ASSERT_EQ(comp.expand(0.3, nullptr, true), TaylorStatus::ok);
+  EXPECT_FALSE(comp.kernel_loaded());
+  EXPECT_NE(comp.kernel_error().find("kernel compilation failed"), std::string::npos) << comp.kernel_error();
+  ASSERT_EQ(interp.expand(0.3, nullptr, true), TaylorStatus::ok);
+  for (std::int32_t n = 0; n < static_cast<std::int32_t>(tape.size()); ++n)
+    for (int k = 0; k < 9; ++k) ASSERT_EQ(interp.node_series(n)[k], comp.node_series(n)[k]) << "node " << n << ", order " << k;
+}
+
 }  // namespace
 }  // namespace trajopt::taylor

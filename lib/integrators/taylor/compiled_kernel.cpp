@@ -11,6 +11,11 @@
 #include <map>
 #include <chrono>
 #include <mutex>
+#include <set>
+#include <thread>
+#include <condition_variable>
+#include <atomic>
+#include <algorithm>
 #include <sstream>
 
 #include "integrators/taylor/taylor_tape.hpp"
@@ -298,14 +303,82 @@ void TaylorTape::write_kernel_constants() {
   }
 }
 
-KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<std::string()>& source, std::string& error) {
-  static std::mutex mutex;
-  static std::map<std::vector<std::int64_t>, KernelFn> by_structure;
-  std::lock_guard<std::mutex> lock(mutex);
+namespace {
+// Deferred compilation (defer_kernel_compilation): structures being compiled in the background,
+// failures not yet reported, the compiler processes running, and the workers to join.
+struct Deferred {
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool on = false;
+  int running = 0;
+  std::set<std::vector<std::int64_t>> pending;
+  std::map<std::vector<std::int64_t>, std::string> failed;
+  std::vector<std::thread> workers;
+};
+Deferred deferred;
+std::mutex by_structure_mutex;
+std::map<std::vector<std::int64_t>, KernelFn> by_structure;
+
+int max_parallel_compilers() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+}  // namespace
+
+KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<std::string()>& source, std::string& error,
+                    bool* pending) {
+  if (pending != nullptr) *pending = false;
+  {
+    std::lock_guard<std::mutex> dl(deferred.mutex);
+    if (const auto f = deferred.failed.find(key); f != deferred.failed.end()) {
+      error = f->second;
+      deferred.failed.erase(f);
+      return nullptr;
+    }
+    if (deferred.pending.count(key) != 0) {
+      if (pending != nullptr) *pending = true;
+      return nullptr;
+    }
+  }
+  std::unique_lock<std::mutex> lock(by_structure_mutex);
   if (const auto it = by_structure.find(key); it != by_structure.end()) return it->second;
+  std::unique_lock<std::mutex> dl(deferred.mutex);
+  if (deferred.on && pending != nullptr) {
+    // compile in the background, at most max_parallel_compilers() compilers at a time
+    deferred.pending.insert(key);
+    *pending = true;
+    deferred.workers.emplace_back([key, src = source()] {
+      {
+        std::unique_lock<std::mutex> l(deferred.mutex);
+        deferred.cv.wait(l, [] { return deferred.running < max_parallel_compilers(); });
+        ++deferred.running;
+      }
+      std::string err;
+      const KernelFn fn = load_kernel(src, err);
+      {
+        std::lock_guard<std::mutex> bl(by_structure_mutex);
+        if (fn != nullptr) by_structure.emplace(key, fn);
+      }
+      std::lock_guard<std::mutex> l(deferred.mutex);
+      --deferred.running;
+      deferred.pending.erase(key);
+      if (fn == nullptr) deferred.failed.emplace(key, err);
+      deferred.cv.notify_all();
+    });
+    return nullptr;
+  }
+  dl.unlock();
   KernelFn fn = load_kernel(source(), error);
   if (fn != nullptr) by_structure.emplace(key, fn);
   return fn;
+}
+
+void defer_kernel_compilation(bool on) {
+  std::vector<std::thread> workers;
+  {
+    std::lock_guard<std::mutex> l(deferred.mutex);
+    deferred.on = on;
+    if (on) return;
+    workers.swap(deferred.workers);
+  }
+  for (std::thread& w : workers) w.join();
 }
 
 // Everything kernel_source() depends on, as integers (kernel_for's key).
@@ -332,8 +405,21 @@ std::string kernel_cache_dir() {
 }
 
 namespace {
+// Compile time is the wall time during which at least one compiler runs (compilers running in
+// parallel count once).
 std::mutex stats_mutex;
 KernelCompileStats stats;
+int compilers_running = 0;
+std::chrono::steady_clock::time_point compiling_since;
+void compiler_started() {
+  std::lock_guard<std::mutex> l(stats_mutex);
+  if (compilers_running++ == 0) compiling_since = std::chrono::steady_clock::now();
+}
+void compiler_ended() {
+  std::lock_guard<std::mutex> l(stats_mutex);
+  ++stats.compiled;
+  if (--compilers_running == 0) stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - compiling_since).count();
+}
 }  // namespace
 
 KernelCompileStats kernel_compile_stats() {
@@ -342,12 +428,10 @@ KernelCompileStats kernel_compile_stats() {
 }
 
 KernelFn load_kernel(const std::string& source, std::string& error) {
-  static std::mutex mutex;
   namespace fs = std::filesystem;
   const char* cxx_env = std::getenv("TRAJOPT_CXX");
   const std::string cxx = cxx_env != nullptr && *cxx_env != '\0' ? cxx_env : "c++";
-  const std::string flags = "-Os -fPIC -shared -fno-math-errno -ffp-contract=off";
-  std::lock_guard<std::mutex> lock(mutex);
+  const std::string flags = kKernelFlags;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(cxx + " " + flags + "\n" + source)));
   const fs::path dir = kernel_cache_dir();
@@ -363,16 +447,13 @@ KernelFn load_kernel(const std::string& source, std::string& error) {
       error = "cannot create the kernel cache " + dir.string() + ": " + ec.message();
       return nullptr;
     }
-    const std::string tmp = (dir / ("k" + std::string(hex) + "." + std::to_string(::getpid()))).string();
+    static std::atomic<int> serial{0};  // threads of one process compile under distinct names
+    const std::string tmp = (dir / ("k" + std::string(hex) + "." + std::to_string(::getpid()) + "_" + std::to_string(serial++))).string();
     std::ofstream(tmp + ".cpp") << source;
     const std::string cmd = cxx + " " + flags + " -o '" + tmp + ".so' '" + tmp + ".cpp' > '" + tmp + ".log' 2>&1";
-    const auto c0 = std::chrono::steady_clock::now();
+    compiler_started();
     const int rc = std::system(cmd.c_str());
-    {
-      std::lock_guard<std::mutex> slock(stats_mutex);
-      ++stats.compiled;
-      stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-    }
+    compiler_ended();
     if (rc != 0) {
       std::ifstream log(tmp + ".log");
       std::string first;

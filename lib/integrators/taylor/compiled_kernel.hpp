@@ -3,8 +3,9 @@
 // one order written out as straight-line C++ (TaylorTape::kernel_source), compiled once by the
 // system C++ compiler into a shared object and loaded with dlopen — what heyoka does with LLVM,
 // here with the compiler every build machine has. Every coefficient then sits at a constant
-// address and no instruction is dispatched (cost: docs/performance.md §5). Compiled with -Os:
-// GCC's -O2 scheduling of these long straight-line functions is slower to run and to compile.
+// address and no instruction is dispatched (cost: docs/performance.md §5). Compiled with -Os
+// (kKernelFlags): GCC's -O2 scheduling of these long straight-line functions is slower to run
+// and to compile.
 //
 // The kernel does the very arithmetic of the interpreter (TaylorTape::run_pass: the same terms
 // in the same order and lanes, the same reciprocals, the same degree bounds), so its
@@ -40,13 +41,27 @@ KernelFn load_kernel(const std::string& source, std::string& error);
 // bounds, order), from `source()` through load_kernel the first time the process meets that
 // structure, then from memory — so that a tape rebuilt with the same structure (an optimiser's
 // next propagation) neither regenerates nor hashes its source. Thread-safe.
-KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<std::string()>& source, std::string& error);
+// With `pending` given and compilation deferred (defer_kernel_compilation), a structure not yet
+// loaded is compiled in the background instead: nullptr, *pending = true, until it is loaded;
+// a background failure is returned (in `error`) by the next call for that structure.
+KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<std::string()>& source, std::string& error,
+                    bool* pending = nullptr);
+
+// on: kernel_for compiles the kernels it is asked for in the background, as many compilers at a
+// time as the machine has hardware threads (a warm-up that meets every mode once, then waits);
+// off: waits for every background compilation to end, then compiles on demand again.
+void defer_kernel_compilation(bool on);
 
 // The cache directory load_kernel uses (see above).
 std::string kernel_cache_dir();
 
-// Kernels this process has compiled (not found in the cache) and the wall time the compiler
-// took for them [s], since the start. Thread-safe.
+// The compiler flags (chosen by measurement: docs/performance.md §5). Dead-store elimination is
+// off: in these long straight-line functions it took a third of the compile time and removes
+// nothing (every coefficient stored is read later); it changes no arithmetic.
+inline constexpr const char* kKernelFlags = "-Os -fno-dse -fno-tree-dse -fPIC -shared -fno-math-errno -ffp-contract=off";
+
+// Kernels this process has compiled (not found in the cache) and the wall time during which a
+// compiler ran [s] (parallel compilers counted once), since the start. Thread-safe.
 struct KernelCompileStats {
   std::int64_t compiled = 0;
   double seconds = 0.0;

@@ -275,9 +275,12 @@ bool TaylorTape::run_kernel() {
     kernel_ = nullptr;
     kernel_order_ = order_;
     if (kernel_error_.empty()) {
-      kernel_ = kernel_for(kernel_key(), [this] { return kernel_source(); }, kernel_error_);
+      bool pending = false;
+      kernel_ = kernel_for(kernel_key(), [this] { return kernel_source(); }, kernel_error_, &pending);
       if (kernel_ != nullptr) {
         write_kernel_constants();
+      } else if (pending) {
+        kernel_order_ = -1;  // compiling in the background: the interpreter expands, ask again next time
       } else {
         static std::atomic<bool> warned{false};  // once per process
         if (!warned.exchange(true)) std::fprintf(stderr, "trajopt: warning: %s; TSI expands with the interpreter\n", kernel_error_.c_str());
