@@ -142,7 +142,23 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
   auto d = [&](std::int32_t j) { return j >= 0 ? deg_[static_cast<std::size_t>(j)] : 0; };
   o << "// trajopt compiled Taylor kernel: " << fused_.size() << " instructions, order " << K << ", " << num_states_
     << " states (lib/integrators/taylor/compiled_kernel.hpp)\n"
-       "#include <cmath>\n"
+       // the compiler's built-ins (the functions std:: names call) instead of <cmath>, whose
+       // parsing is a tenth of a small kernel's compile time
+       "namespace m {\n"
+       "inline double sqrt(double x) { return __builtin_sqrt(x); }\n"
+       "inline double fabs(double x) { return __builtin_fabs(x); }\n"
+       "inline bool isfinite(double x) { return __builtin_isfinite(x); }\n"
+       "inline double pow(double x, double y) { return __builtin_pow(x, y); }\n"
+       "inline double exp(double x) { return __builtin_exp(x); }\n"
+       "inline double log(double x) { return __builtin_log(x); }\n"
+       "inline double sin(double x) { return __builtin_sin(x); }\n"
+       "inline double cos(double x) { return __builtin_cos(x); }\n"
+       "inline double tan(double x) { return __builtin_tan(x); }\n"
+       "inline double asin(double x) { return __builtin_asin(x); }\n"
+       "inline double acos(double x) { return __builtin_acos(x); }\n"
+       "inline double atan(double x) { return __builtin_atan(x); }\n"
+       "inline double atan2(double y, double x) { return __builtin_atan2(y, x); }\n"
+       "}  // namespace m\n"
        "extern \"C\" int trajopt_taylor_kernel(double* __restrict c, const double* __restrict q) {\n"
        "  double s, num, p0, p1, p2, p3;\n"
        "  (void)s; (void)num; (void)q; (void)p0; (void)p1; (void)p2; (void)p3;\n";
@@ -209,7 +225,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           break;
         case Op::sqrt:
           if (k == 0) {
-            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::sqrt(" << a(0) << ");\n";
+            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = m::sqrt(" << a(0) << ");\n";
             o << "  const double r" << i << " = 0.5 / " << y(0) << ";\n";
           } else {
             w.symmetric(1, (k + 1) / 2 - 1, k, [&](const std::string& j) { return Y(j) + " * " + Y(km(j)); }, y(k / 2));
@@ -218,7 +234,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           break;
         case Op::pow:
           if (k == 0) {
-            o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = std::pow(" << a(0) << ", " << cq << ");\n";
+            o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = m::pow(" << a(0) << ", " << cq << ");\n";
           } else {
             w.sum("s", "", std::max(0, k - da), k - 1, [&](const std::string& j) {
               return "(" + cq + " * " + dbl(km(j)) + " - " + dbl(j) + ") * " + A(km(j)) + " * " + Y(j);
@@ -228,7 +244,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           break;
         case Op::exp:
           if (k == 0) {
-            o << "  " << y(0) << " = std::exp(" << a(0) << ");\n";
+            o << "  " << y(0) << " = m::exp(" << a(0) << ");\n";
           } else {
             w.sum("s", "", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + Y(km(j)); });
             o << "  " << y(k) << " = s / " << dk << ";\n";
@@ -236,7 +252,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           break;
         case Op::log:
           if (k == 0) {
-            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::log(" << a(0) << ");\n";
+            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = m::log(" << a(0) << ");\n";
           } else {
             w.sum("s", "", std::max(1, k - da), k - 1, [&](const std::string& j) { return dbl(j) + " * " + Y(j) + " * " + A(km(j)); });
             o << "  " << y(k) << " = (" << a(k) << " - s / " << dk << ") / " << a(0) << ";\n";
@@ -246,7 +262,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
         case Op::cos:
         case Op::tan:
           if (k == 0) {
-            o << "  " << y(0) << " = std::" << (n.op == Op::sin ? "sin" : n.op == Op::cos ? "cos" : "tan") << "(" << a(0) << ");\n";
+            o << "  " << y(0) << " = m::" << (n.op == Op::sin ? "sin" : n.op == Op::cos ? "cos" : "tan") << "(" << a(0) << ");\n";
           } else {
             w.sum("s", "", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + X(km(j)); });
             if (n.op == Op::sin) o << "  " << y(k) << " = s / " << dk << ";\n";
@@ -260,11 +276,11 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
         case Op::atan2:
           if (k == 0) {
             if (n.op == Op::atan2) {
-              o << "  if (" << a(0) << " == 0.0 && " << b(0) << " == 0.0) return 1;\n  " << y(0) << " = std::atan2(" << a(0) << ", " << b(0) << ");\n";
+              o << "  if (" << a(0) << " == 0.0 && " << b(0) << " == 0.0) return 1;\n  " << y(0) << " = m::atan2(" << a(0) << ", " << b(0) << ");\n";
             } else if (n.op == Op::atan) {
-              o << "  " << y(0) << " = std::atan(" << a(0) << ");\n";
+              o << "  " << y(0) << " = m::atan(" << a(0) << ");\n";
             } else {
-              o << "  if (!(std::fabs(" << a(0) << ") < 1.0)) return 1;\n  " << y(0) << " = std::" << (n.op == Op::asin ? "asin" : "acos") << "(" << a(0) << ");\n";
+              o << "  if (!(m::fabs(" << a(0) << ") < 1.0)) return 1;\n  " << y(0) << " = m::" << (n.op == Op::asin ? "asin" : "acos") << "(" << a(0) << ");\n";
             }
           } else {
             if (n.op == Op::atan2) {
@@ -279,7 +295,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           }
           break;
       }
-      if (k == 0 && n.op != Op::constant && n.op != Op::input) o << "  if (!std::isfinite(" << y(0) << ")) return 1;\n";
+      if (k == 0 && n.op != Op::constant && n.op != Op::input) o << "  if (!m::isfinite(" << y(0) << ")) return 1;\n";
     }
     // close the states: x_i[k+1] = (dx_i/dt)[k] / (k+1)
     const auto& in = tape_.inputs();
