@@ -23,16 +23,17 @@ KernelWarmup warm_up_tsi_kernels(const scenario::Scenario& s) {
   }
   const KernelWarmup before = kernels_compiled_so_far();
   const auto w0 = std::chrono::steady_clock::now();
-  // the interpreter expands while the kernels compile in parallel (their results are not used)
-  taylor::defer_kernel_compilation(true);
-  if (s.kind == scenario::Kind::ascent && s.parameter_mode()) {
-    (void)evaluate_ascent(s, nominal_parameters(s), 0.0, false, nullptr);
-  } else {
-    visit_system(s, [&](const auto& sys, const auto& x0, double t_end) {
-      (void)run_propagation(sys, s.integrator, 0.0, x0, t_end, 0.0, false);
-    });
+  {
+    // the interpreter expands while the kernels compile in parallel (their results are not used)
+    const taylor::DeferredKernelCompilation deferred;
+    if (s.kind == scenario::Kind::ascent && s.parameter_mode()) {
+      (void)evaluate_ascent(s, nominal_parameters(s), 0.0, false, nullptr);
+    } else {
+      visit_system(s, [&](const auto& sys, const auto& x0, double t_end) {
+        (void)run_propagation(sys, s.integrator, 0.0, x0, t_end, 0.0, false);
+      });
+    }
   }
-  taylor::defer_kernel_compilation(false);
   KernelWarmup w = kernels_compiled_so_far();
   w.total_compile_s = w.compile_s;
   w.compiled -= before.compiled;

@@ -51,6 +51,14 @@ KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<st
 // time as the machine has hardware threads (a warm-up that meets every mode once, then waits);
 // off: waits for every background compilation to end, then compiles on demand again.
 void defer_kernel_compilation(bool on);
+// defer_kernel_compilation(true) for its lifetime (waits for the compilations when it ends, also
+// when an exception leaves the scope).
+struct DeferredKernelCompilation {
+  DeferredKernelCompilation() { defer_kernel_compilation(true); }
+  ~DeferredKernelCompilation() { defer_kernel_compilation(false); }
+  DeferredKernelCompilation(const DeferredKernelCompilation&) = delete;
+  DeferredKernelCompilation& operator=(const DeferredKernelCompilation&) = delete;
+};
 
 // The cache directory load_kernel uses (see above).
 std::string kernel_cache_dir();
