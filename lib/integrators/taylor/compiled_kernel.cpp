@@ -11,6 +11,11 @@
 #include <map>
 #include <chrono>
 #include <mutex>
+#include <set>
+#include <thread>
+#include <condition_variable>
+#include <atomic>
+#include <algorithm>
 #include <sstream>
 
 #include "integrators/taylor/taylor_tape.hpp"
@@ -137,7 +142,23 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
   auto d = [&](std::int32_t j) { return j >= 0 ? deg_[static_cast<std::size_t>(j)] : 0; };
   o << "// trajopt compiled Taylor kernel: " << fused_.size() << " instructions, order " << K << ", " << num_states_
     << " states (lib/integrators/taylor/compiled_kernel.hpp)\n"
-       "#include <cmath>\n"
+       // the compiler's built-ins (the functions std:: names call) instead of <cmath>, whose
+       // parsing is a tenth of a small kernel's compile time
+       "namespace m {\n"
+       "inline double sqrt(double x) { return __builtin_sqrt(x); }\n"
+       "inline double fabs(double x) { return __builtin_fabs(x); }\n"
+       "inline bool isfinite(double x) { return __builtin_isfinite(x); }\n"
+       "inline double pow(double x, double y) { return __builtin_pow(x, y); }\n"
+       "inline double exp(double x) { return __builtin_exp(x); }\n"
+       "inline double log(double x) { return __builtin_log(x); }\n"
+       "inline double sin(double x) { return __builtin_sin(x); }\n"
+       "inline double cos(double x) { return __builtin_cos(x); }\n"
+       "inline double tan(double x) { return __builtin_tan(x); }\n"
+       "inline double asin(double x) { return __builtin_asin(x); }\n"
+       "inline double acos(double x) { return __builtin_acos(x); }\n"
+       "inline double atan(double x) { return __builtin_atan(x); }\n"
+       "inline double atan2(double y, double x) { return __builtin_atan2(y, x); }\n"
+       "}  // namespace m\n"
        "extern \"C\" int trajopt_taylor_kernel(double* __restrict c, const double* __restrict q) {\n"
        "  double s, num, p0, p1, p2, p3;\n"
        "  (void)s; (void)num; (void)q; (void)p0; (void)p1; (void)p2; (void)p3;\n";
@@ -204,7 +225,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           break;
         case Op::sqrt:
           if (k == 0) {
-            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::sqrt(" << a(0) << ");\n";
+            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = m::sqrt(" << a(0) << ");\n";
             o << "  const double r" << i << " = 0.5 / " << y(0) << ";\n";
           } else {
             w.symmetric(1, (k + 1) / 2 - 1, k, [&](const std::string& j) { return Y(j) + " * " + Y(km(j)); }, y(k / 2));
@@ -213,7 +234,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           break;
         case Op::pow:
           if (k == 0) {
-            o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = std::pow(" << a(0) << ", " << cq << ");\n";
+            o << "  if (" << a(0) << " == 0.0) return 1;\n  " << y(0) << " = m::pow(" << a(0) << ", " << cq << ");\n";
           } else {
             w.sum("s", "", std::max(0, k - da), k - 1, [&](const std::string& j) {
               return "(" + cq + " * " + dbl(km(j)) + " - " + dbl(j) + ") * " + A(km(j)) + " * " + Y(j);
@@ -223,7 +244,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           break;
         case Op::exp:
           if (k == 0) {
-            o << "  " << y(0) << " = std::exp(" << a(0) << ");\n";
+            o << "  " << y(0) << " = m::exp(" << a(0) << ");\n";
           } else {
             w.sum("s", "", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + Y(km(j)); });
             o << "  " << y(k) << " = s / " << dk << ";\n";
@@ -231,7 +252,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           break;
         case Op::log:
           if (k == 0) {
-            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = std::log(" << a(0) << ");\n";
+            o << "  if (!(" << a(0) << " > 0.0)) return 1;\n  " << y(0) << " = m::log(" << a(0) << ");\n";
           } else {
             w.sum("s", "", std::max(1, k - da), k - 1, [&](const std::string& j) { return dbl(j) + " * " + Y(j) + " * " + A(km(j)); });
             o << "  " << y(k) << " = (" << a(k) << " - s / " << dk << ") / " << a(0) << ";\n";
@@ -241,7 +262,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
         case Op::cos:
         case Op::tan:
           if (k == 0) {
-            o << "  " << y(0) << " = std::" << (n.op == Op::sin ? "sin" : n.op == Op::cos ? "cos" : "tan") << "(" << a(0) << ");\n";
+            o << "  " << y(0) << " = m::" << (n.op == Op::sin ? "sin" : n.op == Op::cos ? "cos" : "tan") << "(" << a(0) << ");\n";
           } else {
             w.sum("s", "", 1, std::min(k, da), [&](const std::string& j) { return dbl(j) + " * " + A(j) + " * " + X(km(j)); });
             if (n.op == Op::sin) o << "  " << y(k) << " = s / " << dk << ";\n";
@@ -255,11 +276,11 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
         case Op::atan2:
           if (k == 0) {
             if (n.op == Op::atan2) {
-              o << "  if (" << a(0) << " == 0.0 && " << b(0) << " == 0.0) return 1;\n  " << y(0) << " = std::atan2(" << a(0) << ", " << b(0) << ");\n";
+              o << "  if (" << a(0) << " == 0.0 && " << b(0) << " == 0.0) return 1;\n  " << y(0) << " = m::atan2(" << a(0) << ", " << b(0) << ");\n";
             } else if (n.op == Op::atan) {
-              o << "  " << y(0) << " = std::atan(" << a(0) << ");\n";
+              o << "  " << y(0) << " = m::atan(" << a(0) << ");\n";
             } else {
-              o << "  if (!(std::fabs(" << a(0) << ") < 1.0)) return 1;\n  " << y(0) << " = std::" << (n.op == Op::asin ? "asin" : "acos") << "(" << a(0) << ");\n";
+              o << "  if (!(m::fabs(" << a(0) << ") < 1.0)) return 1;\n  " << y(0) << " = m::" << (n.op == Op::asin ? "asin" : "acos") << "(" << a(0) << ");\n";
             }
           } else {
             if (n.op == Op::atan2) {
@@ -274,7 +295,7 @@ std::string TaylorTape::kernel_source(int max_unrolled, long* terms) const {
           }
           break;
       }
-      if (k == 0 && n.op != Op::constant && n.op != Op::input) o << "  if (!std::isfinite(" << y(0) << ")) return 1;\n";
+      if (k == 0 && n.op != Op::constant && n.op != Op::input) o << "  if (!m::isfinite(" << y(0) << ")) return 1;\n";
     }
     // close the states: x_i[k+1] = (dx_i/dt)[k] / (k+1)
     const auto& in = tape_.inputs();
@@ -298,14 +319,82 @@ void TaylorTape::write_kernel_constants() {
   }
 }
 
-KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<std::string()>& source, std::string& error) {
-  static std::mutex mutex;
-  static std::map<std::vector<std::int64_t>, KernelFn> by_structure;
-  std::lock_guard<std::mutex> lock(mutex);
+namespace {
+// Deferred compilation (defer_kernel_compilation): structures being compiled in the background,
+// failures not yet reported, the compiler processes running, and the workers to join.
+struct Deferred {
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool on = false;
+  int running = 0;
+  std::set<std::vector<std::int64_t>> pending;
+  std::map<std::vector<std::int64_t>, std::string> failed;
+  std::vector<std::thread> workers;
+};
+Deferred deferred;
+std::mutex by_structure_mutex;
+std::map<std::vector<std::int64_t>, KernelFn> by_structure;
+
+int max_parallel_compilers() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+}  // namespace
+
+KernelFn kernel_for(const std::vector<std::int64_t>& key, const std::function<std::string()>& source, std::string& error,
+                    bool* pending) {
+  if (pending != nullptr) *pending = false;
+  {
+    std::lock_guard<std::mutex> dl(deferred.mutex);
+    if (const auto f = deferred.failed.find(key); f != deferred.failed.end()) {
+      error = f->second;
+      deferred.failed.erase(f);
+      return nullptr;
+    }
+    if (deferred.pending.count(key) != 0) {
+      if (pending != nullptr) *pending = true;
+      return nullptr;
+    }
+  }
+  std::unique_lock<std::mutex> lock(by_structure_mutex);
   if (const auto it = by_structure.find(key); it != by_structure.end()) return it->second;
+  std::unique_lock<std::mutex> dl(deferred.mutex);
+  if (deferred.on && pending != nullptr) {
+    // compile in the background, at most max_parallel_compilers() compilers at a time
+    deferred.pending.insert(key);
+    *pending = true;
+    deferred.workers.emplace_back([key, src = source()] {
+      {
+        std::unique_lock<std::mutex> l(deferred.mutex);
+        deferred.cv.wait(l, [] { return deferred.running < max_parallel_compilers(); });
+        ++deferred.running;
+      }
+      std::string err;
+      const KernelFn fn = load_kernel(src, err);
+      {
+        std::lock_guard<std::mutex> bl(by_structure_mutex);
+        if (fn != nullptr) by_structure.emplace(key, fn);
+      }
+      std::lock_guard<std::mutex> l(deferred.mutex);
+      --deferred.running;
+      deferred.pending.erase(key);
+      if (fn == nullptr) deferred.failed.emplace(key, err);
+      deferred.cv.notify_all();
+    });
+    return nullptr;
+  }
+  dl.unlock();
   KernelFn fn = load_kernel(source(), error);
   if (fn != nullptr) by_structure.emplace(key, fn);
   return fn;
+}
+
+void defer_kernel_compilation(bool on) {
+  std::vector<std::thread> workers;
+  {
+    std::lock_guard<std::mutex> l(deferred.mutex);
+    deferred.on = on;
+    if (on) return;
+    workers.swap(deferred.workers);
+  }
+  for (std::thread& w : workers) w.join();
 }
 
 // Everything kernel_source() depends on, as integers (kernel_for's key).
@@ -332,8 +421,21 @@ std::string kernel_cache_dir() {
 }
 
 namespace {
+// Compile time is the wall time during which at least one compiler runs (compilers running in
+// parallel count once).
 std::mutex stats_mutex;
 KernelCompileStats stats;
+int compilers_running = 0;
+std::chrono::steady_clock::time_point compiling_since;
+void compiler_started() {
+  std::lock_guard<std::mutex> l(stats_mutex);
+  if (compilers_running++ == 0) compiling_since = std::chrono::steady_clock::now();
+}
+void compiler_ended() {
+  std::lock_guard<std::mutex> l(stats_mutex);
+  ++stats.compiled;
+  if (--compilers_running == 0) stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - compiling_since).count();
+}
 }  // namespace
 
 KernelCompileStats kernel_compile_stats() {
@@ -342,12 +444,10 @@ KernelCompileStats kernel_compile_stats() {
 }
 
 KernelFn load_kernel(const std::string& source, std::string& error) {
-  static std::mutex mutex;
   namespace fs = std::filesystem;
   const char* cxx_env = std::getenv("TRAJOPT_CXX");
   const std::string cxx = cxx_env != nullptr && *cxx_env != '\0' ? cxx_env : "c++";
-  const std::string flags = "-Os -fPIC -shared -fno-math-errno -ffp-contract=off";
-  std::lock_guard<std::mutex> lock(mutex);
+  const std::string flags = kKernelFlags;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(cxx + " " + flags + "\n" + source)));
   const fs::path dir = kernel_cache_dir();
@@ -363,16 +463,13 @@ KernelFn load_kernel(const std::string& source, std::string& error) {
       error = "cannot create the kernel cache " + dir.string() + ": " + ec.message();
       return nullptr;
     }
-    const std::string tmp = (dir / ("k" + std::string(hex) + "." + std::to_string(::getpid()))).string();
+    static std::atomic<int> serial{0};  // threads of one process compile under distinct names
+    const std::string tmp = (dir / ("k" + std::string(hex) + "." + std::to_string(::getpid()) + "_" + std::to_string(serial++))).string();
     std::ofstream(tmp + ".cpp") << source;
     const std::string cmd = cxx + " " + flags + " -o '" + tmp + ".so' '" + tmp + ".cpp' > '" + tmp + ".log' 2>&1";
-    const auto c0 = std::chrono::steady_clock::now();
+    compiler_started();
     const int rc = std::system(cmd.c_str());
-    {
-      std::lock_guard<std::mutex> slock(stats_mutex);
-      ++stats.compiled;
-      stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
-    }
+    compiler_ended();
     if (rc != 0) {
       std::ifstream log(tmp + ".log");
       std::string first;
