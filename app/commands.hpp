@@ -26,6 +26,8 @@ struct RunOptions {
   CommonOptions common;
   std::string seed;                   // --seed N: empty = the scenario's optimiser.seed; else
                                       // applied as --set optimiser.seed=N (same validation)
+  bool check_gradients = false;       // --check-gradients: compare exact and central-difference
+                                      // derivatives at the start point instead of optimising
 };
 
 struct PropagateOptions {

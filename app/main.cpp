@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "optimise the ascent (MBH around SLSQP/Ipopt) and write all results");
   add_common(run_cmd, run.common);
   run_cmd->add_option("--seed", run.seed, "random seed (overrides optimiser.seed)");
+  run_cmd->add_flag("--check-gradients", run.check_gradients,
+                    "print, per variable, the largest relative difference between the exact derivatives and central "
+                    "differences at the start point, and exit (no optimisation, nothing written)");
 
   PropagateOptions prop;
   auto* prop_cmd = app.add_subcommand("propagate", "propagate the nominal (or given) parameters once");

@@ -1,4 +1,4 @@
-// `trajopt run SCENARIO [--out DIR] [--set K=V]... [--seed N] [--threads N] [--quiet]`: the
+// `trajopt run SCENARIO [--out DIR] [--set K=V]... [--seed N] [--threads N] [--quiet] [--check-gradients]`: the
 // lowest-GLOM ascent of docs/formulation.md by monotonic basin hopping (lib/optimise/mbh) around NLopt
 // SLSQP (default) or Ipopt (optimiser.local: ipopt) on mission::AscentProblem.
 //
@@ -23,6 +23,8 @@
 #include "commands.hpp"
 #include "mission/ascent_optimisation.hpp"
 #include "mission/ascent_problem.hpp"
+#include "mission/ascent_sensitivity.hpp"
+#include "optimise/gradients.hpp"
 #include "optimise/mbh.hpp"
 #include "output/atomic_file.hpp"
 #include "output/result_tables.hpp"
@@ -68,6 +70,40 @@ std::string chain_spread_warning(const std::string& name, const optimise::ChainS
                      name, what);
 }
 
+// --check-gradients: exact derivatives against central differences at the start point (the
+// nominal parameters and the reserve that covers their insertion), per variable the largest
+// relative difference over the objective and the constraints (entries below 1e-6, or below 1e-3
+// of their row's largest, are compared at that scale: r̂·v at the apoapsis has derivative 0 and
+// differences that are noise). Exit 0 when the check was made, 1 when it could not be.
+int check_gradients(scenario::Scenario sc) {
+  sc.optimiser.gradient = scenario::Gradient::exact;
+  const std::string why = mission::sensitivities_unavailable(sc);
+  if (!why.empty()) {
+    fmt::print(stderr, "trajopt run: --check-gradients: no exact derivatives for this scenario: {}\n", why);
+    return 1;
+  }
+  const mission::AscentProblem p(sc);
+  const std::vector<double> x = p.nominal_point();
+  const optimise::GradientCheck c = optimise::check_gradient(p, x.data(), optimise::FdScheme::central, 1e-6, 1e-3);
+  if (!c.available) {
+    fmt::print(stderr, "trajopt run: --check-gradients: no exact derivatives at the start point: {}\n",
+               p.evaluate(x.data()).reason);
+    return 1;
+  }
+  const auto names = p.variable_names();
+  const auto rows = p.constraint_names();
+  fmt::print("exact derivatives vs central differences at the start point ({}, integrator {} rtol {:g})\n", sc.name,
+             scenario::to_string(sc.integrator.method), sc.integrator.tolerance);
+  fmt::print("{:<22} {:>16} {:>18}  {}\n", "variable", "value", "max_rel_difference", "row");
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    const std::size_t r = c.variable_worst_row[j];
+    fmt::print("{:<22} {:>16.10g} {:>18.3g}  {}\n", names[j], x[j], c.variable_rel_error[j],
+               r == 0 ? std::string("objective") : rows[r - 1]);
+  }
+  fmt::print("max {:.3g} ({} evaluations)\n", c.max_rel_error, c.evaluations);
+  return 0;
+}
+
 }  // namespace
 
 int run_optimise(const RunOptions& o) {
@@ -84,6 +120,7 @@ int run_optimise(const RunOptions& o) {
     fmt::print(stderr, "trajopt run: {}\n", msg);
     return exit_usage;
   }
+  if (o.check_gradients) return check_gradients(sc);
   if (!output_dir_usable("run", output_dir(o.common, sc, "run"))) return exit_usage;
   const std::optional<mission::KernelWarmup> kernels = warm_up_kernels(sc, o.common, "run");  // before the clock
   if (!kernels) return exit_usage;

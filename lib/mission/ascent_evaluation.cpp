@@ -8,6 +8,7 @@
 #include "core/constants.hpp"
 #include "core/elements.hpp"
 #include "mission/ascent_from_scenario.hpp"
+#include "mission/ascent_sensitivity.hpp"
 #include "mission/systems.hpp"
 #include "models/propulsion.hpp"
 #include "ode/ascent.hpp"
@@ -61,9 +62,10 @@ void predict_apoapsis(const ode::AscentSystem& sys, const std::vector<double>& x
                                : "; apoapsis predicted beyond the end time";
 }
 
-AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<double>& params,
-                               double reserve_kg, bool record, const std::atomic<bool>* stop) {
-  AscentEvaluation ev;
+}  // namespace
+
+ode::AscentSystem ascent_system(const scenario::Scenario& s, const std::vector<double>& params, double reserve_kg,
+                                AscentEvaluation& ev) {
   ev.insertion_reserve_kg = reserve_kg;
   // Lift-off mass from the loaded propellant: burned per stage + the insertion reserve.
   ode::AscentConfig cfg = ascent_config_from_parameters(s, params, 0.0);
@@ -79,11 +81,19 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
   cfg.initial_mass_kg = m0;
   ev.glom_kg = m0;
   ev.target_periapsis_radius_m = s.body.radius_m + cfg.insertion.target_periapsis_altitude_m;
+  return ode::AscentSystem(std::move(cfg));
+}
 
-  const ode::AscentSystem sys(std::move(cfg));
+namespace {
+
+AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<double>& params, double reserve_kg,
+                               bool record, const std::atomic<bool>* stop,
+                               integrators::Trace<ode::AscentSystem>* trace = nullptr) {
+  AscentEvaluation ev;
+  const ode::AscentSystem sys = ascent_system(s, params, reserve_kg, ev);
   ev.propagation = run_propagation(sys, s.integrator, 0.0, to_state<ode::AscentSystem::N>(sys.initial_state()),
                                    sys.config().end.end_time_s, s.output.sample_step_s, record, s.output.times_s,
-                                   record && s.output.steps, stop, {}, record);
+                                   record && s.output.steps, stop, {}, record, trace);
   const auto& rep = ev.propagation;
   for (const auto& row : rep.trajectory) ev.max_dynamic_pressure_pa = std::max(ev.max_dynamic_pressure_pa, row.dynamic_pressure_pa);
   ev.propagated = rep.success();
@@ -120,6 +130,12 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
 }
 
 }  // namespace
+
+AscentEvaluation evaluate_ascent_traced(const scenario::Scenario& s, const std::vector<double>& params, double reserve_kg,
+                                        bool record_trajectory, integrators::Trace<ode::AscentSystem>& trace) {
+  trace.clear();
+  return evaluate_once(s, params, reserve_kg, record_trajectory, nullptr, &trace);
+}
 
 bool ends_with_insertion(const std::string& event_name) {
   const std::string_view name = event_name, tail = ode::insertion_event_name;

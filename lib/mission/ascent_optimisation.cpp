@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <memory>
+#include <mutex>
+
+#include <fmt/format.h>
 
 #include "mission/ascent_problem.hpp"
+#include "mission/ascent_sensitivity.hpp"
 #include "mission/tsi_warmup.hpp"
 #include "optimise/ipopt_solver.hpp"
 #include "optimise/nlopt_slsqp.hpp"
@@ -18,8 +22,11 @@ optimise::LocalOptions local_options(const scenario::Optimiser& o) {
   l.ftol_rel = o.ftol_rel;
   l.max_evaluations = static_cast<std::size_t>(o.local_max_evaluations);
   l.max_iterations = o.local_max_evaluations;  // never the binding limit: every iteration costs ≥ 1 evaluation
-  l.gradient = o.gradient == scenario::Gradient::central ? optimise::GradientMode::central
-                                                         : optimise::GradientMode::forward;
+  switch (o.gradient) {
+    case scenario::Gradient::exact: l.gradient = optimise::GradientMode::automatic; break;
+    case scenario::Gradient::forward: l.gradient = optimise::GradientMode::forward; break;
+    case scenario::Gradient::central: l.gradient = optimise::GradientMode::central; break;
+  }
   return l;
 }
 
@@ -59,6 +66,13 @@ optimise::MbhOptions mbh_options(const scenario::Scenario& s, const AscentProble
 
 OptimisationResult optimise_ascent(const scenario::Scenario& s, const OptimisationControl& control) {
   const AscentProblem problem(s);
+  if (s.optimiser.gradient == scenario::Gradient::exact && !problem.has_gradient()) {
+    static std::once_flag warned;  // once per process (a sweep runs many cases)
+    std::call_once(warned, [&] {
+      fmt::print(stderr, "trajopt: warning: optimiser.gradients exact is not available ({}): forward differences instead\n",
+                 sensitivities_unavailable(s));
+    });
+  }
   const auto& opt = s.optimiser;
   const optimise::LocalOptions lo = local_options(opt);
   std::unique_ptr<optimise::LocalSolver> local;

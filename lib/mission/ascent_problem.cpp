@@ -9,6 +9,7 @@
 
 #include "core/constants.hpp"
 #include "mission/ascent_from_scenario.hpp"
+#include "mission/ascent_sensitivity.hpp"
 #include "scenario/load.hpp"
 
 namespace trajopt::mission {
@@ -34,6 +35,19 @@ const char* const constraint_record_names[] = {"coast_apoapsis_altitude", "inser
                                                "max_dynamic_pressure"};
 
 }  // namespace
+
+struct AscentProblem::TraceCache {
+  std::vector<double> x;
+  AscentEvaluation ev;
+  integrators::Trace<ode::AscentSystem> trace;
+};
+AscentProblem::TraceSlot::TraceSlot() = default;
+AscentProblem::TraceSlot::TraceSlot(const TraceSlot&) {}
+AscentProblem::TraceSlot& AscentProblem::TraceSlot::operator=(const TraceSlot&) {
+  p.reset();
+  return *this;
+}
+AscentProblem::TraceSlot::~TraceSlot() = default;
 
 double ConstraintRecord::violation() const {
   if (!known) return std::numeric_limits<double>::quiet_NaN();
@@ -91,6 +105,7 @@ AscentProblem::AscentProblem(scenario::Scenario s) : s_(std::move(s)) {
   lower_.push_back(0.0);
   upper_.push_back(m_dry);
   scale_.push_back(m_dry * noise_factor_);
+  exact_gradients_ = s_.optimiser.gradient == scenario::Gradient::exact && sensitivities_unavailable(s_).empty();
 }
 
 std::vector<std::string> AscentProblem::variable_names() const {
@@ -197,6 +212,14 @@ optimise::Evaluation AscentProblem::evaluation_of(const double* x, const AscentE
 
 optimise::Evaluation AscentProblem::evaluate(const double* x) const {
   try {
+    if (exact_gradients_) {
+      if (!cache_.p) cache_.p = std::make_unique<TraceCache>();
+      TraceCache& c = *cache_.p;
+      c.x.clear();  // valid again only once the evaluation is complete
+      c.ev = evaluate_ascent_traced(s_, parameters(x), reserve_kg(x), has_q_limit(), c.trace);
+      c.x.assign(x, x + dimension());
+      return evaluation_of(x, c.ev);
+    }
     const AscentEvaluation ev = ascent(x, has_q_limit());
     return evaluation_of(x, ev);
   } catch (const std::exception& ex) {
@@ -206,6 +229,40 @@ optimise::Evaluation AscentProblem::evaluate(const double* x) const {
   } catch (...) {
     return optimise::Evaluation::failure("evaluation threw an unknown exception", failure_penalty, n_eq(), n_ineq(),
                                          failure_penalty);
+  }
+}
+
+bool AscentProblem::gradient(const double* x, optimise::Gradient& out) const {
+  if (!exact_gradients_) return false;
+  try {
+    if (!cache_.p || !std::equal(cache_.p->x.begin(), cache_.p->x.end(), x) || cache_.p->x.size() != dimension())
+      evaluate(x);
+    const TraceCache& c = *cache_.p;
+    if (c.x.size() != dimension() || !evaluation_of(x, c.ev).ok) return false;
+    const std::vector<double> p = parameters(x);
+    const AscentSensitivities d = ascent_sensitivities(s_, p, reserve_kg(x), active_, c.ev, c.trace);
+    if (!d.ok) return false;
+    const std::size_t n = dimension(), m = n_constraints();
+    if (m != 6) return false;  // the rows below
+    out.objective.assign(n, 0.0);
+    out.jacobian.assign(m * n, 0.0);
+    for (std::size_t j = 0; j < n; ++j) {
+      const bool is_reserve = j + 1 == n;
+      const double di = !is_reserve && active_[j] == i_index_ ? 1.0 : 0.0;      // d i_target
+      const double de = !is_reserve && active_[j] == eps_t1_index_ ? 1.0 : 0.0;  // d eps_T1
+      out.objective[j] = d.glom_kg[j] / objective_scale_kg;
+      // rows in the order of evaluation_of: eq[0], then ineq[0..4]
+      const double rows[] = {(d.coast_apoapsis_radius_m[j] - d.target_periapsis_radius_m[j]) / apoapsis_unit_m,
+                             d.insertion_propellant_kg[j] - (is_reserve ? 1.0 : 0.0),
+                             d.inclination_deg[j] - di,
+                             di - d.inclination_deg[j],
+                             de,
+                             -d.insertion_radial_velocity_mps[j]};
+      for (std::size_t r = 0; r < m; ++r) out.jacobian[r * n + j] = rows[r];
+    }
+    return true;
+  } catch (const std::exception&) {
+    return false;
   }
 }
 

@@ -86,6 +86,11 @@ class AscentProblem final : public optimise::Problem {
   // function accuracy ε_A = tolerance).
   std::vector<double> scale() const override { return scale_; }
   optimise::Evaluation evaluate(const double* x) const override;
+  // Exact derivatives (mission/ascent_sensitivity.hpp) when optimiser.gradients is exact and the
+  // scenario has them; gradient() declines (finite differences then) where the ascent does not
+  // insert. The propagation of the last evaluate() is kept for a gradient() at the same x.
+  bool has_gradient() const override { return exact_gradients_; }
+  bool gradient(const double* x, optimise::Gradient& out) const override;
   std::unique_ptr<optimise::Problem> clone() const override { return std::make_unique<AscentProblem>(*this); }
   std::string name() const override { return "ascent " + s_.name; }
 
@@ -122,11 +127,22 @@ class AscentProblem final : public optimise::Problem {
   std::vector<output::ParameterRow> parameter_rows(const double* x) const;
 
  private:
+  // The last evaluation and its propagation record, for gradient() (a copy starts empty).
+  struct TraceCache;
+  struct TraceSlot {
+    std::unique_ptr<TraceCache> p;
+    TraceSlot();
+    TraceSlot(const TraceSlot&);
+    TraceSlot& operator=(const TraceSlot&);
+    ~TraceSlot();
+  };
   scenario::Scenario s_;
   std::vector<std::size_t> active_;
   std::vector<double> lower_, upper_, scale_;
   std::size_t eps_t1_index_ = 0, i_index_ = 0;
   double noise_factor_ = 1.0;
+  bool exact_gradients_ = false;
+  mutable TraceSlot cache_;
 };
 
 }  // namespace trajopt::mission

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "integrators/propagate.hpp"
+#include "integrators/sensitivity.hpp"
 #include "mission/stepper_factory.hpp"
 #include "mission/trajectory_rows.hpp"
 #include "output/result_tables.hpp"
@@ -80,6 +81,7 @@ class Recorder {
       : sys_(sys), rep_(rep), rows_(record_rows), steps_(record_steps) {}
 
   void step(double t, const State& x, const Mode& m, double h, double h_max, integrators::StepLimit limit) {
+    if (trace_) trace_->step(t, x, m, h, h_max, limit);
     if (!steps_) return;
     output::StepRow r;
     r.step = static_cast<long long>(rep_.steps.size()) + 1;
@@ -111,6 +113,7 @@ class Recorder {
   }
 
   void sample(double t, const State& x, const Mode& m, integrators::SampleKind kind) {
+    if (trace_) trace_->sample(t, x, m, kind);
     last_t_ = t;
     last_x_ = x;
     last_mode_ = m;
@@ -141,11 +144,14 @@ class Recorder {
   // The event's text is made here, the detail only when asked for (event_details): an
   // optimiser's evaluation needs the names, never the formatted numbers.
   void event(const integrators::EventRecord& e) {
+    if (trace_) trace_->event(e);
     if (!e.action.record) return;
     ode::EventText text = ode::event_text(sys_, e.action, details_);
     if (!text.name.empty()) rep_.events.push_back({e.t, std::move(text.name), std::move(text.detail)});
   }
   void set_event_details(bool on) { details_ = on; }
+  // Also record every step and event for the sensitivity replay (integrators/sensitivity.hpp).
+  void set_trace(integrators::Trace<Sys>* t) { trace_ = t; }
 
   double last_t_ = 0;
   State last_x_ = State::Zero();
@@ -157,6 +163,7 @@ class Recorder {
   bool rows_;
   bool steps_;
   bool details_ = true;
+  integrators::Trace<Sys>* trace_ = nullptr;
   std::vector<integrators::StepLimit> limits_;  // per recorded step: what bounded h_max
   output::TrajectoryRow before_;
   State before_x_ = State::Zero();
@@ -171,17 +178,19 @@ class Recorder {
 // record_steps: one row per step in PropagationReport::steps (steps.csv, output.steps).
 // stop, progress: integrators::PropagateOptions::stop / ::progress (polled before every step,
 // called with the time every few thousand steps). event_details = false: events.csv names only,
-// no detail text (an optimiser's evaluations).
+// no detail text (an optimiser's evaluations). trace: also records every step and event there.
 template <ode::HybridSystem Sys>
 PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& integrator,
                                   double t0, const Eigen::Matrix<double, Sys::N, 1>& x0,
                                   double t_end, double sample_step_s, bool record_rows = true,
                                   std::span<const double> sample_times = {}, bool record_steps = false,
                                   const std::atomic<bool>* stop = nullptr,
-                                  std::function<void(double)> progress = {}, bool event_details = true) {
+                                  std::function<void(double)> progress = {}, bool event_details = true,
+                                  integrators::Trace<Sys>* trace = nullptr) {
   PropagationReport rep;
   detail::Recorder<Sys> rec(sys, rep, record_rows, record_steps);
   rec.set_event_details(event_details);
+  rec.set_trace(trace);
   integrators::PropagateOptions opt;
   opt.t_end = t_end;
   opt.sample_step_s = record_rows ? sample_step_s : 0.0;

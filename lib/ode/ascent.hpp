@@ -62,6 +62,14 @@ struct AscentMode {
   int next_event = 0;              // index of the next unprocessed time event (time_events())
 };
 
+// What AscentSystem::rhs reads from the current guidance phase of the configuration, as
+// scalars of type S: its own thrust [N] (used only where the phase sets one) and its constant
+// elevation and azimuth [rad]. Used only where the phase's angle programmes are constant.
+template <class S>
+struct AscentPhaseValues {
+  S thrust_n{}, elevation_rad{}, azimuth_rad{};
+};
+
 enum class AscentSwitch { altitude_lower, altitude_upper, mach_lower, mach_upper, impact, apoapsis };
 
 // Every trajectory.csv column that is not the raw state.
@@ -150,6 +158,13 @@ class AscentSystem {
   // ---- right-hand side ------------------------------------------------------------------------
   template <class S>
   void rhs(const S& t, const S* x, S* dxdt, const Mode& m) const {
+    rhs(t, x, dxdt, m, static_cast<const AscentPhaseValues<S>*>(nullptr));
+  }
+  // The same with the current phase's own thrust and constant angles taken from `phase` instead
+  // of the configuration (nullptr: the configuration's): the sensitivity pass passes them as dual
+  // numbers carrying their derivatives with respect to the parameters (mission/ascent_sensitivity.hpp).
+  template <class S>
+  void rhs(const S& t, const S* x, S* dxdt, const Mode& m, const AscentPhaseValues<S>* phase) const {
     const Vec3<S> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
     const S& mass = x[6];
     Vec3<S> a = models::gravity_acceleration(r, cfg_.body.gravity);
@@ -165,10 +180,10 @@ class AscentSystem {
         if (!cd_.is_constant(m.cd_segment)) cdv = cd_.value(vgs / atm_.speed_of_sound(h, m.atmosphere_section), m.cd_segment);
         a += models::drag_acceleration(vg, vgs, rho, cdv, reference_area_m2(m), mass);
       }
-      if (thrusting) add_thrust(t, r, vg, vgs, mass, m, a, dxdt[6]);
+      if (thrusting) add_thrust(t, r, vg, vgs, mass, m, a, dxdt[6], phase);
     } else if (thrusting) {
       // vertical / angles laws: V_G is not used (r stands in for it, never read)
-      add_thrust(t, r, r, S(0.0), mass, m, a, dxdt[6]);
+      add_thrust(t, r, r, S(0.0), mass, m, a, dxdt[6], phase);
     }
     if (!thrusting) dxdt[6] = S(0.0);
     dxdt[0] = x[3];
@@ -424,8 +439,10 @@ class AscentSystem {
     return st.table.isp_s.empty() ? 0.0 : st.table.isp_s.back();
   }
 
- private:
+  // Two instants closer than this are one event (build_time_events, on_time_event).
   static double time_tolerance(double t) { return 1e-11 * std::max(1.0, std::abs(t)); }
+
+ private:
 
   static std::string fmt(double v) {
     char buf[32];
@@ -518,7 +535,7 @@ class AscentSystem {
 
   template <class S>
   void add_thrust(const S& t, const Vec3<S>& r, const Vec3<S>& vg, const S& vgs, const S& mass, const Mode& m, Vec3<S>& a,
-                  S& mdot) const {
+                  S& mdot, const AscentPhaseValues<S>* phase) const {
     const auto& ph = cfg_.phases[m.phase];
     // The burning stage (a phase's own thrust is absolute; the burn's throttle scales the
     // stage's, ×1 folds away) plus every burning element group, each with its own Isp.
@@ -528,7 +545,7 @@ class AscentSystem {
       const auto& st = cfg_.stages[m.stage];
       const auto& b = cfg_.burns[m.burn];
       const S tau = t - b.start_s;
-      thrust = ph.thrust_n ? S(*ph.thrust_n) : b.throttle * models::stage_thrust(st, tau, m.thrust_interval);
+      thrust = ph.thrust_n ? (phase ? phase->thrust_n : S(*ph.thrust_n)) : b.throttle * models::stage_thrust(st, tau, m.thrust_interval);
       flow = models::mass_flow(thrust, models::stage_isp(st, tau, m.thrust_interval));
       any = true;
     }
@@ -542,16 +559,13 @@ class AscentSystem {
       any = true;
     }
     Vec3<S> u;
+    auto elevation = [&] { return phase ? phase->elevation_rad : ph.elevation.value_rad(t, m.elevation_segment); };
+    auto azimuth = [&] { return phase ? phase->azimuth_rad : ph.azimuth.value_rad(t, m.azimuth_segment); };
     switch (ph.law) {
       case models::SteeringLaw::vertical: u = models::thrust_direction_vertical(r); break;
-      case models::SteeringLaw::angles:
-        u = models::thrust_direction_angles(r, ph.elevation.value_rad(t, m.elevation_segment), ph.azimuth.value_rad(t, m.azimuth_segment));
-        break;
+      case models::SteeringLaw::angles: u = models::thrust_direction_angles(r, elevation(), azimuth()); break;
       case models::SteeringLaw::along_ground_velocity: u = models::thrust_direction_along(vg, vgs); break;
-      case models::SteeringLaw::gimbal:
-        u = models::thrust_direction_gimbal(r, vg, vgs, ph.elevation.value_rad(t, m.elevation_segment),
-                                            ph.azimuth.value_rad(t, m.azimuth_segment));
-        break;
+      case models::SteeringLaw::gimbal: u = models::thrust_direction_gimbal(r, vg, vgs, elevation(), azimuth()); break;
     }
     a += u * (thrust / mass);
     mdot = -flow;

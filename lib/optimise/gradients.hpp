@@ -174,14 +174,19 @@ struct GradientCheck {
   std::size_t worst_row = 0;     // 0 = objective, k = constraint k−1 (eq first, then ineq)
   std::size_t worst_variable = 0;
   double analytic_value = 0.0, fd_value = 0.0;  // at the worst entry
+  // Per variable: the largest relative disagreement over all rows, and that row.
+  std::vector<double> variable_rel_error;
+  std::vector<std::size_t> variable_worst_row;
   std::size_t evaluations = 0;
   std::string message;
 };
 
 // Compares the problem's own derivatives with finite differences at x. `floor` keeps entries
-// that are both ~0 from producing a meaningless relative error.
+// that are both ~0 from producing a meaningless relative error; `row_floor` does the same
+// relative to the largest entry of each row (an entry 1e-6 of its row's scale is compared at
+// that scale).
 inline GradientCheck check_gradient(const Problem& p, const double* x, FdScheme scheme = FdScheme::central,
-                                    double floor = 1e-8) {
+                                    double floor = 1e-8, double row_floor = 0.0) {
   GradientCheck c;
   const std::size_t n = p.dimension();
   const Evaluation f0 = p.evaluate(x);
@@ -194,19 +199,34 @@ inline GradientCheck check_gradient(const Problem& p, const double* x, FdScheme 
   c.available = true;
   const GradientStatus st = finite_difference_gradient(p, x, f0, scheme, gf);
   c.evaluations += st.evaluations;
+  c.variable_rel_error.assign(n, 0.0);
+  c.variable_worst_row.assign(n, 0);
+  double row_scale = 0.0;
+  auto scale_of = [&](const double* a, const double* f) {
+    row_scale = 0.0;
+    for (std::size_t i = 0; i < n; ++i) row_scale = std::max({row_scale, std::fabs(a[i]), std::fabs(f[i])});
+  };
   auto visit = [&](double a, double f, std::size_t row, std::size_t var) {
-    const double e = std::fabs(a - f) / std::max({std::fabs(a), std::fabs(f), floor});
-    if (e > c.max_rel_error || std::isnan(e)) {
-      c.max_rel_error = std::isnan(e) ? HUGE_VAL : e;
+    double e = std::fabs(a - f) / std::max({std::fabs(a), std::fabs(f), floor, row_floor * row_scale});
+    if (std::isnan(e)) e = HUGE_VAL;
+    if (e > c.variable_rel_error[var]) {
+      c.variable_rel_error[var] = e;
+      c.variable_worst_row[var] = row;
+    }
+    if (e > c.max_rel_error) {
+      c.max_rel_error = e;
       c.worst_row = row;
       c.worst_variable = var;
       c.analytic_value = a;
       c.fd_value = f;
     }
   };
+  scale_of(ga.objective.data(), gf.objective.data());
   for (std::size_t i = 0; i < n; ++i) visit(ga.objective[i], gf.objective[i], 0, i);
-  for (std::size_t r = 0; r < p.n_constraints(); ++r)
+  for (std::size_t r = 0; r < p.n_constraints(); ++r) {
+    scale_of(ga.jacobian.data() + r * n, gf.jacobian.data() + r * n);
     for (std::size_t i = 0; i < n; ++i) visit(ga.jacobian[r * n + i], gf.jacobian[r * n + i], r + 1, i);
+  }
   char rel[32];
   std::snprintf(rel, sizeof rel, "%.3g", c.max_rel_error);
   c.message = std::string("max relative disagreement ") + rel + " at row " +

@@ -287,7 +287,7 @@ std::string to_yaml(const Scenario& s) {
   o.kv(1, "ftol_rel", num(x.ftol_rel));
   o.kv(1, "constraint_tolerance", num(x.constraint_tolerance));
   o.kv(1, "local_max_evaluations", std::to_string(x.local_max_evaluations));
-  o.kv(1, "gradient", std::string(to_string(x.gradient)));
+  o.kv(1, "gradients", std::string(to_string(x.gradient)));
 
   o.line(0, "output:");
   o.kv(1, "sample_step_s", num(s.output.sample_step_s));

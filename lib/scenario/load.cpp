@@ -62,8 +62,8 @@ constexpr EnumName<LocalSolver> local_names[] = {{"slsqp", LocalSolver::slsqp},
 constexpr EnumName<Perturbation> perturbation_names[] = {{"uniform", Perturbation::uniform},
                                                          {"cauchy", Perturbation::cauchy},
                                                          {"pareto", Perturbation::pareto}};
-constexpr EnumName<Gradient> gradient_names[] = {{"forward", Gradient::forward},
-                                                 {"central", Gradient::central}};
+constexpr EnumName<Gradient> gradient_names[] = {
+    {"exact", Gradient::exact}, {"forward", Gradient::forward}, {"central", Gradient::central}};
 
 template <class E, std::size_t N>
 std::string_view name_of(const EnumName<E> (&table)[N], E v) {
@@ -1122,7 +1122,7 @@ Integrator read_integrator(const Section& s) {
 Optimiser read_optimiser(const Section& s, std::size_t n_active) {
   s.allow({"local", "seed", "hops", "stop", "perturb", "perturbation", "chains", "max_evaluations",
            "max_wall_s", "xtol_rel", "ftol_rel", "constraint_tolerance", "local_max_evaluations",
-           "gradient"});
+           "gradients", "gradient"});
   Optimiser o;
   auto integer = [&](const char* k, long long def, long long lo, long long hi) {
     const Node* n = s.get(k);
@@ -1158,7 +1158,10 @@ Optimiser read_optimiser(const Section& s, std::size_t n_active) {
   o.ftol_rel = positive(s, "ftol_rel", s.num("ftol_rel", o.ftol_rel));
   o.constraint_tolerance = positive(s, "constraint_tolerance", s.num("constraint_tolerance", o.constraint_tolerance));
   o.local_max_evaluations = static_cast<int>(integer("local_max_evaluations", o.local_max_evaluations, 1, 100'000'000));
-  if (const Node* n = s.get("gradient")) o.gradient = to_enum(*n, s.key("gradient"), gradient_names, "gradient");
+  // `gradient` is the older spelling of `gradients`.
+  check(!(s.get("gradients") && s.get("gradient")), s, "gradient", "give either gradients or gradient, not both");
+  for (const char* k : {"gradients", "gradient"})
+    if (const Node* n = s.get(k)) o.gradient = to_enum(*n, s.key(k), gradient_names, "gradients");
   return o;
 }
 

@@ -305,7 +305,9 @@ struct Integrator {
 
 enum class LocalSolver { slsqp, ipopt };
 enum class Perturbation { uniform, cauchy, pareto };
-enum class Gradient { forward, central };
+// Derivatives for the local solver: exact (forward sensitivities where the problem has them,
+// forward differences elsewhere), or finite differences.
+enum class Gradient { exact, forward, central };
 
 struct Optimiser {
   LocalSolver local = LocalSolver::slsqp;
@@ -321,7 +323,7 @@ struct Optimiser {
   double ftol_rel = 1e-10;
   double constraint_tolerance = 1e-6;
   int local_max_evaluations = 500;
-  Gradient gradient = Gradient::forward;
+  Gradient gradient = Gradient::exact;  // optimiser.gradients
   friend bool operator==(const Optimiser&, const Optimiser&) = default;
 };
 

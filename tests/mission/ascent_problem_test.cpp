@@ -377,7 +377,7 @@ TEST(AscentProblem, RejectsExplicitModeScenarios) {
 // ---- gradients: forward and central differences agree ------------------------------------
 TEST(AscentProblem, ForwardAndCentralDifferencesAgree) {
   const AscentProblem pf(load());
-  const AscentProblem pc(load({"optimiser.gradient=central"}));
+  const AscentProblem pc(load({"optimiser.gradients=central"}));
   const std::vector<double> x = pf.nominal_point();
   opt::Gradient gf, gc;
   const auto st_f = opt::finite_difference_gradient(pf, x.data(), pf.evaluate(x.data()), opt::FdScheme::forward, gf);
