@@ -169,7 +169,7 @@ std::vector<ConstraintRecord> AscentProblem::constraint_records(const double* x,
       {"", R::at_least, ev.final_inclination_deg, i_target - t.inclination_tolerance_deg, tol, "deg",
        -di - t.inclination_tolerance_deg, known},
       {"", R::at_most, p[eps_t1_index_], max_tilt, tol, "deg", p[eps_t1_index_] - max_tilt, true},
-      {"", R::at_least, ev.insertion_radial_velocity_mps, 0.0, tol, "m/s", -ev.insertion_radial_velocity_mps, known}};
+      {"", R::at_least, radial_velocity(ev), 0.0, tol, "m/s", -radial_velocity(ev), known}};
   if (has_q_limit())
     c.push_back({"", R::at_most, ev.max_dynamic_pressure_pa, *t.max_dynamic_pressure_pa, tol * dynamic_pressure_unit_pa,
                  "Pa", (ev.max_dynamic_pressure_pa - *t.max_dynamic_pressure_pa) / dynamic_pressure_unit_pa, known});
@@ -232,6 +232,13 @@ optimise::Evaluation AscentProblem::evaluate(const double* x) const {
   }
 }
 
+double AscentProblem::radial_velocity(const AscentEvaluation& ev) const {
+  const double v = ev.insertion_radial_velocity_mps;
+  const auto& events = ev.propagation.events;
+  const bool at_apoapsis = !events.empty() && events.back().event == ode::insertion_event_name;
+  return exact_gradients_ && at_apoapsis ? std::abs(v) : v;
+}
+
 bool AscentProblem::gradient(const double* x, optimise::Gradient& out) const {
   if (!exact_gradients_) return false;
   try {
@@ -244,6 +251,7 @@ bool AscentProblem::gradient(const double* x, optimise::Gradient& out) const {
     if (!d.ok) return false;
     const std::size_t n = dimension(), m = n_constraints();
     if (m != 6) return false;  // the rows below
+    const double radial_sign = radial_velocity(c.ev) == c.ev.insertion_radial_velocity_mps ? 1.0 : -1.0;
     out.objective.assign(n, 0.0);
     out.jacobian.assign(m * n, 0.0);
     for (std::size_t j = 0; j < n; ++j) {
@@ -257,7 +265,7 @@ bool AscentProblem::gradient(const double* x, optimise::Gradient& out) const {
                              d.inclination_deg[j] - di,
                              di - d.inclination_deg[j],
                              de,
-                             -d.insertion_radial_velocity_mps[j]};
+                             -radial_sign * d.insertion_radial_velocity_mps[j]};
       for (std::size_t r = 0; r < m; ++r) out.jacobian[r * n + j] = rows[r];
     }
     return true;

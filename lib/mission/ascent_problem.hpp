@@ -127,6 +127,11 @@ class AscentProblem final : public optimise::Problem {
   std::vector<output::ParameterRow> parameter_rows(const double* x) const;
 
  private:
+  // r̂·v just before the burn (ineq[4]). With exact gradients, at a located apoapsis, |r̂·v|:
+  // there it is 0 up to the event location (±1e-13 m/s, mostly on the descending side) with a
+  // derivative of 0, and a "violation" of 1e-13 with a zero gradient stalls SLSQP (docs/
+  // formulation.md §7); finite differences keep the plain value (their paths depend on it).
+  double radial_velocity(const AscentEvaluation& ev) const;
   // The last evaluation and its propagation record, for gradient() (a copy starts empty).
   struct TraceCache;
   struct TraceSlot {
