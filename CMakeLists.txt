@@ -14,8 +14,10 @@ option(TRAJOPT_BUILD_TESTS "Build the test suite" ON)
 option(TRAJOPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TRAJOPT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 if(TRAJOPT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow (a NaN or out-of-range double converted to an integer) is not part of
+  # GCC's "undefined" group.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 option(TRAJOPT_MPI "trajopt sweep splits its cases over MPI ranks (Open MPI); default: MPI-free" OFF)
 
