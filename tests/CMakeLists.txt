@@ -20,6 +20,10 @@ foreach(dir ${TEST_DIRS})
   endif()
 endforeach()
 
+# Labels of single discovered tests (e.g. slow_under_sanitizer): ctest reads this file after the
+# files gtest_discover_tests writes above, so the tests it names exist by then.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_labels.cmake)
+
 # Fuzzing reproducers as regression tests; the libFuzzer targets (clang, TRAJOPT_FUZZ).
 add_subdirectory(fuzz)
 
