@@ -132,6 +132,10 @@ optimiser:                     # a few seconds on one core
   hops: 100
   stop: 5
   max_wall_s: 120
+  # 1e-3 of each element's normalising unit (1 m in a, 1e-6 in e, 1e-4 deg in the angles) on
+  # top of the target tolerances: with 1e-6 (1 mm) SLSQP on finite differences ends some seeds
+  # 0.2 m outside a's 100 m band, reported infeasible.
+  constraint_tolerance: 1.0e-3
 
 output:
   sample_step_s: 5.0

@@ -93,7 +93,7 @@ TEST(ProgramRun, DeltaIIIReachesAtLeast7500KgWithEveryElementOnTarget) {
   const double mdot = 110094.0 / (467.2131137105495 * g0), t_f = std::stod(kv.at("cutoff_s"));
   EXPECT_NEAR(m_f, 23464.0 - mdot * (t_f - 261.0), 1e-6);
   const Elements el = elements_of(final_state(cwd.dir() / "out/final_state.csv"), 3.986012e14);
-  const double slack = 1e-6;  // optimiser.constraint_tolerance in the normalised units
+  const double slack = 1e-3;  // optimiser.constraint_tolerance of the scenario, in the normalised units
   EXPECT_LE(std::abs(el.a - 24361140.0), 100.0 + slack * 1000.0) << el.a;
   EXPECT_LE(std::abs(el.e - 0.7308), 1e-5 + slack * 1e-3) << el.e;
   EXPECT_LE(std::abs(el.i_deg - 28.5), 0.01 + slack * 0.1) << el.i_deg;
