@@ -32,6 +32,7 @@
 #include "optimise/mbh.hpp"
 #include "output/atomic_file.hpp"
 #include "output/result_tables.hpp"
+#include "refine.hpp"
 #include "scenario/load.hpp"
 #include "stop_signals.hpp"
 #include "summary.hpp"
@@ -88,6 +89,7 @@ struct RunOutcome {
   std::string objective_unit;        // summary.csv objective_unit
   double objective_kg = 0;           // the best point's (GLOM, final mass, ...)
   std::function<void(output::KeyValueTable&)> add_problem_summary;  // after the objective
+  RefineOutcome refinement;  // optimiser.refine: collocation (program mode)
 };
 
 int write_run(const RunOptions& o, const scenario::Scenario& sc, const mission::KernelWarmup& kernels,
@@ -126,9 +128,11 @@ int write_run(const RunOptions& o, const scenario::Scenario& sc, const mission::
   summary.set("best_chain", static_cast<long long>(res.best_chain));
   const optimise::ChainSpread spread = optimise::chain_spread(res);
   add_chain_spread_summary(summary, spread, r.shown);
+  if (r.refinement.add_summary) r.refinement.add_summary(summary);
 
   output::FileSet files = result_files(*r.best, *r.parameters, summary, sc.output.steps);
   files.insert(files.end() - 1, {"mbh_log.csv", output::mbh_log_table(log_rows(res.log)).text()});  // before summary.csv
+  files.insert(files.end() - 1, r.refinement.files.begin(), r.refinement.files.end());
   const std::filesystem::path out = output_dir(o.common, sc, "run");
   if (const int written = write_result_set("run", out, files, sc); written != exit_ok) return written;
   if (!o.common.quiet) {
@@ -204,7 +208,8 @@ int run_optimise(const RunOptions& o) {
     fmt::print(stderr, "trajopt run: {}\n", msg);
     return exit_usage;
   }
-  if (o.check_gradients) return check_gradients(sc);
+  if (o.check_gradients)
+    return sc.optimiser.refine == scenario::Refine::collocation ? check_collocation_derivatives(sc) : check_gradients(sc);
   if (!output_dir_usable("run", output_dir(o.common, sc, "run"))) return exit_usage;
   const std::optional<mission::KernelWarmup> kernels = warm_up_kernels(sc, o.common, "run");  // before the clock
   if (!kernels) return exit_usage;
@@ -239,6 +244,9 @@ int run_optimise(const RunOptions& o) {
       r.objective_unit = problem.objective_unit();
       r.objective_kg = problem.objective_kg(p.assessment.objective);
       r.add_problem_summary = [&](output::KeyValueTable& kv) { add_program_summary(kv, sc, p.best); };
+      if (sc.optimiser.refine == scenario::Refine::collocation && !signals.requested() &&
+          p.search.mbh.status != optimise::MbhStatus::interrupted)
+        r.refinement = refine_best_point(sc, p.search.x, p.best.final_mass_kg, o.common.quiet);
       return write_run(o, sc, *kernels, signals, r, wall0, cpu0);
     }
     const mission::OptimisationResult p = mission::optimise_ascent(sc, control);

@@ -170,10 +170,13 @@ AscentCollocation ascent_collocation(const scenario::Scenario& s, const std::vec
       if (std::isfinite(azimuth)) previous_azimuth = azimuth;
       g.u.insert(g.u.end(), {elevation, azimuth});
     }
-    // The phase's mode, and no state-dependent kink inside it along the guess.
+    // The phase's mode, and no state-dependent kink inside it along the guess (the atmosphere
+    // and C_D enter the right-hand side only through the drag).
     const ode::AscentMode mode = point_modes[point_modes.size() / 2];
+    const bool mach_dependent = sys->drag_coefficient().depends_on_mach();
     for (const auto& m : point_modes)
-      if (m.atmosphere_section != mode.atmosphere_section || m.cd_segment != mode.cd_segment)
+      if (mode.drag_on && (m.atmosphere_section != mode.atmosphere_section ||
+                           (mach_dependent && m.cd_segment != mode.cd_segment)))
         unrefinable(fmt::format("the guess crosses an atmosphere section or C_D(Mach) segment boundary between "
                                 "{} s and {} s: state-dependent model kinks inside a phase are not handled",
                                 t0, t1));

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 const std::vector<std::string>& result_file_names() {
   static const std::vector<std::string> names{"summary.csv",     "parameters.csv", "trajectory.csv",
                                               "events.csv",      "final_state.csv", "steps.csv",
-                                              "mbh_log.csv",     "cpu_times.csv",  "scenario.yaml"};
+                                              "mbh_log.csv",     "cpu_times.csv",  "scenario.yaml",
+                                              "refined_trajectory.csv", "refined_controls.csv", "refine_log.csv"};
   return names;
 }
 

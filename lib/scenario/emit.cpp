@@ -319,6 +319,10 @@ std::string to_yaml(const Scenario& s) {
   o.kv(1, "constraint_tolerance", num(x.constraint_tolerance));
   o.kv(1, "local_max_evaluations", std::to_string(x.local_max_evaluations));
   o.kv(1, "gradients", std::string(to_string(x.gradient)));
+  if (x.refine != Refine::none || x.refine_tolerance != Optimiser{}.refine_tolerance) {
+    o.kv(1, "refine", std::string(to_string(x.refine)));
+    o.kv(1, "refine_tolerance", num(x.refine_tolerance));
+  }
 
   o.line(0, "output:");
   o.kv(1, "sample_step_s", num(s.output.sample_step_s));

@@ -67,6 +67,7 @@ constexpr EnumName<Perturbation> perturbation_names[] = {{"uniform", Perturbatio
                                                          {"pareto", Perturbation::pareto}};
 constexpr EnumName<Gradient> gradient_names[] = {
     {"exact", Gradient::exact}, {"forward", Gradient::forward}, {"central", Gradient::central}};
+constexpr EnumName<Refine> refine_names[] = {{"none", Refine::none}, {"collocation", Refine::collocation}};
 
 template <class E, std::size_t N>
 std::string_view name_of(const EnumName<E> (&table)[N], E v) {
@@ -88,6 +89,7 @@ std::string_view to_string(TsiStepCheck v) { return name_of(step_check_names, v)
 std::string_view to_string(LocalSolver v) { return name_of(local_names, v); }
 std::string_view to_string(Perturbation v) { return name_of(perturbation_names, v); }
 std::string_view to_string(Gradient v) { return name_of(gradient_names, v); }
+std::string_view to_string(Refine v) { return name_of(refine_names, v); }
 std::string_view to_string(StateRepresentation v) { return name_of(state_names, v); }
 std::string_view to_string(ThrustLaw v) { return name_of(thrust_law_names, v); }
 
@@ -1223,7 +1225,7 @@ Integrator read_integrator(const Section& s) {
 Optimiser read_optimiser(const Section& s, std::size_t n_active) {
   s.allow({"local", "seed", "hops", "stop", "perturb", "perturbation", "chains", "max_evaluations",
            "max_wall_s", "xtol_rel", "ftol_rel", "constraint_tolerance", "local_max_evaluations",
-           "gradients", "gradient"});
+           "gradients", "gradient", "refine", "refine_tolerance"});
   Optimiser o;
   auto integer = [&](const char* k, long long def, long long lo, long long hi) {
     const Node* n = s.get(k);
@@ -1263,6 +1265,9 @@ Optimiser read_optimiser(const Section& s, std::size_t n_active) {
   check(!(s.get("gradients") && s.get("gradient")), s, "gradient", "give either gradients or gradient, not both");
   for (const char* k : {"gradients", "gradient"})
     if (const Node* n = s.get(k)) o.gradient = to_enum(*n, s.key(k), gradient_names, "gradients");
+  if (const Node* n = s.get("refine")) o.refine = to_enum(*n, s.key("refine"), refine_names, "refinement");
+  o.refine_tolerance = positive(s, "refine_tolerance", s.num("refine_tolerance", o.refine_tolerance));
+  check(o.refine_tolerance < 1, s, "refine_tolerance", "must be < 1 (a relative error), found " + fmt_num(o.refine_tolerance));
   return o;
 }
 
@@ -1458,6 +1463,8 @@ Scenario scenario_from_tree(const Node& root) {
   }
   sc.integrator = read_integrator(r.sub("integrator"));
   sc.optimiser = read_optimiser(r.sub("optimiser"), n_active);
+  check(sc.optimiser.refine == Refine::none || sc.program_mode(), r.sub("optimiser"), "refine",
+        "collocation refines a program-mode ascent only (a scenario with a design section)");
   sc.output = read_output(r.sub("output"));
   check_output_rows(r, sc);
   return sc;

@@ -334,6 +334,9 @@ enum class Perturbation { uniform, cauchy, pareto };
 // Derivatives for the local solver: exact (forward sensitivities where the problem has them,
 // forward differences elsewhere), or finite differences.
 enum class Gradient { exact, forward, central };
+// After the search, program mode only: none, or the free-steering optimum by direct collocation
+// started from the best point (docs/formulation.md §10).
+enum class Refine { none, collocation };
 
 struct Optimiser {
   LocalSolver local = LocalSolver::slsqp;
@@ -350,6 +353,8 @@ struct Optimiser {
   double constraint_tolerance = 1e-6;
   int local_max_evaluations = 500;
   Gradient gradient = Gradient::forward;  // optimiser.gradients (exact: docs/formulation.md, measured slower)
+  Refine refine = Refine::none;
+  double refine_tolerance = 1e-8;  // largest relative local error of a collocation interval
   friend bool operator==(const Optimiser&, const Optimiser&) = default;
 };
 
@@ -396,6 +401,7 @@ std::string_view to_string(AtmosphereModel);
 std::string_view to_string(AerodynamicsModel);
 std::string_view to_string(Steering);
 std::string_view to_string(StopAt);
+std::string_view to_string(Refine);
 std::string_view to_string(Method);
 std::string_view to_string(TsiStepRule);
 std::string_view to_string(TsiStepCheck);
