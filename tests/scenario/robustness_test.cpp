@@ -39,10 +39,9 @@ void fuzz(const std::string& name, const std::string& ext) {
   for (std::size_t p; (p = fixed.find("../configs/")) != std::string::npos;)
     fixed.replace(p, 11, include_fix);
   const std::string path = t.path("x" + ext);
-  int loaded = 0;
   for (std::size_t n = 0; n < fixed.size(); n += 7) {
     std::ofstream(path, std::ios::binary) << fixed.substr(0, n);
-    loaded += try_load(path);
+    static_cast<void>(try_load(path));  // must return (accept or reject), never crash
   }
   std::mt19937 rng(12345);
   for (int k = 0; k < 300; ++k) {
@@ -50,7 +49,7 @@ void fuzz(const std::string& name, const std::string& ext) {
     const int edits = 1 + static_cast<int>(rng() % 3);
     for (int e = 0; e < edits; ++e) c[rng() % c.size()] = static_cast<char>(rng() % 256);
     std::ofstream(path, std::ios::binary) << c;
-    loaded += try_load(path);
+    static_cast<void>(try_load(path));  // must return (accept or reject), never crash
   }
   std::ofstream(path, std::ios::binary) << fixed;
   EXPECT_TRUE(try_load(path));  // the un-corrupted copy loads

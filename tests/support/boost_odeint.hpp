@@ -5,6 +5,8 @@
 // code. The warnings are Boost's, so they are silenced for this include only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#ifndef __clang__
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/numeric/odeint.hpp>
 #pragma GCC diagnostic pop
