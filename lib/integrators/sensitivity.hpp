@@ -130,7 +130,7 @@ using DualState = std::array<Dual<P>, N>;
 // dual product per stage and component instead of one per coefficient; a step whose length
 // does not depend on the parameters (most of them) multiplies by a double.
 template <class T, int P, int N, class Model, class Mode>
-void rk_step_dual(const Model& model, const Mode& mode, const Dual<P>& t, DualState<P, N>& x, const Dual<P>& h) {
+[[gnu::flatten]] void rk_step_dual(const Model& model, const Mode& mode, const Dual<P>& t, DualState<P, N>& x, const Dual<P>& h) {
   bool h_dual = false;
   for (int k = 0; k < P; ++k) h_dual = h_dual || h.d[k] != 0.0;
   std::array<DualState<P, N>, T::stages> k;

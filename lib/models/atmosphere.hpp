@@ -87,6 +87,16 @@ struct AtmosphereConfig {
 namespace detail {
 template <class S>
 S horner(const std::vector<double>& c, const S& u) {
+  if constexpr (requires { S::chain(0.0, 0.0, u); }) {
+    // A dual argument: the polynomial and its slope in double, then one chain rule, instead of
+    // every Horner step in dual arithmetic.
+    double p = c.back(), dp = 0.0;
+    for (std::size_t i = c.size() - 1; i-- > 0;) {
+      dp = dp * u.v + p;
+      p = p * u.v + c[i];
+    }
+    return S::chain(p, dp, u);
+  }
   S p = S(c.back());
   for (std::size_t i = c.size() - 1; i-- > 0;) p = p * u + c[i];
   return p;
