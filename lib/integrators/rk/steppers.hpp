@@ -28,6 +28,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "integrators/rk/event_predictor.hpp"
 #include "integrators/rk/tableaus.hpp"
 #include "integrators/stepper.hpp"
 #include "ode/hybrid_system.hpp"
@@ -157,6 +158,9 @@ class RkBase {
   using State = Eigen::Matrix<double, Sys::N, 1>;
   using Mode = typename Sys::Mode;
   static constexpr int stages = T::stages;
+  // State-event prediction and Newton location for the propagation driver (it uses the slopes
+  // and state_at() below).
+  using event_predictor = EventPredictor<Sys, RkBase>;
 
   const IntegratorCounters& counters() const { return counters_; }
   void clear_counters() { counters_.clear(); }

@@ -65,6 +65,7 @@
 #include <limits>
 
 #include "core/error_free.hpp"
+#include "integrators/rk/classical_rk4.hpp"
 #include "integrators/stepper.hpp"
 #include "integrators/taylor/taylor_system.hpp"
 #include "ode/hybrid_system.hpp"
@@ -375,13 +376,8 @@ class TaylorStepper {
   // Classical RK4 with the double RHS; rk_[0] must hold f(t, x) when reuse_k1.
   void rk4(const Sys& sys, const Mode& m, double t, const State& x, double h, State& out, bool reuse_k1) {
     if (!reuse_k1) sys.rhs(t, x.data(), rk_[0].data(), m);
-    State y = x + (0.5 * h) * rk_[0];
-    sys.rhs(t + 0.5 * h, y.data(), rk_[1].data(), m);
-    y = x + (0.5 * h) * rk_[1];
-    sys.rhs(t + 0.5 * h, y.data(), rk_[2].data(), m);
-    y = x + h * rk_[2];
-    sys.rhs(t + h, y.data(), rk_[3].data(), m);
-    out = x + (h / 6.0) * (rk_[0] + 2.0 * rk_[1] + 2.0 * rk_[2] + rk_[3]);
+    State y;
+    integrators::rk::classical_rk4(sys, m, t, x, h, rk_[0], rk_[1], rk_[2], rk_[3], y, out);
     counters_.rhs_evaluations += reuse_k1 ? 3 : 4;
   }
 
