@@ -39,16 +39,6 @@
 namespace trajopt::app {
 namespace {
 
-std::vector<output::MbhLogRow> log_rows(const std::vector<optimise::MbhLogRow>& in) {
-  std::vector<output::MbhLogRow> out;
-  out.reserve(in.size());
-  for (const auto& r : in)
-    out.push_back({static_cast<long long>(r.hop), static_cast<int>(r.chain), r.start_objective, r.local_objective,
-                   r.constraint_violation, r.feasible, r.improved, r.best_objective,
-                   static_cast<long long>(r.local_evaluations), r.wall_s});
-  return out;
-}
-
 // Per-chain bests in summary.csv (objective and GLOM), and how far apart they are.
 void add_chain_spread_summary(output::KeyValueTable& kv, const optimise::ChainSpread& s, const optimise::ObjectiveDisplay& d) {
   const double kg = d.scale;
@@ -128,7 +118,7 @@ int write_run(const RunOptions& o, const scenario::Scenario& sc, const mission::
   add_chain_spread_summary(summary, spread, r.shown);
 
   output::FileSet files = result_files(*r.best, *r.parameters, summary, sc.output.steps);
-  files.insert(files.end() - 1, {"mbh_log.csv", output::mbh_log_table(log_rows(res.log)).text()});  // before summary.csv
+  files.insert(files.end() - 1, {"mbh_log.csv", output::mbh_log_table(res.log).text()});  // before summary.csv
   const std::filesystem::path out = output_dir(o.common, sc, "run");
   if (const int written = write_result_set("run", out, files, sc); written != exit_ok) return written;
   if (!o.common.quiet) {

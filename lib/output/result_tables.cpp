@@ -43,13 +43,13 @@ CsvTable parameters_table(const std::vector<ParameterRow>& rows) {
   return t;
 }
 
-CsvTable mbh_log_table(const std::vector<MbhLogRow>& rows) {
+CsvTable mbh_log_table(const std::vector<optimise::MbhLogRow>& rows) {
   CsvTable t({"hop", "chain", "start_objective", "local_objective", "constraint_violation",
               "feasible", "improved", "best_objective", "local_evaluations", "wall_s"});
   for (const auto& r : rows) {
-    t.add(r.hop).add(r.chain).add(r.start_objective).add(r.local_objective);
+    t.add(static_cast<long long>(r.hop)).add(static_cast<long long>(r.chain)).add(r.start_objective).add(r.local_objective);
     t.add(r.constraint_violation).add(r.feasible ? "true" : "false");
-    t.add(r.improved ? "true" : "false").add(r.best_objective).add(r.local_evaluations).add(r.wall_s);
+    t.add(r.improved ? "true" : "false").add(r.best_objective).add(static_cast<long long>(r.local_evaluations)).add(r.wall_s);
     t.end_row();
   }
   return t;

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "optimise/mbh_log.hpp"
 #include "output/csv.hpp"
 
 namespace trajopt::output {
@@ -30,16 +31,6 @@ struct ParameterRow {
   double value = 0, lower = 0, upper = 0;
   std::string unit;
   bool active = false;
-};
-
-struct MbhLogRow {
-  long long hop = 0;
-  int chain = 0;
-  double start_objective = 0, local_objective = 0, constraint_violation = 0;
-  bool feasible = false, improved = false;
-  double best_objective = 0;
-  long long local_evaluations = 0;
-  double wall_s = 0;
 };
 
 struct CpuTimeRow {
@@ -70,7 +61,7 @@ const std::vector<std::string>& trajectory_columns();
 CsvTable trajectory_table(const std::vector<TrajectoryRow>& rows);  // also final_state.csv (1 row)
 CsvTable events_table(const std::vector<EventRow>& rows);
 CsvTable parameters_table(const std::vector<ParameterRow>& rows);
-CsvTable mbh_log_table(const std::vector<MbhLogRow>& rows);
+CsvTable mbh_log_table(const std::vector<optimise::MbhLogRow>& rows);
 CsvTable cpu_times_table(const std::vector<CpuTimeRow>& rows);
 CsvTable steps_table(const std::vector<StepRow>& rows);
 
