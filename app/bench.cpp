@@ -13,7 +13,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "bench_lists.hpp"
 #include "commands.hpp"
+#include "machine_info.hpp"
 #include "mission/bench.hpp"
 #include "mission/bench_run.hpp"
 #include "optimise/mbh.hpp"
@@ -46,7 +48,7 @@ BenchTable collect(const std::vector<mission::BenchRow>& rows) {
 // Returns exit_ok, or exit_write_failed (after printing why) when the files cannot be written.
 int write_bench_files(const BenchOptions& o, const scenario::Scenario& sc, const BenchTable& t, int failed,
                        const char* cpu_clock, double wall0, output::KeyValueTable& kv, std::filesystem::path& out) {
-  const mission::MachineInfo mi = mission::machine_info();
+  const MachineInfo mi = machine_info();
   kv.set("settings", static_cast<long long>(t.rows.size())).set("failed_settings", static_cast<long long>(failed));
   kv.set("failures", t.failures);
   kv.set("repeats", o.repeat).set("warmup_runs", 1).set("cpu_clock", cpu_clock);
@@ -107,9 +109,9 @@ int run_bench(const BenchOptions& o) {
   scenario::Scenario sc;
   std::vector<mission::BenchSetting> settings;
   try {
-    settings = mission::bench_settings({o.integrators, o.orders, o.tolerances, o.steps});
+    settings = mission::bench_settings(parse_bench_lists(o.integrators, o.orders, o.tolerances, o.steps));
     sc = scenario::load_scenario(o.common.scenario, o.common.sets);
-  } catch (const std::exception& e) {  // ScenarioError, BenchInputError
+  } catch (const std::exception& e) {  // ScenarioError, BenchListError
     fmt::print(stderr, "trajopt bench: {}\n", e.what());
     return exit_usage;
   }

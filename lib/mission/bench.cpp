@@ -3,12 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <thread>
-#include <optional>
 #include <type_traits>
 
 #include "integrators/propagate.hpp"
@@ -25,45 +21,6 @@ namespace trajopt::mission {
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t");
-  return std::string(s.substr(b, e - b + 1));
-}
-
-double parse_positive(const std::string& raw, const char* option, const char* what) {
-  const std::optional<double> number = output::parse_number(raw);
-  if (!number || !std::isfinite(*number)) throw BenchInputError(fmt::format("{}: '{}' is not a number", option, raw));
-  const double v = *number;
-  if (!(v > 0.0)) throw BenchInputError(fmt::format("{}: {} must be > 0, got {}", option, what, raw));
-  return v;
-}
-
-// An order, or "auto" (0: the order from the tolerance, as integrator.order: auto).
-int parse_order(const std::string& raw) {
-  const std::string s = trim(raw);
-  if (s == "auto") return 0;
-  long long v = 0;
-  const auto* end = s.data() + s.size();
-  const auto r = std::from_chars(s.data(), end, v);
-  if (s.empty() || r.ec != std::errc() || r.ptr != end)
-    throw BenchInputError(fmt::format("--orders: '{}' is neither an integer nor auto", raw));
-  if (v < 1 || v > taylor::TaylorOptions::max_order)
-    throw BenchInputError(fmt::format("--orders: TSI order must be an integer in 1…{}, got {}",
-                                      taylor::TaylorOptions::max_order, raw));
-  return static_cast<int>(v);
-}
-
-scenario::Method parse_method(const std::string& raw) {
-  const std::string s = trim(raw);
-  for (auto m : {scenario::Method::rk4, scenario::Method::rkf45, scenario::Method::rkf78,
-                 scenario::Method::dopri87, scenario::Method::tsi})
-    if (s == scenario::to_string(m)) return m;
-  throw BenchInputError(
-      fmt::format("--integrators: unknown integrator '{}' (expected rk4, rkf45, rkf78, dopri87, tsi)", raw));
-}
 
 std::string g(double v) { return fmt::format("{:g}", v); }
 
@@ -199,24 +156,16 @@ std::string BenchSetting::label() const {
   }
 }
 
-std::vector<BenchSetting> bench_settings(const BenchLists& lists) {
-  std::vector<scenario::Method> methods;
-  for (const auto& m : lists.integrators) methods.push_back(parse_method(m));
+std::vector<BenchSetting> bench_settings(const BenchGrid& grid) {
+  std::vector<scenario::Method> methods = grid.methods;
   if (methods.empty())
     methods = {scenario::Method::rk4, scenario::Method::rkf45, scenario::Method::rkf78, scenario::Method::dopri87,
                scenario::Method::tsi};
-  std::vector<int> orders;
-  for (const auto& o : lists.orders) orders.push_back(parse_order(o));
+  std::vector<int> orders = grid.orders;
   if (orders.empty()) orders = {10, 15, 20, 25, 30};
-  std::vector<double> tols;
-  for (const auto& t : lists.tolerances) {
-    const double v = parse_positive(t, "--tolerances", "tolerance");
-    if (!(v < 1.0)) throw BenchInputError(fmt::format("--tolerances: relative tolerance must be < 1, got {}", t));
-    tols.push_back(v);
-  }
+  std::vector<double> tols = grid.tolerances;
   if (tols.empty()) tols = {1e-6, 1e-8, 1e-10, 1e-12, 1e-14};
-  std::vector<double> steps;
-  for (const auto& h : lists.steps) steps.push_back(parse_positive(h, "--steps", "step size"));
+  std::vector<double> steps = grid.steps;
   if (steps.empty()) steps = {1.0, 0.5, 0.25, 0.1};
 
   std::vector<BenchSetting> out;
@@ -286,22 +235,6 @@ BenchReport run_bench(const scenario::Scenario& s, const std::vector<BenchSettin
   });
   rep.interrupted = cfg.stop && cfg.stop->load();
   return rep;
-}
-
-MachineInfo machine_info() {
-  MachineInfo m;
-  m.nproc = std::thread::hardware_concurrency();
-  m.cpu_model = "unknown";
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) m.cpu_model = trim(std::string_view(line).substr(colon + 1));
-      break;
-    }
-  }
-  return m;
 }
 
 }  // namespace trajopt::mission

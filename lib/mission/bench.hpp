@@ -2,7 +2,7 @@
 // `trajopt bench` core (cpu_times.csv; docs/performance.md): CPU time and final-state accuracy of one
 // scenario's propagation per integrator setting, against a reference solution of the same ODE.
 //
-//   settings = bench_settings(lists, scenario.integrator);     // throws BenchInputError
+//   settings = bench_settings(grid);                            // grid: app/bench_lists.hpp
 //   BenchReport rep = run_bench(scenario, settings, config);   // never throws for numerics
 //
 // What is propagated: file-defined scenarios (falling_body, kepler, lowthrust, explicit-mode
@@ -28,7 +28,6 @@
 // and does not stop the bench.
 #include <atomic>
 #include <functional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,18 +37,12 @@
 
 namespace trajopt::mission {
 
-// Invalid lists (unknown integrator, tolerance ≤ 0, order < 1, ...): the message names the
-// option and the offending item. Usage error → exit 2, nothing written.
-class BenchInputError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
-
-struct BenchLists {
-  std::vector<std::string> integrators;  // empty: rk4, rkf45, rkf78, dopri87, tsi
-  std::vector<std::string> orders;       // TSI orders; empty: 10, 15, 20, 25, 30
-  std::vector<std::string> tolerances;   // adaptive methods; empty: 1e-6, 1e-8, 1e-10, 1e-12, 1e-14
-  std::vector<std::string> steps;        // RK4 step sizes [s]; empty: 1, 0.5, 0.25, 0.1
+// What to bench; an empty list takes its default.
+struct BenchGrid {
+  std::vector<scenario::Method> methods;  // empty: rk4, rkf45, rkf78, dopri87, tsi
+  std::vector<int> orders;                // TSI orders (0 = auto); empty: 10, 15, 20, 25, 30
+  std::vector<double> tolerances;         // adaptive methods; empty: 1e-6, 1e-8, 1e-10, 1e-12, 1e-14
+  std::vector<double> steps;              // RK4 step sizes [s]; empty: 1, 0.5, 0.25, 0.1
 };
 
 struct BenchSetting {
@@ -61,7 +54,7 @@ struct BenchSetting {
 };
 
 // Every integrator × (TSI order) × tolerance, or × step for RK4, in the order of the lists.
-std::vector<BenchSetting> bench_settings(const BenchLists& lists);
+std::vector<BenchSetting> bench_settings(const BenchGrid& grid);
 
 // The scenario integrator block for one setting.
 scenario::Integrator integrator_for(const scenario::Integrator& base, const BenchSetting& s);
@@ -122,11 +115,5 @@ struct BenchReport {
 // Throws std::invalid_argument for model inconsistencies the scenario layer cannot see.
 BenchReport run_bench(const scenario::Scenario& s, const std::vector<BenchSetting>& settings,
                       const BenchConfig& config);
-
-struct MachineInfo {
-  unsigned nproc = 0;
-  std::string cpu_model;  // /proc/cpuinfo "model name" (or "unknown")
-};
-MachineInfo machine_info();
 
 }  // namespace trajopt::mission

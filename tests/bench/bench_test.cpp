@@ -41,6 +41,7 @@ std::string scenario_path(const std::string& name) {
 }
 
 using trajopt::testing::slurp;
+using scenario::Method;
 
 struct BenchRun {
   int rc = -1;
@@ -156,11 +157,11 @@ TEST(BenchCli, MissingScenarioExitsTwo) {
 }
 
 // ---- library level: accuracy behaviour --------------------------------------------------------
-mission::BenchReport bench(const std::string& scenario, mission::BenchLists lists, int repeat = 1) {
+mission::BenchReport bench(const std::string& scenario, const mission::BenchGrid& grid, int repeat = 1) {
   const auto s = scenario::load_scenario(scenario_path(scenario));
   mission::BenchConfig cfg;
   cfg.repeat = repeat;
-  return mission::run_bench(s, mission::bench_settings(lists), cfg);
+  return mission::run_bench(s, mission::bench_settings(grid), cfg);
 }
 
 // Rows of one method (and TSI order) are consecutive, tolerances decreasing. The error must not
@@ -190,7 +191,7 @@ void expect_monotone_in_tolerance(const mission::BenchReport& rep) {
 }
 
 TEST(BenchLibrary, ErrorDecreasesWithToleranceOnKepler) {
-  const auto rep = bench("kepler", {{"rkf45", "rkf78", "dopri87", "tsi"}, {"12", "20"}, {"1e-6", "1e-8", "1e-10"}, {}});
+  const auto rep = bench("kepler", {{Method::rkf45, Method::rkf78, Method::dopri87, Method::tsi}, {12, 20}, {1e-6, 1e-8, 1e-10}, {}});
   ASSERT_TRUE(rep.reference.ok);
   ASSERT_EQ(rep.rows.size(), 3u * 3u + 2u * 3u);
   expect_monotone_in_tolerance(rep);
@@ -199,8 +200,8 @@ TEST(BenchLibrary, ErrorDecreasesWithToleranceOnKepler) {
 TEST(BenchLibrary, OrderAutoIsTheOrderFromTheTolerance) {
   // --orders auto benches integrator.order: auto; its row is labelled "auto" and is the same
   // propagation as the explicit order that auto picks for that tolerance (Jorba & Zou).
-  const std::string tol = "1e-10";
-  const auto rep_auto = bench("kepler", {{"tsi"}, {"auto"}, {tol}, {}});
+  const double tol = 1e-10;
+  const auto rep_auto = bench("kepler", {{Method::tsi}, {0}, {tol}, {}});
   ASSERT_EQ(rep_auto.rows.size(), 1u);
   EXPECT_EQ(rep_auto.rows[0].row.order, "auto");
   scenario::Integrator ig = scenario::load_scenario(scenario_path("kepler")).integrator;
@@ -209,7 +210,7 @@ TEST(BenchLibrary, OrderAutoIsTheOrderFromTheTolerance) {
   ig.tolerance = 1e-10;
   const int k = mission::effective_tsi_order(ig);
   ASSERT_GT(k, 1);
-  const auto rep_k = bench("kepler", {{"tsi"}, {std::to_string(k)}, {tol}, {}});
+  const auto rep_k = bench("kepler", {{Method::tsi}, {k}, {tol}, {}});
   ASSERT_EQ(rep_k.rows.size(), 1u);
   EXPECT_EQ(rep_auto.rows[0].row.steps, rep_k.rows[0].row.steps);
   EXPECT_EQ(rep_auto.rows[0].row.position_error_m, rep_k.rows[0].row.position_error_m);
@@ -219,7 +220,7 @@ TEST(BenchLibrary, ErrorDecreasesWithToleranceOnMavOpenLoop) {
   // V1 has many events in 60 s: at loose tolerances RKF7(8)'s steps are all cut by events (the
   // error test does not bind), so its error only starts to fall below 1e-9.
   const auto rep =
-      bench("mav_open_loop", {{"rkf45", "rkf78", "dopri87", "tsi"}, {"15"}, {"1e-6", "1e-8", "1e-10", "1e-12"}, {}});
+      bench("mav_open_loop", {{Method::rkf45, Method::rkf78, Method::dopri87, Method::tsi}, {15}, {1e-6, 1e-8, 1e-10, 1e-12}, {}});
   ASSERT_TRUE(rep.reference.ok);
   EXPECT_EQ(rep.system, "ascent (explicit)");
   expect_monotone_in_tolerance(rep);
@@ -237,16 +238,16 @@ void expect_fourth_order(const mission::BenchReport& rep) {
 }
 
 TEST(BenchLibrary, Rk4ErrorFallsSixteenfoldPerHalvingOnKepler) {
-  expect_fourth_order(bench("kepler", {{"rk4"}, {}, {}, {"80", "40", "20", "10"}}));
+  expect_fourth_order(bench("kepler", {{Method::rk4}, {}, {}, {80, 40, 20, 10}}));
 }
 
 TEST(BenchLibrary, Rk4ErrorFallsSixteenfoldPerHalvingOnMavOpenLoop) {
-  expect_fourth_order(bench("mav_open_loop", {{"rk4"}, {}, {}, {"3.2", "1.6", "0.8"}}));
+  expect_fourth_order(bench("mav_open_loop", {{Method::rk4}, {}, {}, {3.2, 1.6, 0.8}}));
 }
 
 TEST(BenchLibrary, ReferenceCandidatesAgreeWithTheAnalyticKeplerSolution) {
   const auto s = scenario::load_scenario(scenario_path("kepler"));
-  const auto rep = bench("kepler", {{"rkf78"}, {}, {"1e-6"}, {}});
+  const auto rep = bench("kepler", {{Method::rkf78}, {}, {1e-6}, {}});
   ASSERT_TRUE(rep.reference.ok);
   EXPECT_EQ(rep.reference.used, "primary");
   const ode::TwoBodySystem sys(mission::two_body_config(s));
@@ -266,7 +267,7 @@ TEST(BenchLibrary, FailedSettingIsRecordedAndTheBenchGoesOn) {
   auto s = scenario::load_scenario(scenario_path("kepler"), {"integrator.max_steps=20"});
   mission::BenchConfig cfg;
   cfg.repeat = 1;
-  const auto rep = mission::run_bench(s, mission::bench_settings({{"rk4", "tsi"}, {"20"}, {"1e-6"}, {"1"}}), cfg);
+  const auto rep = mission::run_bench(s, mission::bench_settings({{scenario::Method::rk4, scenario::Method::tsi}, {20}, {1e-6}, {1.0}}), cfg);
   ASSERT_EQ(rep.rows.size(), 2u);
   EXPECT_FALSE(rep.rows[0].ok);
   EXPECT_EQ(rep.rows[0].status, "max_steps");
