@@ -91,25 +91,25 @@ AscentEvaluation evaluate_once(const scenario::Scenario& s, const std::vector<do
                                integrators::Trace<ode::AscentSystem>* trace = nullptr) {
   AscentEvaluation ev;
   const ode::AscentSystem sys = ascent_system(s, params, reserve_kg, ev);
+  ev.outcome.track_path = record || has_path_limits(s);
   ev.propagation = run_propagation(sys, s.integrator, 0.0, to_state<ode::AscentSystem::N>(sys.initial_state()),
                                    sys.config().end.end_time_s, s.output.sample_step_s, record, s.output.times_s,
-                                   record && s.output.steps, stop, {}, record, trace);
+                                   record && s.output.steps, stop, {}, record, trace, &ev.outcome);
   const auto& rep = ev.propagation;
-  for (const auto& row : rep.trajectory) ev.max_dynamic_pressure_pa = std::max(ev.max_dynamic_pressure_pa, row.dynamic_pressure_pa);
+  ev.path = ev.outcome.path_values();
   ev.propagated = rep.success();
   if (!ev.propagated) {
     ev.failure = std::string("propagation ") + std::string(integrators::to_string(rep.status)) + ": " + rep.message;
     return ev;
   }
-  const bool inserted = !rep.events.empty() && ends_with_insertion(rep.events.back().event) &&
-                        rep.pre_event_x.size() == 7;
+  const bool inserted = ev.outcome.at_insertion() && ev.outcome.has_pre_burn;
   if (!inserted) {
     ev.failure = rep.events.empty() ? "no insertion" : "ended with " + rep.events.back().event;
     if (rep.final_time_s >= sys.config().end.end_time_s && rep.final_time_s >= sys.last_burnout_s())
       predict_apoapsis(sys, rep.final_x, ev);
     return ev;
   }
-  const double* xp = rep.pre_event_x.data();
+  const double* xp = ev.outcome.pre_burn_x.data();
   const Vec3<double> rp{xp[0], xp[1], xp[2]}, vp{xp[3], xp[4], xp[5]};
   ev.coast_apoapsis_radius_m = norm(rp);
   ev.insertion_radial_velocity_mps = dot(rp, vp) / norm(rp);
@@ -137,9 +137,9 @@ AscentEvaluation evaluate_ascent_traced(const scenario::Scenario& s, const std::
   return evaluate_once(s, params, reserve_kg, record_trajectory, nullptr, &trace);
 }
 
-bool ends_with_insertion(const std::string& event_name) {
-  const std::string_view name = event_name, tail = ode::insertion_event_name;
-  return name == tail || (name.size() > tail.size() && name.ends_with(tail) && name[name.size() - tail.size() - 1] == '+');
+bool has_path_limits(const scenario::Scenario& s) {
+  const auto& t = s.target;
+  return t && (t->max_dynamic_pressure_pa || t->max_acceleration_mps2 || t->min_altitude_m);
 }
 
 AscentEvaluation evaluate_ascent(const scenario::Scenario& s, const std::vector<double>& params,

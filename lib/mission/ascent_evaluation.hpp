@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mission/propagation_run.hpp"
+#include "ode/ascent_outcome.hpp"
 #include "output/result_tables.hpp"
 #include "scenario/scenario.hpp"
 
@@ -41,8 +42,13 @@ struct AscentEvaluation {
   // r̂·v just before the insertion burn: 0 at a true apoapsis, < 0 when the vehicle was already
   // descending at the last burnout (the ODE then burns at burnout, ode/ascent.hpp).
   double insertion_radial_velocity_mps = 0;
-  // Largest dynamic pressure over the recorded trajectory rows (record_trajectory only, else 0).
-  double max_dynamic_pressure_pa = 0;
+  // How the propagation ended and the path extrema, filled during it (ode/ascent_outcome.hpp).
+  ode::AscentOutcome outcome;
+  // Path extrema located on the solution (docs/formulation.md §10), tracked when the target
+  // limits one of them or trajectory rows are recorded (else 0): largest dynamic pressure,
+  // largest sensed (non-gravitational) acceleration, lowest altitude from the end of the
+  // vertical rise on (NaN when the ascent never leaves it).
+  ode::PathExtremaValues path;
   double final_periapsis_altitude_m = 0, final_apoapsis_altitude_m = 0, final_inclination_deg = 0;
   double target_periapsis_radius_m = 0;  // a(1 − e) of the parameters
 };
@@ -54,10 +60,9 @@ struct AscentEvaluation {
 AscentEvaluation evaluate_ascent(const scenario::Scenario& s, const std::vector<double>& params,
                                  double reserve_kg, bool record_trajectory, const std::atomic<bool>* stop = nullptr);
 
-// The last event's name (ode/ascent.hpp joins the actions of one instant with '+') ends with
-// the insertion burn: at the coast apoapsis ("apoapsis+insertion") or at a last burnout that was
-// already descending ("burnout+...+apoapsis+insertion").
-bool ends_with_insertion(const std::string& event_name);
+// The scenario's target limits a path extremum (target.max_dynamic_pressure_pa,
+// max_acceleration_mps2 or min_altitude_m): the evaluation must track them.
+bool has_path_limits(const scenario::Scenario& s);
 
 // parameters.csv rows: the 14 seed parameters (scenario bounds, units, active flags) and the
 // insertion reserve.

@@ -24,7 +24,7 @@ std::size_t index_of(const std::string& name) {
 // Names of the constraint records, in the order of the eq and ineq values.
 const char* const constraint_record_names[] = {"coast_apoapsis_altitude", "insertion_propellant", "inclination_max",
                                                "inclination_min",         "launch_angle",         "insertion_radial_velocity",
-                                               "max_dynamic_pressure"};
+                                               "max_dynamic_pressure", "max_acceleration", "min_altitude"};
 
 }  // namespace
 
@@ -106,8 +106,17 @@ std::vector<std::string> AscentProblem::variable_names() const {
 }
 
 std::vector<std::string> AscentProblem::constraint_names() const {
-  const auto first = std::begin(constraint_record_names);
-  return std::vector<std::string>(first, first + static_cast<std::ptrdiff_t>(n_constraints()));
+  std::vector<std::string> n(std::begin(constraint_record_names), std::begin(constraint_record_names) + 6);
+  const auto& t = *s_.target;
+  if (t.max_dynamic_pressure_pa) n.emplace_back(constraint_record_names[6]);
+  if (t.max_acceleration_mps2) n.emplace_back(constraint_record_names[7]);
+  if (t.min_altitude_m) n.emplace_back(constraint_record_names[8]);
+  return n;
+}
+
+std::size_t AscentProblem::n_ineq() const {
+  const auto& t = *s_.target;
+  return 5 + (t.max_dynamic_pressure_pa ? 1 : 0) + (t.max_acceleration_mps2 ? 1 : 0) + (t.min_altitude_m ? 1 : 0);
 }
 
 std::vector<double> AscentProblem::parameters(const double* x) const {
@@ -160,11 +169,10 @@ std::vector<ConstraintRecord> AscentProblem::constraint_records(const double* x,
        -di - t.inclination_tolerance_deg, known},
       {"", R::at_most, p[eps_t1_index_], max_tilt, tol, "deg", p[eps_t1_index_] - max_tilt, true},
       {"", R::at_least, radial_velocity(ev), 0.0, tol, "m/s", -radial_velocity(ev), known}};
-  if (has_q_limit())
-    c.push_back({"", R::at_most, ev.max_dynamic_pressure_pa, *t.max_dynamic_pressure_pa, tol * dynamic_pressure_unit_pa,
-                 "Pa", (ev.max_dynamic_pressure_pa - *t.max_dynamic_pressure_pa) / dynamic_pressure_unit_pa, known});
+  for (auto& r : path_constraint_records(t, ev.path, tol, known)) c.push_back(std::move(r));
+  const std::vector<std::string> names = constraint_names();
   for (std::size_t k = 0; k < c.size(); ++k) {
-    c[k].name = constraint_record_names[k];
+    if (c[k].name.empty()) c[k].name = names[k];
     c[k].known = c[k].known && std::isfinite(c[k].value) && std::isfinite(c[k].normalised);
     if (!c[k].known) c[k].normalised = failure_penalty;
   }
@@ -206,11 +214,11 @@ optimise::Evaluation AscentProblem::evaluate(const double* x) const {
       if (!cache_.p) cache_.p = std::make_unique<TraceCache>();
       TraceCache& c = *cache_.p;
       c.x.clear();  // valid again only once the evaluation is complete
-      c.ev = evaluate_ascent_traced(s_, parameters(x), reserve_kg(x), has_q_limit(), c.trace);
+      c.ev = evaluate_ascent_traced(s_, parameters(x), reserve_kg(x), false, c.trace);
       c.x.assign(x, x + dimension());
       return evaluation_of(x, c.ev);
     }
-    const AscentEvaluation ev = ascent(x, has_q_limit());
+    const AscentEvaluation ev = ascent(x, false);
     return evaluation_of(x, ev);
   } catch (const std::exception& ex) {
     // e.g. an inconsistent phase structure rejected by the ODE for these parameter values
@@ -224,9 +232,30 @@ optimise::Evaluation AscentProblem::evaluate(const double* x) const {
 
 double AscentProblem::radial_velocity(const AscentEvaluation& ev) const {
   const double v = ev.insertion_radial_velocity_mps;
-  const auto& events = ev.propagation.events;
-  const bool at_apoapsis = !events.empty() && events.back().event == ode::insertion_event_name;
+  const bool at_apoapsis = ev.outcome.at_insertion() && !ev.outcome.descending;
   return exact_gradients_ && at_apoapsis ? std::abs(v) : v;
+}
+
+std::vector<ConstraintRecord> path_constraint_records(const scenario::Target& t, const ode::PathExtremaValues& v,
+                                                      double tolerance, bool known) {
+  using R = ConstraintRecord::Relation;
+  std::vector<ConstraintRecord> c;
+  if (t.max_dynamic_pressure_pa)
+    c.push_back({"max_dynamic_pressure", R::at_most, v.max_dynamic_pressure_pa, *t.max_dynamic_pressure_pa,
+                 tolerance * AscentProblem::dynamic_pressure_unit_pa, "Pa",
+                 (v.max_dynamic_pressure_pa - *t.max_dynamic_pressure_pa) / AscentProblem::dynamic_pressure_unit_pa, known});
+  if (t.max_acceleration_mps2)
+    c.push_back({"max_acceleration", R::at_most, v.max_sensed_acceleration_mps2, *t.max_acceleration_mps2,
+                 tolerance * acceleration_unit_mps2, "m/s^2",
+                 (v.max_sensed_acceleration_mps2 - *t.max_acceleration_mps2) / acceleration_unit_mps2, known});
+  if (t.min_altitude_m)
+    c.push_back({"min_altitude", R::at_least, v.min_altitude_after_rise_m, *t.min_altitude_m,
+                 tolerance * altitude_unit_m, "m", (*t.min_altitude_m - v.min_altitude_after_rise_m) / altitude_unit_m, known});
+  for (auto& r : c) {
+    r.known = r.known && std::isfinite(r.value) && std::isfinite(r.normalised);
+    if (!r.known) r.normalised = AscentProblem::failure_penalty;
+  }
+  return c;
 }
 
 bool AscentProblem::gradient(const double* x, optimise::Gradient& out) const {

@@ -9,8 +9,8 @@
 // target.max_launch_angle_from_vertical_deg; the reserve lies in [0, payload + stage-2 inert]
 // (enough for an insertion Δv of g0·Isp·ln 2 ≈ 2.2 km/s).
 //
-// Every evaluation is one full propagation with the scenario's integrator (no trajectory rows
-// unless the dynamic-pressure constraint needs them) and returns, normalised to O(1) in each
+// Every evaluation is one full propagation with the scenario's integrator (no trajectory rows)
+// and returns, normalised to O(1) in each
 // quantity's own unit:
 //   objective   GLOM / objective_scale_kg (100 kg)
 //   eq[0]       (coast apoapsis radius − a(1 − e)) / 1 km      (Petrovic-LS eq. 6.12; target
@@ -21,8 +21,11 @@
 //   ineq[3]     eps_T1 − max launch angle  [deg]               (also a bound when eps_T1 is active)
 //   ineq[4]     −(r̂·v) at the insertion burn  [m/s]           the burn happens at a true apoapsis,
 //               not at a burnout that is already descending (which the ODE also "inserts" at)
-//   ineq[5]     (max q − max_dynamic_pressure_pa) / 1 kPa      only if the target sets the limit
-//               (max over the recorded rows: sampled, output.sample_step_s plus event instants)
+//   then, each only if the target sets its limit (path_constraint_records; extrema located on
+//   the solution, not on output rows: docs/formulation.md §10):
+//               (max q − max_dynamic_pressure_pa) / 1 kPa
+//               (max sensed acceleration − max_acceleration_mps2) / 1 m/s²
+//               (min_altitude_m − min altitude after the vertical rise) / 1 km
 // i_target is the parameter `i` (defaults to target.inclination_deg). An ascent that does not
 // insert is still an ordinary (infeasible) evaluation where every constraint is known
 // (AscentEvaluation::constraints_known): a last burnout already descending inserts there and
@@ -62,6 +65,15 @@ struct ConstraintRecord {
 };
 const char* to_string(ConstraintRecord::Relation r);  // "=", "<=", ">="
 
+// The path-limit constraints of target `t` (max q, max sensed acceleration, min altitude after
+// the vertical rise, in that order, each only where set) on the located extrema `v`; shared by
+// both problems. Normalised by 1 kPa, 1 m/s², 1 km; known = false (or a non-finite value) gives
+// the failure penalty.
+inline constexpr double acceleration_unit_mps2 = 1.0;
+inline constexpr double altitude_unit_m = 1000.0;
+std::vector<ConstraintRecord> path_constraint_records(const scenario::Target& t, const ode::PathExtremaValues& v,
+                                                      double tolerance, bool known);
+
 class AscentProblem final : public optimise::Problem {
  public:
   static constexpr double objective_scale_kg = 100.0;
@@ -75,7 +87,7 @@ class AscentProblem final : public optimise::Problem {
 
   std::size_t dimension() const override { return active_.size() + 1; }
   std::size_t n_eq() const override { return 1; }
-  std::size_t n_ineq() const override { return has_q_limit() ? 6 : 5; }
+  std::size_t n_ineq() const override;
   std::vector<double> lower() const override { return lower_; }
   std::vector<double> upper() const override { return upper_; }
   // The base of the finite-difference steps (gradients.hpp: h = sqrt(ε)·max(|x|, scale) forward,

@@ -281,7 +281,9 @@ AscentSensitivities sensitivities_for(const scenario::Scenario& s, const std::ve
 std::string sensitivities_unavailable(const scenario::Scenario& s) {
   if (s.integrator.method == scenario::Method::tsi) return "integrator.method tsi has no sensitivity pass";
   if (s.kind != scenario::Kind::ascent || !s.parameter_mode()) return "only the parameterised ascent has exact derivatives";
-  if (s.target && s.target->max_dynamic_pressure_pa) return "target.max_dynamic_pressure_pa (a maximum over samples)";
+  if (has_path_limits(s))
+    return "target path limits (max_dynamic_pressure_pa, max_acceleration_mps2, min_altitude_m: extrema located on the "
+           "solution have no sensitivity pass)";
   for (const auto& st : s.vehicle.stages) {
     if (!st.element_groups.empty()) return "element groups";
     if (!st.thrust_table.empty()) return "thrust tables";

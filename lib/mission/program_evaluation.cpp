@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "mission/ascent_evaluation.hpp"
 #include "mission/ascent_from_scenario.hpp"
 #include "mission/systems.hpp"
 #include "models/vehicle.hpp"
@@ -31,9 +32,12 @@ ProgramEvaluation evaluate_program(const scenario::Scenario& s, const double* x,
       if (sep.time_s <= ev.end_time_s) ev.dropped_kg += sys.config().stages[static_cast<std::size_t>(sep.stage)].inert_mass_kg;
     for (const auto& g : sys.config().element_groups)
       if (g.end_s() <= ev.end_time_s) ev.dropped_kg += models::jettison_mass_kg(g);
+    ev.outcome.track_path = record || has_path_limits(c);
     ev.propagation = run_propagation(sys, c.integrator, 0.0, to_state<ode::AscentSystem::N>(sys.initial_state()),
                                      ev.end_time_s, c.output.sample_step_s, record, c.output.times_s,
-                                     record && c.output.steps, stop, {}, record);
+                                     record && c.output.steps, stop, {}, record,
+                                     static_cast<integrators::Trace<ode::AscentSystem>*>(nullptr), &ev.outcome);
+    ev.path = ev.outcome.path_values();
   } catch (const std::exception& e) {  // the configuration at x is inconsistent (std::invalid_argument)
     ev.failure = std::string("inconsistent at this point: ") + e.what();
     return ev;

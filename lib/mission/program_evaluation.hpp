@@ -9,6 +9,7 @@
 
 #include "core/elements.hpp"
 #include "mission/propagation_run.hpp"
+#include "ode/ascent_outcome.hpp"
 #include "scenario/scenario.hpp"
 
 namespace trajopt::mission {
@@ -25,6 +26,10 @@ struct ProgramEvaluation {
   double dropped_kg = 0;
   double propellant_kg() const { return glom_kg - final_mass_kg - dropped_kg; }
   double end_time_s = 0;    // the configured end (cutoff)
+  ode::AscentOutcome outcome;  // filled during the propagation (ode/ascent_outcome.hpp)
+  // Path extrema located on the solution (docs/formulation.md §10), when tracked: the target
+  // limits one, or record.
+  ode::PathExtremaValues path;
   bool bound = false;       // the final orbit is an ellipse (elements meaningful)
   elements::KeplerElements elements;
 };

@@ -67,6 +67,7 @@ ProgramProblem::ProgramProblem(scenario::Scenario s) : s_(std::move(s)) {
     throw std::invalid_argument("the optimisation problem needs an ascent scenario in parameter mode (ascent_parameters) "
                                 "or in program mode (burns, guidance and a design section)");
   if (s_.target && s_.target->elements) goals_ = element_goals(*s_.target->elements);
+  if (s_.target) num_path_limits_ = path_constraint_records(*s_.target, {}, 0.0, false).size();
   const double noise = fd_noise_factor(s_.integrator, s_.optimiser.gradient);
   for (const auto& v : s_.design->variables) {
     lower_.push_back(v.lower);
@@ -123,6 +124,8 @@ std::vector<ConstraintRecord> ProgramProblem::constraint_records(const ProgramEv
     r.known = r.known && std::isfinite(r.value) && std::isfinite(r.normalised);
     if (!r.known) r.normalised = failure_penalty;
   }
+  if (s_.target)
+    for (auto& r : path_constraint_records(*s_.target, ev.path, tol, ev.propagated)) c.push_back(std::move(r));
   return c;
 }
 

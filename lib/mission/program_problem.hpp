@@ -11,6 +11,8 @@
 //              (d − tol)/unit ≤ 0 and (−d − tol)/unit ≤ 0,  d = achieved − target
 //              (angles: d wrapped to (−180°, 180°]); unit 1 km for a, 10⁻³ for e, 0.1° for
 //              angles (element_unit)
+//              then the path limits of the target (path_constraint_records: max q, max sensed
+//              acceleration, min altitude after the vertical rise), each only where set
 // No equality constraints. A point whose propagation fails, ends early (impact) or ends on an
 // unbound orbit is Evaluation::failure with its reason; evaluate() never throws.
 #include <memory>
@@ -49,7 +51,7 @@ class ProgramProblem final : public optimise::Problem {
 
   std::size_t dimension() const override { return s_.design->variables.size(); }
   std::size_t n_eq() const override { return 0; }
-  std::size_t n_ineq() const override { return 2 * goals_.size(); }
+  std::size_t n_ineq() const override { return 2 * goals_.size() + num_path_limits_; }
   std::vector<double> lower() const override { return lower_; }
   std::vector<double> upper() const override { return upper_; }
   std::vector<double> scale() const override { return scale_; }
@@ -75,6 +77,7 @@ class ProgramProblem final : public optimise::Problem {
   std::vector<ElementGoal> goals_;
   std::vector<double> lower_, upper_, scale_;
   double m_ref_ = 1.0;
+  std::size_t num_path_limits_ = 0;
 };
 
 }  // namespace trajopt::mission

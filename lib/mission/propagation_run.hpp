@@ -72,6 +72,25 @@ namespace detail {
 template <class Sys>
 concept HasStartEvents = requires(const Sys& s, double t, const typename Sys::Mode& m) { s.start_events(t, m); };
 
+// A system with an outcome type (ode/ascent_outcome.hpp) has it filled during the propagation:
+// observe_point at every accepted point (step starts, the states just before and after each
+// event, start and end; never an output sample) and observe_event with each event's action.
+template <class Sys>
+concept HasOutcome = requires(const Sys& s, double t, const double* x, const typename Sys::Mode& m,
+                              typename Sys::Outcome& o, const ode::EventAction& a) {
+  s.observe_point(t, x, m, true, o);
+  s.observe_event(a, x, o);
+};
+struct NoOutcome {};
+template <class Sys>
+struct OutcomeOf {
+  using type = NoOutcome;
+};
+template <HasOutcome Sys>
+struct OutcomeOf<Sys> {
+  using type = typename Sys::Outcome;
+};
+
 template <class Sys>
 class Recorder {
  public:
@@ -82,6 +101,7 @@ class Recorder {
 
   void step(double t, const State& x, const Mode& m, double h, double h_max, integrators::StepLimit limit) {
     if (trace_) trace_->step(t, x, m, h, h_max, limit);
+    observe(t, x, m, true);
     if (!steps_) return;
     output::StepRow r;
     r.step = static_cast<long long>(rep_.steps.size()) + 1;
@@ -122,6 +142,7 @@ class Recorder {
       if (kind == K::start)
         for (auto& [name, detail] : sys_.start_events(t, m)) rep_.events.push_back({t, name, detail});
     if (kind == K::event_before) rep_.pre_event_x.assign(x.data(), x.data() + Sys::N);
+    if (kind != K::grid) observe(t, x, m, kind != K::start && kind != K::event_after);
     if (!rows_) return;
     if (kind == K::event_before) {
       before_ = trajectory_row(sys_, t, x, m);
@@ -145,6 +166,8 @@ class Recorder {
   // optimiser's evaluation needs the names, never the formatted numbers.
   void event(const integrators::EventRecord& e) {
     if (trace_) trace_->event(e);
+    if constexpr (HasOutcome<Sys>)
+      if (outcome_) sys_.observe_event(e.action, rep_.pre_event_x.size() == Sys::N ? rep_.pre_event_x.data() : nullptr, *outcome_);
     if (!e.action.record) return;
     ode::EventText text = ode::event_text(sys_, e.action, details_);
     if (!text.name.empty()) rep_.events.push_back({e.t, std::move(text.name), std::move(text.detail)});
@@ -152,6 +175,7 @@ class Recorder {
   void set_event_details(bool on) { details_ = on; }
   // Also record every step and event for the sensitivity replay (integrators/sensitivity.hpp).
   void set_trace(integrators::Trace<Sys>* t) { trace_ = t; }
+  void set_outcome(typename OutcomeOf<Sys>::type* o) { outcome_ = o; }
 
   double last_t_ = 0;
   State last_x_ = State::Zero();
@@ -164,6 +188,11 @@ class Recorder {
   bool steps_;
   bool details_ = true;
   integrators::Trace<Sys>* trace_ = nullptr;
+  typename OutcomeOf<Sys>::type* outcome_ = nullptr;
+  void observe(double t, const State& x, const Mode& m, bool joined) {
+    if constexpr (HasOutcome<Sys>)
+      if (outcome_) sys_.observe_point(t, x.data(), m, joined, *outcome_);
+  }
   std::vector<integrators::StepLimit> limits_;  // per recorded step: what bounded h_max
   output::TrajectoryRow before_;
   State before_x_ = State::Zero();
@@ -179,6 +208,7 @@ class Recorder {
 // stop, progress: integrators::PropagateOptions::stop / ::progress (polled before every step,
 // called with the time every few thousand steps). event_details = false: events.csv names only,
 // no detail text (an optimiser's evaluations). trace: also records every step and event there.
+// outcome: filled during the propagation where the system has an outcome type (HasOutcome).
 template <ode::HybridSystem Sys>
 PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& integrator,
                                   double t0, const Eigen::Matrix<double, Sys::N, 1>& x0,
@@ -186,11 +216,13 @@ PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& in
                                   std::span<const double> sample_times = {}, bool record_steps = false,
                                   const std::atomic<bool>* stop = nullptr,
                                   std::function<void(double)> progress = {}, bool event_details = true,
-                                  integrators::Trace<Sys>* trace = nullptr) {
+                                  integrators::Trace<Sys>* trace = nullptr,
+                                  typename detail::OutcomeOf<Sys>::type* outcome = nullptr) {
   PropagationReport rep;
   detail::Recorder<Sys> rec(sys, rep, record_rows, record_steps);
   rec.set_event_details(event_details);
   rec.set_trace(trace);
+  rec.set_outcome(outcome);
   integrators::PropagateOptions opt;
   opt.t_end = t_end;
   opt.sample_step_s = record_rows ? sample_step_s : 0.0;

@@ -30,6 +30,7 @@
 #include <fmt/format.h>
 
 #include "core/constants.hpp"
+#include "core/dual.hpp"
 #include "core/elements.hpp"
 #include "core/frames.hpp"
 #include "core/vec3.hpp"
@@ -39,6 +40,7 @@
 #include "models/guidance.hpp"
 #include "models/propulsion.hpp"
 #include "ode/ascent_config.hpp"
+#include "ode/ascent_outcome.hpp"
 #include "ode/ascent_propellant.hpp"
 #include "ode/diverged.hpp"
 #include "ode/hybrid_system.hpp"
@@ -111,6 +113,7 @@ class AscentSystem {
                                                         StateKind::velocity, StateKind::velocity, StateKind::velocity,
                                                         StateKind::mass};
   using Mode = AscentMode;
+  using Outcome = AscentOutcome;
 
   explicit AscentSystem(AscentConfig cfg)
       : cfg_(std::move(cfg)), atm_(cfg_.atmosphere), cd_(cfg_.aerodynamics.drag_coefficient) {
@@ -347,6 +350,77 @@ class AscentSystem {
     if (!(x[6] > 0.0)) return ::fmt::format("mass {:.6g} kg is not positive", x[6]);
     return speed_beyond_light(x[3], x[4], x[5]);
   }
+
+  // ---- outcome (observer hooks, mission/propagation_run.hpp) ----------------------------------
+  // An accepted point of the solution (a step start, or the state just before or after an
+  // event): the path extrema at it (docs/formulation.md §10). `joined`: the solution is smooth
+  // from the previous accepted point to this one.
+  void observe_point(double t, const double* x, const Mode& m, bool joined, Outcome& o) const {
+    if (!o.track_path) return;
+    const bool alt_on = t + time_tolerance(t) >= rise_end_s_;
+    const std::array<PathSample, 3> cur = path_sample(t, x, m);
+    const std::array<RunningExtremum*, 3> track{&o.max_dynamic_pressure_pa, &o.max_sensed_acceleration_mps2,
+                                                alt_on ? &o.min_altitude_after_rise_m : nullptr};
+    if (joined && o.has_prev && t > o.t_prev) {
+      std::array<double, N> x0{};
+      std::copy(o.x_prev.begin(), o.x_prev.end(), x0.begin());
+      locate_interior_extrema<N, 3>(
+          o.t_prev, x0, o.path_prev, t, cur, track, [&](double tt, const double* xx, double* dx) { rhs(tt, xx, dx, m); },
+          [&](double tt, const double* xx) { return path_sample(tt, xx, m); });
+    }
+    for (int k = 0; k < 3; ++k)
+      if (track[k]) track[k]->offer(t, cur[k].f);
+    o.has_prev = true;
+    o.t_prev = t;
+    std::copy(x, x + N, o.x_prev.begin());
+    o.path_prev = cur;
+  }
+  // Dynamic pressure [Pa], sensed (non-gravitational) acceleration [m/s²] and altitude [m] at
+  // (t, x) in mode m, each with its rate: forward mode along the flow, (t, x) + ε (1, ẋ).
+  std::array<PathSample, 3> path_sample(double t, const double* x, const Mode& m) const {
+    std::array<double, N> dx{};
+    rhs(t, x, dx.data(), m);
+    using D = Dual<1>;
+    const D td = D::variable(t, 0);
+    std::array<D, N> xd{}, dxd{};
+    for (int i = 0; i < N; ++i) {
+      xd[i] = D(x[i]);
+      xd[i].d[0] = dx[i];
+    }
+    rhs(td, xd.data(), dxd.data(), m);
+    const Vec3<D> r{xd[0], xd[1], xd[2]}, v{xd[3], xd[4], xd[5]};
+    const Vec3<D> sensed = Vec3<D>{dxd[3], dxd[4], dxd[5]} - models::gravity_acceleration(r, cfg_.body.gravity);
+    const D acc = sm::sqrt(squared_norm(sensed));
+    const D h = norm(r) - cfg_.body.reference_radius_m;
+    D q(0.0);
+    if (atm_.has_density())
+      q = models::dynamic_pressure(atm_.density(h, m.atmosphere_section),
+                                   squared_norm(frames::ground_velocity(r, v, cfg_.body.rotation_rate_radps)));
+    return {PathSample{q.v, q.d[0]}, PathSample{acc.v, acc.d[0]}, PathSample{h.v, h.d[0]}};
+  }
+  // The facts of an event (x_before: the state just before it) into the outcome.
+  void observe_event(const EventAction& a, const double* x_before, Outcome& o) const {
+    for (int q = 0; q < a.num_facts; ++q) {
+      const EventFact& f = a.facts[static_cast<std::size_t>(q)];
+      switch (static_cast<Ev>(f.kind)) {
+        case Ev::end: o.end = AscentEnd::end_time; break;
+        case Ev::impact: o.end = AscentEnd::impact; break;
+        case Ev::apoapsis:
+        case Ev::insertion:
+          o.end = static_cast<Ev>(f.kind) == Ev::apoapsis ? AscentEnd::apoapsis
+                  : f.i == 1                            ? AscentEnd::insertion_unreachable
+                  : f.i == 2                            ? AscentEnd::insertion_short
+                                                        : AscentEnd::insertion;
+          o.descending = f.j == 1;
+          o.has_pre_burn = x_before != nullptr;
+          if (x_before) std::copy(x_before, x_before + N, o.pre_burn_x.begin());
+          break;
+        default: break;
+      }
+    }
+  }
+  // Start of the first guidance phase that is not a vertical rise (never: all are).
+  double rise_end_s() const { return rise_end_s_; }
 
   // ---- insertion and diagnostics ---------------------------------------------------------------
   // End of the last burn [s]: the final coast (to the apoapsis, when asked for) starts here.
@@ -761,6 +835,12 @@ class AscentSystem {
   void build_time_events() {
     std::vector<double> ev;
     last_burnout_ = 0;
+    rise_end_s_ = never;
+    for (const auto& p : cfg_.phases)
+      if (p.law != models::SteeringLaw::vertical) {
+        rise_end_s_ = p.start_s;
+        break;
+      }
     for (std::size_t i = 0; i < cfg_.phases.size(); ++i) {
       const auto& p = cfg_.phases[i];
       const double t0 = p.start_s;
@@ -813,6 +893,7 @@ class AscentSystem {
   std::vector<bool> exhausted_;  // per burn: it ends because its stage's propellant is used up
   std::vector<double> jettison_;  // per element group: mass dropped at its burnout
   double last_burnout_ = 0;
+  double rise_end_s_ = never;
   Vec3<double> pad_r_;
 };
 

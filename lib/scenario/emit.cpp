@@ -211,7 +211,12 @@ std::string to_yaml(const Scenario& s) {
       o.kv(1, "inclination_deg", num(t.inclination_deg));
       o.kv(1, "inclination_tolerance_deg", num(t.inclination_tolerance_deg));
       o.kv(1, "max_launch_angle_from_vertical_deg", num(t.max_launch_angle_from_vertical_deg));
+    }
+    if (s.target) {  // path limits, beside either kind of target
+      const Target& t = *s.target;
       if (t.max_dynamic_pressure_pa) o.kv(1, "max_dynamic_pressure_pa", num(*t.max_dynamic_pressure_pa));
+      if (t.max_acceleration_mps2) o.kv(1, "max_acceleration_mps2", num(*t.max_acceleration_mps2));
+      if (t.min_altitude_m) o.kv(1, "min_altitude_m", num(*t.min_altitude_m));
     }
   }
 

@@ -880,10 +880,21 @@ ElementsTarget read_elements_target(const Section& s) {
   return t;
 }
 
+// The path limits, allowed beside either kind of target.
+void read_path_limits(const Section& s, Target& t) {
+  if (auto q = s.opt_num("max_dynamic_pressure_pa")) t.max_dynamic_pressure_pa = positive(s, "max_dynamic_pressure_pa", *q);
+  if (auto a = s.opt_num("max_acceleration_mps2")) t.max_acceleration_mps2 = positive(s, "max_acceleration_mps2", *a);
+  if (auto h = s.opt_num("min_altitude_m")) {
+    check(std::isfinite(*h), s, "min_altitude_m", "must be finite, found " + fmt_num(*h));
+    t.min_altitude_m = *h;
+  }
+}
+
 Target read_target(const Section& s, const Body& body) {
   if (s.has("elements")) {
-    s.allow({"elements"});
+    s.allow({"elements", "max_dynamic_pressure_pa", "max_acceleration_mps2", "min_altitude_m"});
     Target t;
+    read_path_limits(s, t);
     t.elements = read_elements_target(s.sub("elements"));
     if (const auto& a = t.elements->semi_major_axis_m) {
       const Section e = s.sub("elements").sub("semi_major_axis_m");
@@ -894,7 +905,7 @@ Target read_target(const Section& s, const Body& body) {
   }
   s.allow({"elements", "periapsis_altitude_m", "apoapsis_altitude_m", "inclination_deg",
            "inclination_tolerance_deg", "max_launch_angle_from_vertical_deg",
-           "max_dynamic_pressure_pa"});
+           "max_dynamic_pressure_pa", "max_acceleration_mps2", "min_altitude_m"});
   Target t;
   t.periapsis_altitude_m = positive(s, "periapsis_altitude_m", s.num("periapsis_altitude_m"));
   t.apoapsis_altitude_m = positive(s, "apoapsis_altitude_m", s.num("apoapsis_altitude_m"));
@@ -908,8 +919,7 @@ Target read_target(const Section& s, const Body& body) {
   check(t.max_launch_angle_from_vertical_deg > 0 && t.max_launch_angle_from_vertical_deg <= 90, s,
         "max_launch_angle_from_vertical_deg",
         "must be in (0, 90], found " + fmt_num(t.max_launch_angle_from_vertical_deg));
-  if (auto q = s.opt_num("max_dynamic_pressure_pa"))
-    t.max_dynamic_pressure_pa = positive(s, "max_dynamic_pressure_pa", *q);
+  read_path_limits(s, t);
   return t;
 }
 

@@ -231,7 +231,12 @@ struct Target {
   double inclination_deg = 0;
   double inclination_tolerance_deg = 0.2;
   double max_launch_angle_from_vertical_deg = 90;
-  std::optional<double> max_dynamic_pressure_pa;  // absent: unconstrained
+  // Path limits (both modes; absent: unconstrained), on extrema located on the solution
+  // (docs/formulation.md §10): dynamic pressure, sensed (non-gravitational) acceleration, and
+  // the altitude from the end of the vertical rise on.
+  std::optional<double> max_dynamic_pressure_pa;
+  std::optional<double> max_acceleration_mps2;
+  std::optional<double> min_altitude_m;
   friend bool operator==(const Target&, const Target&) = default;
 };
 

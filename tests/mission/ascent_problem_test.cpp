@@ -231,7 +231,7 @@ TEST(AscentProblem, InsertionAtADescendingBurnoutIsEvaluatedWithItsDescentRate) 
   ASSERT_FALSE(ev.propagation.events.empty());
   const std::string last = ev.propagation.events.back().event;
   ASSERT_EQ(last.rfind("burnout", 0), 0u) << last;
-  ASSERT_TRUE(trajopt::mission::ends_with_insertion(last)) << last;
+  ASSERT_TRUE(ev.outcome.at_insertion() && ev.outcome.descending) << last;
   const opt::Evaluation e = p.evaluate(x.data());
   ASSERT_TRUE(e.ok) << e.reason;
   // The descent rate from the trajectory row at burnout before the burn (the heavier of the

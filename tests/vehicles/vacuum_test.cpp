@@ -37,7 +37,7 @@ TEST(Vacuum, NoDynamicPressureMachOrAltitudeSectionsWithoutAtmosphere) {
     max_speed = std::max(max_speed, r.ground_speed_mps);
   }
   EXPECT_GT(max_speed, 1000.0);  // a real ascent, not a pad sitter
-  EXPECT_EQ(ev.max_dynamic_pressure_pa, 0.0);
+  EXPECT_EQ(ev.path.max_dynamic_pressure_pa, 0.0);
   for (const auto& e : ev.propagation.events)
     EXPECT_EQ(e.event.find("altitude_section"), std::string::npos) << e.t_s << " " << e.event << " " << e.detail;
 }
