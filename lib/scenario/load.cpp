@@ -575,7 +575,7 @@ Aerodynamics read_aerodynamics(const Section& s, const Atmosphere& atm) {
 }
 
 Launch read_launch(const Section& s) {
-  s.allow({"latitude_deg", "longitude_deg", "altitude_m"});
+  s.allow({"latitude_deg", "longitude_deg", "altitude_m", "azimuth_deg"});  // azimuth_deg: read_guidance
   Launch l;
   l.latitude_deg = in_range(s, "latitude_deg", s.num("latitude_deg"), -90, 90);
   l.longitude_deg = in_range(s, "longitude_deg", s.num("longitude_deg"), -360, 360);
@@ -799,7 +799,9 @@ AngleProgram read_angle(const Node& n, const std::string& key) {
   return a;
 }
 
-Guidance read_guidance(const Section& s) {
+// launch_azimuth: launch.azimuth_deg, the azimuth of every angles / linear_tangent phase that
+// gives none (*used set when one does).
+Guidance read_guidance(const Section& s, std::optional<double> launch_azimuth, bool* used) {
   s.allow({"phases"});
   Guidance g;
   const Node& list = s.require("phases");
@@ -839,7 +841,12 @@ Guidance read_guidance(const Section& s) {
     const bool gim = ph.steering == Steering::gimbal;
     const bool lin = ph.steering == Steering::linear_tangent;
     ph.elevation_deg = angle("elevation_deg", ang, true, 0);
-    ph.azimuth_deg = angle("azimuth_deg", ang || lin, true, 0);
+    if ((ang || lin) && launch_azimuth && !p.has("azimuth_deg")) {
+      ph.azimuth_deg.deg.push_back(*launch_azimuth);
+      *used = true;
+    } else {
+      ph.azimuth_deg = angle("azimuth_deg", ang || lin, true, 0);
+    }
     if (lin) {
       ph.tan_a = p.num("tan_a");
       ph.tan_b_per_s = p.num("tan_b_per_s", 0.0);
@@ -1386,20 +1393,27 @@ Scenario scenario_from_tree(const Node& root) {
     sc.atmosphere = read_atmosphere(r.require_sub("atmosphere"));
     if (sc.atmosphere.model != AtmosphereModel::none || r.has("aerodynamics"))
       sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"), sc.atmosphere);
-    sc.launch = read_launch(r.require_sub("launch"));
+    const Section launch = r.require_sub("launch");
+    sc.launch = read_launch(launch);
     sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"));
     if (r.has("target")) sc.target = read_target(r.sub("target"), sc.body);
     if (r.has("ascent_parameters")) {
       for (const char* k : {"burns", "guidance", "design"})
         r.forbid(k, "not allowed together with ascent_parameters (the parameters define the "
                     "burns and guidance phases, docs/formulation.md)");
+      launch.forbid("azimuth_deg", "used by the guidance phases of explicit mode (parameter mode steers by psi_T1, psi_T2)");
       sc.ascent_parameters =
           read_parameters(r.sub("ascent_parameters"), sc.vehicle, sc.body, sc.target);
       for (const auto& p : sc.ascent_parameters) n_active += p.active ? 1 : 0;
     } else {
       if (!r.has("burns")) fail(r.where(), "burns", "missing required section (or give ascent_parameters)");
       sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);
-      sc.guidance = read_guidance(r.require_sub("guidance"));
+      std::optional<double> azimuth = launch.opt_num("azimuth_deg");
+      if (azimuth) in_range(launch, "azimuth_deg", *azimuth, -360, 360);
+      bool azimuth_used = false;
+      sc.guidance = read_guidance(r.require_sub("guidance"), azimuth, &azimuth_used);
+      check(!azimuth || azimuth_used, launch, "azimuth_deg",
+            "no guidance phase uses it (only angles and linear_tangent phases without their own azimuth_deg do)");
       check_explicit_liftoff_mass(r.sub("vehicle"), sc.vehicle);
       if (r.has("design")) {
         sc.design = read_design(r.sub("design"), r.sub("vehicle"), sc);
