@@ -18,6 +18,7 @@
 #include "optimise/problem.hpp"
 #include "scenario/load.hpp"
 #include "scenario/scenario_test_util.hpp"
+#include "support/bad_input.hpp"
 
 namespace trajopt {
 namespace {
@@ -193,16 +194,7 @@ TEST(PathLimits, BadLimitsAreRejectedWithFileLineAndKeyByCheckAndRun) {
       {lunar, "target:\n  min_altitude_m: .inf\n", "target.min_altitude_m", "must be finite, found '.inf'", 3},
       {lunar, "target:\n  max_dynamic_pressure_pa: -1\n", "target.max_dynamic_pressure_pa", "must be > 0, found -1", 3},
   };
-  for (const auto& b : table) {
-    for (const std::string cmd : {"check", "run"}) {
-      scenario::testing::TempDir cwd, logs;
-      cwd.write("s.yaml", "include: " + b.include + "\n" + b.body);
-      const auto r = scenario::testing::run_in(cwd.dir(), cmd + " s.yaml" + (cmd == "check" ? "" : " --quiet --out out"), logs);
-      EXPECT_EQ(r.code, 2) << cmd << " " << b.key << ": " << r.err;
-      EXPECT_EQ(r.err, "trajopt " + cmd + ": s.yaml:" + std::to_string(b.line) + ": " + b.key + ": " + b.message + "\n");
-      EXPECT_FALSE(std::filesystem::exists(cwd.dir() / "out")) << cmd << " " << b.key;
-    }
-  }
+  for (const auto& b : table) testing::expect_check_and_run_reject(b.include, b.body, b.line, b.key, b.message);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "mission/program_problem.hpp"
 #include "scenario/load.hpp"
 #include "scenario/scenario_test_util.hpp"
+#include "support/bad_input.hpp"
 
 namespace trajopt {
 namespace {
@@ -68,16 +69,7 @@ TEST(LaunchAzimuth, UnusedOrOutOfRangeIsABadInput) {
       {baseline, "launch:\n  azimuth_deg: 45\n", "launch.azimuth_deg",
        "used by the guidance phases of explicit mode (parameter mode steers by psi_T1, psi_T2)", 3},
   };
-  for (const auto& b : table) {
-    for (const std::string cmd : {"check", "run"}) {
-      scenario::testing::TempDir cwd, logs;
-      cwd.write("s.yaml", "include: " + b.file + "\n" + b.body);
-      const auto r = scenario::testing::run_in(cwd.dir(), cmd + " s.yaml" + (cmd == "check" ? "" : " --quiet --out out"), logs);
-      EXPECT_EQ(r.code, 2) << cmd << " " << b.message << ": " << r.err;
-      EXPECT_EQ(r.err, "trajopt " + cmd + ": s.yaml:" + std::to_string(b.line) + ": " + b.key + ": " + b.message + "\n");
-      EXPECT_FALSE(std::filesystem::exists(cwd.dir() / "out"));
-    }
-  }
+  for (const auto& b : table) testing::expect_check_and_run_reject(b.file, b.body, b.line, b.key, b.message);
 }
 
 }  // namespace
