@@ -9,6 +9,7 @@
 // the same right-hand side, f and ḟ are evaluated at each, and the extremum is located on the
 // Hermite cubics of those short sub-intervals. Kinks (ḟ jumps at staging or thrust changes) are
 // always interval ends, where f itself is exact.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -31,10 +32,15 @@ struct PathSample {
 class RunningExtremum {
  public:
   explicit RunningExtremum(double sign = 1.0) : sign_(sign) {}
+  double sign() const { return sign_; }
   void offer(double t, double f) {
     if (std::isfinite(f) && (!best_.known() || sign_ * f > sign_ * best_.value)) best_ = {f, t};
   }
   const Extremum& extremum() const { return best_; }
+  // Whether a value within `slack` of v could still replace the extremum so far.
+  bool could_improve(double v, double slack) const {
+    return !best_.known() || sign_ * v + slack > sign_ * best_.value;
+  }
 
  private:
   double sign_;
@@ -92,9 +98,18 @@ template <int N, int K, class Rhs, class Sample>
 void locate_interior_extrema(double t0, const std::array<double, N>& x0, const std::array<PathSample, K>& p0, double t1,
                              const std::array<PathSample, K>& p1, const std::array<RunningExtremum*, K>& track,
                              const Rhs& rhs, const Sample& sample) {
+  // Re-fly only where the cubic's interior extremum, allowed to be off by once more its bump
+  // beyond the end values, could replace the extremum so far: a bump far below the running
+  // maximum (q wiggling near 0 on a coast) costs nothing.
   bool any = false;
-  for (int k = 0; k < K; ++k)
-    if (track[k] && offer_hermite_interior(t0, p0[k], t1, p1[k], nullptr)) any = true;
+  for (int k = 0; k < K && !any; ++k) {
+    if (!track[k]) continue;
+    RunningExtremum local(track[k]->sign());
+    if (!offer_hermite_interior(t0, p0[k], t1, p1[k], &local)) continue;
+    const double v = local.extremum().value;
+    const double end = track[k]->sign() > 0 ? std::max(p0[k].f, p1[k].f) : std::min(p0[k].f, p1[k].f);
+    any = track[k]->could_improve(v, std::abs(v - end) + 1e-12 * std::abs(v));
+  }
   if (!any) return;
   const double h = (t1 - t0) / refine_steps;
   std::array<double, N> x = x0, k1{}, k2{}, k3{}, k4{}, xs{};
