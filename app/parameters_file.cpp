@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -10,7 +9,6 @@
 
 #include "mission/ascent_evaluation.hpp"
 #include "output/csv.hpp"
-#include "scenario/load.hpp"
 #include "scenario/text_file.hpp"
 
 namespace trajopt::app {
@@ -56,7 +54,6 @@ std::vector<ParameterValue> read_parameters_file(const std::string& path) {
 
 void apply_parameter_values(const scenario::Scenario& s, const std::vector<ParameterValue>& rows,
                             const std::string& path, std::vector<double>& values, double& reserve) {
-  const auto& names = scenario::ascent_parameter_names();
   for (const auto& row : rows) {
     if (row.name == mission::reserve_parameter_name) {
       if (!(row.value >= 0.0))
@@ -64,18 +61,18 @@ void apply_parameter_values(const scenario::Scenario& s, const std::vector<Param
       reserve = row.value;
       continue;
     }
-    const auto it = std::find(names.begin(), names.end(), row.name);
-    if (it == names.end())
+    const std::optional<scenario::AscentParameter> id = scenario::ascent_parameter_named(row.name);
+    if (!id)
       throw std::runtime_error(fmt::format("{}:{}: unknown parameter '{}' (expected one of the scenario's "
                                            "ascent_parameters or {})",
                                            path, row.line, row.name, mission::reserve_parameter_name));
     // An active parameter must lie in the scenario's design space (a fixed one may be set freely).
-    const scenario::Parameter* p = s.parameter(row.name);
+    const scenario::Parameter* p = s.parameter(*id);
     if (p && p->active && !(row.value >= p->lower && row.value <= p->upper))
       throw std::runtime_error(fmt::format("{}:{}: {}: {} is outside the scenario's bounds [{}, {}] "
                                            "(ascent_parameters.{}.lower/upper)",
                                            path, row.line, row.name, row.value, p->lower, p->upper, row.name));
-    values[static_cast<std::size_t>(it - names.begin())] = row.value;
+    values[scenario::index(*id)] = row.value;
   }
 }
 

@@ -197,7 +197,10 @@ int run_optimise(const RunOptions& o) {
       const mission::AscentProblem check(sc);
       shown = optimise::ObjectiveDisplay{"GLOM", mission::AscentProblem::objective_scale_kg, "kg"};
     }
-  } catch (const std::exception& e) {  // ScenarioError (file:line: key message) or invalid_argument
+  } catch (const std::invalid_argument& e) {  // a valid scenario that is not an optimisation problem
+    fmt::print(stderr, "trajopt run: {}: {}\n", o.common.scenario, e.what());
+    return exit_usage;
+  } catch (const std::exception& e) {  // ScenarioError (file:line: key message)
     std::string msg = e.what();
     const std::string as_set = "--set optimiser.seed=" + o.seed + ":";
     if (!o.seed.empty() && msg.rfind(as_set, 0) == 0) msg = "--seed " + o.seed + ":" + msg.substr(as_set.size());

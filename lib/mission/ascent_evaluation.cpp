@@ -184,11 +184,10 @@ std::vector<output::ParameterRow> parameter_rows(const scenario::Scenario& s,
                                                  const std::vector<double>& params,
                                                  double reserve_kg) {
   std::vector<output::ParameterRow> rows;
-  const auto& names = scenario::ascent_parameter_names();
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const auto* p = s.parameter(names[i]);
-    rows.push_back({names[i], params[i], p ? p->lower : params[i], p ? p->upper : params[i],
-                    scenario::ascent_parameter_unit(names[i]), p && p->active});
+  for (const auto& d : scenario::ascent_parameter_table) {
+    const double v = params[scenario::index(d.id)];
+    const auto* p = s.parameter(d.id);
+    rows.push_back({std::string(d.name), v, p ? p->lower : v, p ? p->upper : v, std::string(d.unit), p && p->active});
   }
   rows.push_back({reserve_parameter_name, reserve_kg, 0.0, scenario::unbounded, "kg", true});
   return rows;

@@ -59,8 +59,8 @@ AscentEvaluation evaluate_ascent(const scenario::Scenario& s, const std::vector<
 // already descending ("burnout+...+apoapsis+insertion").
 bool ends_with_insertion(const std::string& event_name);
 
-// parameters.csv rows: the 14 seed parameters (scenario bounds, units, active flags) and the
-// insertion reserve.
+// parameters.csv rows: the ascent parameters in seed order (scenario bounds, units, active flags)
+// and the insertion reserve.
 std::vector<output::ParameterRow> parameter_rows(const scenario::Scenario& s,
                                                  const std::vector<double>& params,
                                                  double reserve_kg);

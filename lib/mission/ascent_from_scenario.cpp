@@ -9,7 +9,6 @@
 #include "models/propulsion.hpp"
 #include "models/vehicle.hpp"
 #include "scenario/element_model.hpp"
-#include "scenario/load.hpp"
 
 namespace trajopt::mission {
 namespace {
@@ -254,28 +253,23 @@ ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s) {
 }
 
 std::vector<double> nominal_parameters(const scenario::Scenario& s) {
+  if (s.ascent_parameters.size() != scenario::ascent_parameter_count)
+    throw std::invalid_argument("not a parameter-mode scenario (ascent_parameters)");
   std::vector<double> v;
-  for (const auto& name : scenario::ascent_parameter_names()) {
-    const auto* p = s.parameter(name);
-    if (!p) throw std::invalid_argument("missing ascent parameter " + name);
-    v.push_back(p->value);
-  }
+  for (const auto& p : s.ascent_parameters) v.push_back(p.value);
   return v;
 }
 
 ode::AscentConfig ascent_config_from_parameters(const scenario::Scenario& s,
                                                 const std::vector<double>& v,
                                                 double initial_mass_kg) {
-  const auto& names = scenario::ascent_parameter_names();
-  if (v.size() != names.size()) throw std::invalid_argument("ascent parameters: wrong count");
+  if (v.size() != scenario::ascent_parameter_count) throw std::invalid_argument("ascent parameters: wrong count");
   if (s.vehicle.stages.size() != 2) throw std::invalid_argument("parameter mode needs exactly 2 stages");
-  auto P = [&](const char* n) {
-    const auto it = std::find(names.begin(), names.end(), n);
-    return v[static_cast<std::size_t>(it - names.begin())];
-  };
-  const double t_v = P("t_v"), t_T1 = P("t_T1"), T_T1 = P("T_T1"), eps_T1 = P("eps_T1"),
-               psi_T1 = P("psi_T1"), t_1 = P("t_1"), t_c1 = P("t_c1"), t_2 = P("t_2"),
-               t_T2 = P("t_T2"), eps_T2 = P("eps_T2"), T_T2 = P("T_T2"), a = P("a"), e = P("e");
+  using P = scenario::AscentParameter;
+  auto at = [&](P p) { return v[scenario::index(p)]; };
+  const double t_v = at(P::t_v), t_T1 = at(P::t_T1), T_T1 = at(P::T_T1), eps_T1 = at(P::eps_T1),
+               psi_T1 = at(P::psi_T1), t_1 = at(P::t_1), t_c1 = at(P::t_c1), t_2 = at(P::t_2),
+               t_T2 = at(P::t_T2), eps_T2 = at(P::eps_T2), T_T2 = at(P::T_T2), a = at(P::a), e = at(P::e);
   ode::AscentConfig c;
   apply_environment(s, c);
   const double t2s = t_1 + t_c1;

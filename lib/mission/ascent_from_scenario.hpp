@@ -2,8 +2,8 @@
 // Scenario (validated plain structs) → AscentConfig (the ODE's plain configuration).
 //
 // Explicit mode (burns + guidance.phases in the scenario) maps one to one.
-// Parameter mode (the 14 ascent parameters of docs/formulation.md §1) builds the phase
-// structure from a parameter vector (values in ascent_parameter_names() order):
+// Parameter mode (the ascent parameters of docs/formulation.md §1) builds the phase structure
+// from a parameter vector (values in seed order, indexed by scenario::index(AscentParameter)):
 //   vertical_rise  [0, t_v)              thrust along Up
 //   control_1      [t_v, t_v + t_T1)     thrust at ε_T1 off the vertical, azimuth ψ_T1 from north,
 //                                        thrust T_T1. During the rise V_G is vertical, so the
@@ -29,7 +29,7 @@ namespace trajopt::mission {
 // layer cannot see (the ODE validates the rest).
 ode::AscentConfig ascent_config_explicit(const scenario::Scenario& s);
 
-// Kind ascent, parameter mode; `values` holds the 14 parameters in seed order, and
+// Kind ascent, parameter mode; `values` holds the ascent parameters in seed order, and
 // `initial_mass_kg` is the lift-off mass (the problem computes it from the loaded propellant).
 ode::AscentConfig ascent_config_from_parameters(const scenario::Scenario& s,
                                                 const std::vector<double>& values,

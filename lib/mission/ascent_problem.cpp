@@ -16,11 +16,6 @@
 namespace trajopt::mission {
 namespace {
 
-std::size_t index_of(const std::string& name) {
-  const auto& names = scenario::ascent_parameter_names();
-  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-}
-
 // Names of the constraint records, in the order of the eq and ineq values.
 const char* const constraint_record_names[] = {"coast_apoapsis_altitude", "insertion_propellant", "inclination_max",
                                                "inclination_min",         "launch_angle",         "insertion_radial_velocity",
@@ -64,31 +59,30 @@ AscentProblem::AscentProblem(scenario::Scenario s) : s_(std::move(s)) {
   if (s_.kind != scenario::Kind::ascent || !s_.parameter_mode())
     throw std::invalid_argument("the optimisation problem needs an ascent scenario in parameter mode (ascent_parameters) "
                                 "or in program mode (burns, guidance and a design section)");
+  // The loader has checked the rest (scenario/load.cpp): two stages, a target, every parameter
+  // with finite bounds, an active eps_T1's lower bound within the launch constraint.
   if (!s_.target) throw std::invalid_argument("the optimisation problem needs a target");
   if (s_.vehicle.stages.size() != 2) throw std::invalid_argument("parameter mode needs exactly 2 stages");
-  const auto& names = scenario::ascent_parameter_names();
-  eps_t1_index_ = index_of("eps_T1");
-  i_index_ = index_of("i");
+  if (s_.ascent_parameters.size() != scenario::ascent_parameter_count)
+    throw std::invalid_argument("parameter mode needs every ascent parameter");
   const double max_tilt = s_.target->max_launch_angle_from_vertical_deg;
 
   noise_factor_ = mission::fd_noise_factor(s_.integrator, s_.optimiser.gradient);
 
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    const scenario::Parameter* p = s_.parameter(names[k]);
-    if (!p) throw std::invalid_argument("missing ascent parameter " + names[k]);
-    if (!p->active) continue;
-    double lo = p->lower, hi = p->upper;
-    if (k == eps_t1_index_) {
+  for (const scenario::Parameter& p : s_.ascent_parameters) {
+    if (!p.active) continue;
+    double lo = p.lower, hi = p.upper;
+    if (p.id == scenario::AscentParameter::eps_T1) {
       if (lo > max_tilt)
         throw std::invalid_argument("ascent_parameters.eps_T1.lower exceeds target.max_launch_angle_from_vertical_deg");
       hi = std::min(hi, max_tilt);
     }
     if (!std::isfinite(lo) || !std::isfinite(hi))
-      throw std::invalid_argument("ascent_parameters." + names[k] + ": an active parameter needs finite bounds");
-    active_.push_back(k);
+      throw std::invalid_argument("ascent_parameters." + std::string(p.name()) + ": an active parameter needs finite bounds");
+    active_.push_back(p.id);
     lower_.push_back(lo);
     upper_.push_back(hi);
-    scale_.push_back(p->scale * noise_factor_);
+    scale_.push_back(p.scale * noise_factor_);
   }
   // Reserve: [0, dry mass at insertion]; its typical magnitude a few kg.
   const double m_dry = dry_mass_at_insertion(s_);
@@ -100,7 +94,7 @@ AscentProblem::AscentProblem(scenario::Scenario s) : s_(std::move(s)) {
 
 std::vector<std::string> AscentProblem::variable_names() const {
   std::vector<std::string> v;
-  for (std::size_t k : active_) v.push_back(scenario::ascent_parameter_names()[k]);
+  for (const scenario::AscentParameter k : active_) v.emplace_back(scenario::info(k).name);
   v.push_back(reserve_parameter_name);
   return v;
 }
@@ -112,13 +106,13 @@ std::vector<std::string> AscentProblem::constraint_names() const {
 
 std::vector<double> AscentProblem::parameters(const double* x) const {
   std::vector<double> v = nominal_parameters(s_);
-  for (std::size_t j = 0; j < active_.size(); ++j) v[active_[j]] = x[j];
+  for (std::size_t j = 0; j < active_.size(); ++j) v[scenario::index(active_[j])] = x[j];
   return v;
 }
 
 std::vector<double> AscentProblem::point(const std::vector<double>& params, double reserve) const {
   std::vector<double> x(dimension());
-  for (std::size_t j = 0; j < active_.size(); ++j) x[j] = params[active_[j]];
+  for (std::size_t j = 0; j < active_.size(); ++j) x[j] = params[scenario::index(active_[j])];
   x.back() = reserve;
   for (std::size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], lower_[j], upper_[j]);
   return x;
@@ -145,7 +139,8 @@ std::vector<ConstraintRecord> AscentProblem::constraint_records(const double* x,
   const std::vector<double> p = parameters(x);
   const auto& t = *s_.target;
   const double tol = s_.optimiser.constraint_tolerance, radius_km = s_.body.radius_m / apoapsis_unit_m;
-  const double i_target = p[i_index_], di = ev.final_inclination_deg - i_target;
+  const double eps_t1 = p[scenario::index(scenario::AscentParameter::eps_T1)];
+  const double i_target = p[scenario::index(scenario::AscentParameter::i)], di = ev.final_inclination_deg - i_target;
   const double max_tilt = t.max_launch_angle_from_vertical_deg;
   const bool known = ev.constraints_known();
   // The normalised values are exactly those the solver has always seen (rounding included).
@@ -158,7 +153,7 @@ std::vector<ConstraintRecord> AscentProblem::constraint_records(const double* x,
        di - t.inclination_tolerance_deg, known},
       {"", R::at_least, ev.final_inclination_deg, i_target - t.inclination_tolerance_deg, tol, "deg",
        -di - t.inclination_tolerance_deg, known},
-      {"", R::at_most, p[eps_t1_index_], max_tilt, tol, "deg", p[eps_t1_index_] - max_tilt, true},
+      {"", R::at_most, eps_t1, max_tilt, tol, "deg", eps_t1 - max_tilt, true},
       {"", R::at_least, radial_velocity(ev), 0.0, tol, "m/s", -radial_velocity(ev), known}};
   if (has_q_limit())
     c.push_back({"", R::at_most, ev.max_dynamic_pressure_pa, *t.max_dynamic_pressure_pa, tol * dynamic_pressure_unit_pa,
@@ -246,8 +241,8 @@ bool AscentProblem::gradient(const double* x, optimise::Gradient& out) const {
     out.jacobian.assign(m * n, 0.0);
     for (std::size_t j = 0; j < n; ++j) {
       const bool is_reserve = j + 1 == n;
-      const double di = !is_reserve && active_[j] == i_index_ ? 1.0 : 0.0;      // d i_target
-      const double de = !is_reserve && active_[j] == eps_t1_index_ ? 1.0 : 0.0;  // d eps_T1
+      const double di = !is_reserve && active_[j] == scenario::AscentParameter::i ? 1.0 : 0.0;       // d i_target
+      const double de = !is_reserve && active_[j] == scenario::AscentParameter::eps_T1 ? 1.0 : 0.0;  // d eps_T1
       out.objective[j] = d.glom_kg[j] / objective_scale_kg;
       // rows in the order of evaluation_of: eq[0], then ineq[0..4]
       const double rows[] = {(d.coast_apoapsis_radius_m[j] - d.target_periapsis_radius_m[j]) / apoapsis_unit_m,
@@ -268,8 +263,8 @@ std::vector<output::ParameterRow> AscentProblem::parameter_rows(const double* x)
   const std::vector<double> p = parameters(x);
   std::vector<output::ParameterRow> rows = mission::parameter_rows(s_, p, reserve_kg(x));
   for (std::size_t j = 0; j < active_.size(); ++j) {
-    rows[active_[j]].lower = lower_[j];
-    rows[active_[j]].upper = upper_[j];
+    rows[scenario::index(active_[j])].lower = lower_[j];
+    rows[scenario::index(active_[j])].upper = upper_[j];
   }
   rows.back().lower = lower_.back();
   rows.back().upper = upper_.back();

@@ -2,7 +2,7 @@
 // The lowest-GLOM MAV ascent as an optimise::Problem (docs/formulation.md §2–§3).
 //
 // Variables x: the ACTIVE ascent parameters (scenario ascent_parameters with active: true, in
-// seed order, ascent_parameter_names()) followed by the insertion reserve [kg] (stage-2
+// seed order, scenario/ascent_parameters.hpp) followed by the insertion reserve [kg] (stage-2
 // propellant kept for the impulsive insertion burn). Fixed parameters keep their value.
 // Bounds: the scenario's; eps_T1 (the tilt of the first control phase from the vertical, by
 // construction of ascent_from_scenario.hpp) is also bounded above by the launch constraint
@@ -102,10 +102,10 @@ class AscentProblem final : public optimise::Problem {
   // constraints (eq first, then ineq), for logs and tests.
   std::vector<std::string> variable_names() const;
   std::vector<std::string> constraint_names() const;
-  // Index of each active parameter in the seed-order vector.
-  const std::vector<std::size_t>& active_indices() const { return active_; }
+  // The active parameters, in seed order.
+  const std::vector<scenario::AscentParameter>& active_parameters() const { return active_; }
 
-  // The 14 seed-order parameter values at x (fixed ones at their value) and the reserve.
+  // The seed-order parameter values at x (fixed ones at their value) and the reserve.
   std::vector<double> parameters(const double* x) const;
   double reserve_kg(const double* x) const { return x[active_.size()]; }
   // x from a seed-order parameter vector and a reserve (values clipped to the bounds).
@@ -122,7 +122,7 @@ class AscentProblem final : public optimise::Problem {
   // value, target, tolerance and unit; a non-finite value makes it unknown.
   std::vector<ConstraintRecord> constraint_records(const double* x, const AscentEvaluation& ev) const;
 
-  // parameters.csv rows at x: the 14 parameters with their effective bounds and active
+  // parameters.csv rows at x: every ascent parameter with their effective bounds and active
   // flags, then the reserve.
   std::vector<output::ParameterRow> parameter_rows(const double* x) const;
 
@@ -142,9 +142,8 @@ class AscentProblem final : public optimise::Problem {
     ~TraceSlot();
   };
   scenario::Scenario s_;
-  std::vector<std::size_t> active_;
+  std::vector<scenario::AscentParameter> active_;
   std::vector<double> lower_, upper_, scale_;
-  std::size_t eps_t1_index_ = 0, i_index_ = 0;
   double noise_factor_ = 1.0;
   bool exact_gradients_ = false;
   mutable TraceSlot cache_;

@@ -69,14 +69,14 @@ bool config_values_at(const scenario::Scenario& s, const std::vector<double>& pa
 // d(config values)/d(variable k) for every variable: J[k][i]. The map is multi-linear in the
 // parameters (ascent_sensitivity.hpp), so the step only has to keep the structure.
 bool config_jacobian(const scenario::Scenario& s, const std::vector<double>& params, double reserve,
-                     const std::vector<std::size_t>& active, const ConfigValues& nominal,
+                     const std::vector<scenario::AscentParameter>& active, const ConfigValues& nominal,
                      std::vector<std::vector<double>>& J, std::string& why) {
   const std::size_t n = active.size() + 1;
   J.assign(n, std::vector<double>(nominal.v.size(), 0.0));
   for (std::size_t k = 0; k < n; ++k) {
     std::vector<double> p = params;
     double r = reserve;
-    double& xk = k < active.size() ? p[active[k]] : r;
+    double& xk = k < active.size() ? p[scenario::index(active[k])] : r;
     const double x0 = xk, h = 1e-4 * std::max(1.0, std::abs(x0));
     ConfigValues up, down;
     xk = x0 + h;
@@ -182,7 +182,7 @@ bool close(double a, double b, double rel) { return std::abs(a - b) <= rel * std
 
 template <class T, int P>
 AscentSensitivities sensitivities_with(const scenario::Scenario& s, const std::vector<double>& params, double reserve,
-                                       const std::vector<std::size_t>& active, const AscentEvaluation& ev,
+                                       const std::vector<scenario::AscentParameter>& active, const AscentEvaluation& ev,
                                        const integrators::Trace<Sys>& trace) {
   using D = Dual<P>;
   AscentSensitivities out;
@@ -261,7 +261,7 @@ AscentSensitivities sensitivities_with(const scenario::Scenario& s, const std::v
 
 template <int P>
 AscentSensitivities sensitivities_for(const scenario::Scenario& s, const std::vector<double>& params, double reserve,
-                                      const std::vector<std::size_t>& active, const AscentEvaluation& ev,
+                                      const std::vector<scenario::AscentParameter>& active, const AscentEvaluation& ev,
                                       const integrators::Trace<Sys>& trace) {
   namespace rk = integrators::rk;
   switch (s.integrator.method) {
@@ -290,7 +290,7 @@ std::string sensitivities_unavailable(const scenario::Scenario& s) {
 }
 
 AscentSensitivities ascent_sensitivities(const scenario::Scenario& s, const std::vector<double>& params, double reserve_kg,
-                                         const std::vector<std::size_t>& active, const AscentEvaluation& ev,
+                                         const std::vector<scenario::AscentParameter>& active, const AscentEvaluation& ev,
                                          const integrators::Trace<Sys>& trace) {
   AscentSensitivities out;
   out.reason = sensitivities_unavailable(s);

@@ -38,7 +38,7 @@ AscentEvaluation evaluate_ascent_traced(const scenario::Scenario& s, const std::
 // groups, thrust tables, a dynamic-pressure limit, angle programmes that are not constant.
 std::string sensitivities_unavailable(const scenario::Scenario& s);
 
-// Derivatives along the variables: the parameters `active` (seed-order indices) followed by the
+// Derivatives along the variables: the parameters `active` followed by the
 // insertion reserve. Each vector has one entry per variable.
 struct AscentSensitivities {
   bool ok = false;
@@ -51,7 +51,7 @@ struct AscentSensitivities {
 // evaluate_ascent_traced with the same arguments). Only an ascent that reached its insertion has
 // derivatives here.
 AscentSensitivities ascent_sensitivities(const scenario::Scenario& s, const std::vector<double>& params, double reserve_kg,
-                                         const std::vector<std::size_t>& active, const AscentEvaluation& ev,
+                                         const std::vector<scenario::AscentParameter>& active, const AscentEvaluation& ev,
                                          const integrators::Trace<ode::AscentSystem>& trace);
 
 }  // namespace trajopt::mission

@@ -186,9 +186,9 @@ std::string to_yaml(const Scenario& s) {
     if (!s.ascent_parameters.empty()) {
       o.line(0, "ascent_parameters:");
       for (const auto& p : s.ascent_parameters)
-        o.kv(1, p.name,
+        o.kv(1, std::string(p.name()),
              "{value: " + num(p.value) + ", lower: " + num(p.lower) + ", upper: " + num(p.upper) +
-                 ", active: " + (p.active ? "true" : "false") + ", unit: " + quote(p.unit) +
+                 ", active: " + (p.active ? "true" : "false") + ", unit: " + quote(std::string(p.unit())) +
                  ", scale: " + num(p.scale) + "}");
     }
     if (s.target && s.target->elements) {

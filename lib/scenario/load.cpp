@@ -12,6 +12,7 @@
 #include "output/csv.hpp"
 #include "scenario/text_file.hpp"
 #include "models/vehicle.hpp"
+#include "scenario/ascent_parameters.hpp"
 #include "scenario/element_model.hpp"
 #include "scenario/tree.hpp"
 
@@ -90,21 +91,6 @@ std::string_view to_string(Perturbation v) { return name_of(perturbation_names, 
 std::string_view to_string(Gradient v) { return name_of(gradient_names, v); }
 std::string_view to_string(StateRepresentation v) { return name_of(state_names, v); }
 std::string_view to_string(ThrustLaw v) { return name_of(thrust_law_names, v); }
-
-const std::vector<std::string>& ascent_parameter_names() {
-  static const std::vector<std::string> names{"t_v",  "t_T1", "T_T1",   "eps_T1", "psi_T1",
-                                              "t_1",  "t_c1", "t_2",    "t_T2",   "eps_T2",
-                                              "T_T2", "a",    "e",      "i"};
-  return names;
-}
-
-std::string ascent_parameter_unit(const std::string& n) {
-  if (n == "T_T1" || n == "T_T2") return "N";
-  if (n == "eps_T1" || n == "psi_T1" || n == "eps_T2" || n == "i") return "deg";
-  if (n == "a") return "m";
-  if (n == "e") return "1";
-  return "s";
-}
 
 // ------------------------------------------------------------------------ scalar readers ----
 
@@ -913,38 +899,41 @@ Target read_target(const Section& s, const Body& body) {
   return t;
 }
 
-// The physical domain of an ascent parameter, checked on value, lower and upper (in that order,
-// so a negative value with a still lower bound names the value). The model would otherwise fail
-// later without a key (negative times or thrusts: "ascent config: burns/phases ..."; e < 0:
-// target apoapsis below periapsis) or fly towards a meaningless target (e >= 1 is not an orbit,
-// a <= R lies inside the body). `at(field)` locates "value"/"lower"/"upper".
+// The physical domain of an ascent parameter (ascent_parameters.hpp), checked on value, lower and
+// upper (in that order, so a negative value with a still lower bound names the value). The model
+// would otherwise fail later without a key (negative times or thrusts: "ascent config: burns/phases
+// ..."; e < 0: target apoapsis below periapsis) or fly towards a meaningless target (e >= 1 is not
+// an orbit, a <= R lies inside the body). `at(field)` locates "value"/"lower"/"upper".
 template <class At>
 void check_parameter_domain(const Parameter& p, const Body& body, At at) {
   const std::pair<const char*, double> fields[] = {{"value", p.value}, {"lower", p.lower}, {"upper", p.upper}};
-  static const std::vector<std::string> times{"t_v", "t_T1", "t_1", "t_c1", "t_2", "t_T2"};
+  const ParameterDomain domain = info(p.id).domain;
   for (const auto& fx : fields) {
-    const char* field = fx.first;  // not a structured binding: clang 14 cannot capture those
-    const double x = fx.second;
-    auto bad = [&](const std::string& msg) {
-      const auto [pos, key] = at(field);
-      fail(pos, key, msg + ", found " + fmt_num(x));
-    };
-    if (std::find(times.begin(), times.end(), p.name) != times.end()) {
-      if (!(x >= 0)) bad("must be >= 0 (a time)");
-    } else if (p.name == "T_T1" || p.name == "T_T2") {
-      if (!(x >= 0)) bad("must be >= 0 (a thrust)");
-    } else if (p.name == "e") {
-      if (!(x >= 0 && x < 1)) bad("must be in [0, 1) (the eccentricity of the target orbit)");
-    } else if (p.name == "a") {
-      if (!(x > body.radius_m))
-        bad("must be > body.radius_m " + fmt_num(body.radius_m) + " (the semi-major axis of the target orbit)");
-    }
+    if (in_domain(domain, fx.second, body.radius_m)) continue;
+    const auto [pos, key] = at(fx.first);
+    fail(pos, key, domain_rule(domain, "body.radius_m " + fmt_num(body.radius_m)) + ", found " + fmt_num(fx.second));
   }
+}
+
+// The value of a parameter the scenario does not give.
+double default_value(ParameterDefault d, const Vehicle& v, const Body& body, const Target& target) {
+  const double rp = body.radius_m + target.periapsis_altitude_m, ra = body.radius_m + target.apoapsis_altitude_m;
+  switch (d) {
+    case ParameterDefault::required:
+    case ParameterDefault::zero: return 0;
+    case ParameterDefault::stage1_thrust: return v.stages[0].thrust_n;
+    case ParameterDefault::stage2_thrust: return v.stages[1].thrust_n;
+    case ParameterDefault::target_semi_major_axis: return 0.5 * (rp + ra);
+    case ParameterDefault::target_eccentricity: return (ra - rp) / (ra + rp);
+    case ParameterDefault::target_inclination: return target.inclination_deg;
+  }
+  return 0;
 }
 
 std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const Body& body,
                                        const std::optional<Target>& target) {
-  const auto& names = ascent_parameter_names();
+  std::vector<std::string> names;
+  for (const auto& d : ascent_parameter_table) names.emplace_back(d.name);
   s.allow(names);
   if (v.stages.size() != 2)
     fail(s.where(), s.path(),
@@ -955,23 +944,16 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
     fail(s.where(), "target.elements",
          "parameter mode targets periapsis/apoapsis altitude and inclination; target.elements needs explicit mode "
          "(burns, guidance and a design section)");
-  const double rp = body.radius_m + target->periapsis_altitude_m;
-  const double ra = body.radius_m + target->apoapsis_altitude_m;
-  std::map<std::string, double> defaults{
-      {"t_v", 0},  {"t_T1", 0},   {"T_T1", v.stages[0].thrust_n}, {"eps_T1", 0},
-      {"psi_T1", 0}, {"t_c1", 0}, {"t_T2", 0},   {"eps_T2", 0},
-      {"T_T2", v.stages[1].thrust_n}, {"a", 0.5 * (rp + ra)},  {"e", (ra - rp) / (ra + rp)},
-      {"i", target->inclination_deg}};
   std::vector<Parameter> out;
-  for (const auto& name : names) {
+  for (const auto& d : ascent_parameter_table) {
     Parameter p;
-    p.name = name;
-    p.unit = ascent_parameter_unit(name);
+    p.id = d.id;
+    const std::string name(d.name);
     const Node* n = s.get(name);
     const std::string key = s.key(name);
     if (!n) {
-      if (name == "t_1" || name == "t_2") s.missing(name);
-      p.value = p.lower = p.upper = defaults.at(name);
+      if (d.fallback == ParameterDefault::required) s.missing(name);
+      p.value = p.lower = p.upper = default_value(d.fallback, v, body, *target);
       p.active = false;
     } else if (n->is_scalar()) {  // shorthand: a fixed value
       p.value = p.lower = p.upper = to_finite(*n, key);
@@ -988,7 +970,8 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
       p.active = q.has("active") ? to_bool(q.require("active"), q.key("active")) : false;
       if (q.has("unit")) {
         const std::string u = q.str("unit");
-        check(u == p.unit, q, "unit", "the unit of " + name + " is '" + p.unit + "', found '" + u + "'");
+        check(u == d.unit, q, "unit",
+              "the unit of " + name + " is '" + std::string(d.unit) + "', found '" + u + "'");
       }
       check(p.lower <= p.upper, q, "upper",
             "lower bound " + fmt_num(p.lower) + " is greater than upper bound " + fmt_num(p.upper));
@@ -1008,19 +991,32 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
   }
   // t_1 / t_2 are the burn times of stages 1 / 2: none may outlast its stage's thrust table,
   // which gives no thrust after its last row.
+  const AscentParameter burn_times[] = {AscentParameter::t_1, AscentParameter::t_2};
   for (std::size_t k = 0; k < 2; ++k) {
     const auto& table = v.stages[k].thrust_table;
-    const char* name = k == 0 ? "t_1" : "t_2";
-    const auto it = std::find_if(out.begin(), out.end(), [&](const Parameter& p) { return p.name == name; });
-    if (table.empty() || it == out.end()) continue;
-    const double longest = it->active ? it->upper : it->value;
+    const Parameter& t = out[index(burn_times[k])];
+    const std::string name(t.name());
+    if (table.empty()) continue;
+    const double longest = t.active ? t.upper : t.value;
     if (longest > table.back().time_s) {
       const Node* n = s.get(name);
-      const Node* field = n && !n->is_scalar() ? Section(n, s.key(name), n->pos).get(it->active ? "upper" : "value") : nullptr;
-      fail(field ? field->pos : n->pos, s.key(name) + (field ? (it->active ? ".upper" : ".value") : ""),
+      const Node* field = n && !n->is_scalar() ? Section(n, s.key(name), n->pos).get(t.active ? "upper" : "value") : nullptr;
+      fail(field ? field->pos : n->pos, s.key(name) + (field ? (t.active ? ".upper" : ".value") : ""),
            "a stage-" + std::to_string(k + 1) + " burn of " + fmt_num(longest) + " s outlasts its thrust_table, which ends " +
                fmt_num(table.back().time_s) + " s after ignition (no thrust after its last row)");
     }
+  }
+  // eps_T1 tilts the first control phase from the vertical: the launch constraint bounds an
+  // active eps_T1 above by target.max_launch_angle_from_vertical_deg (docs/formulation.md §2).
+  const Parameter& tilt = out[index(AscentParameter::eps_T1)];
+  const double max_tilt = target->max_launch_angle_from_vertical_deg;
+  if (tilt.active && tilt.lower > max_tilt) {
+    const Node* n = s.get("eps_T1");
+    const Section q(n, s.key("eps_T1"), n->pos);
+    const char* field = q.has("lower") ? "lower" : "value";
+    fail(q.pos_of(field), q.key(field),
+         "lower bound " + fmt_num(tilt.lower) + " exceeds target.max_launch_angle_from_vertical_deg " +
+             fmt_num(max_tilt) + " (eps_T1 is the launch angle from the vertical)");
   }
   return out;
 }
@@ -1220,7 +1216,8 @@ Integrator read_integrator(const Section& s) {
   return x;
 }
 
-Optimiser read_optimiser(const Section& s, std::size_t n_active) {
+// n_active: the number of optimised parameters (parameter or program mode), else nullopt.
+Optimiser read_optimiser(const Section& s, std::optional<std::size_t> n_active) {
   s.allow({"local", "seed", "hops", "stop", "perturb", "perturbation", "chains", "max_evaluations",
            "max_wall_s", "xtol_rel", "ftol_rel", "constraint_tolerance", "local_max_evaluations",
            "gradients", "gradient"});
@@ -1245,10 +1242,10 @@ Optimiser read_optimiser(const Section& s, std::size_t n_active) {
     for (double p : o.perturb)
       check(p > 0 && p <= 1, s, "perturb",
             "must be in (0, 1] (a fraction of upper − lower), found " + fmt_num(p));
-    if (o.perturb.size() > 1 && n_active > 0)
-      check(o.perturb.size() == n_active, s, "perturb",
+    if (o.perturb.size() > 1 && n_active)
+      check(o.perturb.size() == *n_active, s, "perturb",
             "has " + std::to_string(o.perturb.size()) + " values but there are " +
-                std::to_string(n_active) + " active parameters");
+                std::to_string(*n_active) + " active parameters");
   }
   if (const Node* n = s.get("perturbation"))
     o.perturbation = to_enum(*n, s.key("perturbation"), perturbation_names, "perturbation");
@@ -1371,7 +1368,7 @@ Scenario scenario_from_tree(const Node& root) {
     sc.body = read_body(r.require_sub("body"));
   }
 
-  std::size_t n_active = 0;
+  std::optional<std::size_t> n_active;
   if (sc.kind == Kind::ascent) {
     sc.atmosphere = read_atmosphere(r.require_sub("atmosphere"));
     if (sc.atmosphere.model != AtmosphereModel::none || r.has("aerodynamics"))
@@ -1385,7 +1382,8 @@ Scenario scenario_from_tree(const Node& root) {
                     "burns and guidance phases, docs/formulation.md)");
       sc.ascent_parameters =
           read_parameters(r.sub("ascent_parameters"), sc.vehicle, sc.body, sc.target);
-      for (const auto& p : sc.ascent_parameters) n_active += p.active ? 1 : 0;
+      n_active = static_cast<std::size_t>(std::count_if(sc.ascent_parameters.begin(), sc.ascent_parameters.end(),
+                                                        [](const Parameter& p) { return p.active; }));
     } else {
       if (!r.has("burns")) fail(r.where(), "burns", "missing required section (or give ascent_parameters)");
       sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);

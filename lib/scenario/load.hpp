@@ -17,8 +17,4 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 struct Node;
 Scenario scenario_from_tree(const Node& root);
 
-// The 14 ascent parameter names in seed order and their units.
-const std::vector<std::string>& ascent_parameter_names();
-std::string ascent_parameter_unit(const std::string& name);
-
 }  // namespace trajopt::scenario

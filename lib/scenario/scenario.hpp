@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "scenario/ascent_parameters.hpp"
 #include "scenario/design.hpp"
 
 namespace trajopt::scenario {
@@ -194,18 +195,6 @@ struct Guidance {
   friend bool operator==(const Guidance&, const Guidance&) = default;
 };
 
-// One of the 14 ascent parameters (docs/formulation.md §1).
-struct Parameter {
-  std::string name;  // t_v t_T1 T_T1 eps_T1 psi_T1 t_1 t_c1 t_2 t_T2 eps_T2 T_T2 a e i
-  double value = 0;
-  double lower = 0;
-  double upper = 0;
-  bool active = false;
-  std::string unit;  // s, N, deg, m, 1 (fixed per name)
-  double scale = 1;  // typical magnitude for the optimiser's scaling (> 0)
-  friend bool operator==(const Parameter&, const Parameter&) = default;
-};
-
 // One orbital element to reach within ± tolerance (angles in degrees, compared modulo 360).
 struct ElementTarget {
   double value = 0;
@@ -370,7 +359,7 @@ struct Scenario {
   Vehicle vehicle;              // ascent only
   std::vector<Burn> burns;      // ascent, explicit mode (empty in parameter mode)
   Guidance guidance;            // ascent, explicit mode (empty in parameter mode)
-  std::vector<Parameter> ascent_parameters;  // ascent, parameter mode: all 14, seed order
+  std::vector<Parameter> ascent_parameters;  // ascent, parameter mode: one per AscentParameter, in its order
   std::optional<Target> target;              // required in parameter mode
   std::optional<Design> design;              // ascent, explicit mode: program mode (design.hpp)
   Propagation propagation;
@@ -383,10 +372,9 @@ struct Scenario {
   bool parameter_mode() const { return !ascent_parameters.empty(); }
   // Program mode: explicit mode with design variables (what `run` optimises there).
   bool program_mode() const { return design.has_value(); }
-  const Parameter* parameter(const std::string& n) const {
-    for (const auto& p : ascent_parameters)
-      if (p.name == n) return &p;
-    return nullptr;
+  // nullptr outside parameter mode.
+  const Parameter* parameter(AscentParameter p) const {
+    return index(p) < ascent_parameters.size() ? &ascent_parameters[index(p)] : nullptr;
   }
   friend bool operator==(const Scenario&, const Scenario&) = default;
 };

@@ -30,10 +30,8 @@ const std::string baseline = std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/mav_b
 
 sc::Scenario load(std::vector<std::string> sets = {}) { return sc::load_scenario(baseline, sets); }
 
-std::size_t seed_index(const std::string& name) {
-  const auto& n = sc::ascent_parameter_names();
-  return static_cast<std::size_t>(std::find(n.begin(), n.end(), name) - n.begin());
-}
+using P = sc::AscentParameter;
+using sc::index;
 
 // ---- Petrovic-LS eqs. 6.11–6.15 test vector through the elements::/models:: functions -----
 TEST(InsertionBurn, Seed001TestVector) {
@@ -57,7 +55,7 @@ TEST(AscentProblem, GlomIsPayloadInertsBurnedPropellantAndReserve) {
   std::vector<double> x = p.nominal_point();
   x.back() = 1.75;  // any reserve inside its bounds
   const auto params = p.parameters(x.data());
-  const double t1 = params[seed_index("t_1")], t2 = params[seed_index("t_2")];
+  const double t1 = params[index(P::t_1)], t2 = params[index(P::t_2)];
   // Typed from docs/model.md §9 / the scenario: 5300 N and 2700 N at Isp 328.6 s, g0 = 9.80665.
   const double mdot1 = 5300.0 / (9.80665 * 328.6), mdot2 = 2700.0 / (9.80665 * 328.6);
   const double glom = 5.0 + 25.0 + 20.0 + mdot1 * t1 + mdot2 * t2 + 1.75;
@@ -83,8 +81,8 @@ TEST(AscentProblem, InsertionConstraintsMatchTheRocketEquationAtTheApoapsisState
   const trajopt::Vec3<double> r{xa[0], xa[1], xa[2]}, v{xa[3], xa[4], xa[5]};
   // At the coast apoapsis the mass is payload + stage-2 inert + reserve (everything else burned).
   EXPECT_NEAR(xa[6], 5.0 + 20.0 + 2.0, 1e-9);
-  const double rp_target = s.parameter("a")->value * (1.0 - s.parameter("e")->value);
-  const double dv = trajopt::elements::insertion_delta_v(norm(r), norm(v), s.parameter("a")->value, s.body.mu_m3ps2);
+  const double rp_target = s.parameter(P::a)->value * (1.0 - s.parameter(P::e)->value);
+  const double dv = trajopt::elements::insertion_delta_v(norm(r), norm(v), s.parameter(P::a)->value, s.body.mu_m3ps2);
   const double dm = trajopt::models::propellant_for_delta_v(27.0, dv, 328.6);
   const opt::Evaluation e = p.evaluate(x.data());
   ASSERT_TRUE(e.ok) << e.reason;
@@ -100,7 +98,7 @@ TEST(AscentProblem, InsertionConstraintsMatchTheRocketEquationAtTheApoapsisState
   // The burn leaves the vehicle on the target orbit: a(1 − e) × a(1 + e) when the coast
   // apoapsis is at the target periapsis radius (here within the nominal's miss).
   EXPECT_NEAR(ev.final_apoapsis_altitude_m + ev.final_periapsis_altitude_m + 2 * s.body.radius_m,
-              2 * s.parameter("a")->value, 1e-3);
+              2 * s.parameter(P::a)->value, 1e-3);
 }
 
 // ---- the equality measures the coast apoapsis: Kepler from the burnout state --------------
@@ -113,7 +111,7 @@ TEST(AscentProblem, CoastAtTheTargetApoapsisGivesZeroEqualityViolation) {
   const auto ev0 = p0.ascent(x.data(), true);
   ASSERT_TRUE(ev0.reached_insertion) << ev0.failure;
   const auto params = p0.parameters(x.data());
-  const double t_burnout = params[seed_index("t_1")] + params[seed_index("t_c1")] + params[seed_index("t_2")];
+  const double t_burnout = params[index(P::t_1)] + params[index(P::t_c1)] + params[index(P::t_2)];
   const trajopt::output::TrajectoryRow* row = nullptr;
   for (const auto& r : ev0.propagation.trajectory)
     if (r.t_s == t_burnout && r.phase == "coast") row = &r;
@@ -123,7 +121,7 @@ TEST(AscentProblem, CoastAtTheTargetApoapsisGivesZeroEqualityViolation) {
   const double r_apo = trajopt::elements::apsides_from_state(rb, vb, s.body.mu_m3ps2).apoapsis_m;
   EXPECT_NEAR(ev0.coast_apoapsis_radius_m, r_apo, 1.0);  // drag above 330 km: < 1 m
   // Then: a target whose periapsis radius is exactly that apoapsis → zero violation.
-  const double e = s.parameter("e")->value;
+  const double e = s.parameter(P::e)->value;
   const double a_new = ev0.coast_apoapsis_radius_m / (1.0 - e);
   sc::Scenario s2 = load({"ascent_parameters.a=" + trajopt::output::format_double(a_new)});
   const AscentProblem p2(s2);
@@ -192,12 +190,12 @@ TEST(AscentProblem, UnreachableTargetGivesTheApoapsisMissAndAContinuedBurn) {
   ASSERT_FALSE(ev.reached_insertion);
   EXPECT_TRUE(ev.unreachable);
   EXPECT_NE(ev.failure.find("unreachable"), std::string::npos) << ev.failure;
-  const double a_target = p.scenario().parameter("a")->value, mu = p.scenario().body.mu_m3ps2;
+  const double a_target = p.scenario().parameter(P::a)->value, mu = p.scenario().body.mu_m3ps2;
   ASSERT_GT(ev.coast_apoapsis_radius_m, 2.0 * a_target);
   const opt::Evaluation e = p.evaluate(x.data());
   ASSERT_TRUE(e.ok) << e.reason;
   EXPECT_NEAR(e.eq[0], (ev.coast_apoapsis_radius_m - ev.target_periapsis_radius_m) / 1000.0, 1e-9);  // the miss, km
-  EXPECT_GT(e.eq[0], a_target * (1.0 + p.scenario().parameter("e")->value) / 1000.0);
+  EXPECT_GT(e.eq[0], a_target * (1.0 + p.scenario().parameter(P::e)->value) / 1000.0);
   // The continued burn, by hand from the state at the apoapsis (docs/formulation.md §3; Isp 328.6 s).
   const auto& xa = ev.propagation.pre_event_x;
   ASSERT_EQ(xa.size(), 7u);
@@ -363,8 +361,8 @@ TEST(AscentProblem, LaunchAngleBoundAndVariables) {
   // parameters.csv shows the effective bounds.
   const auto x = p.nominal_point();
   const auto rows = p.parameter_rows(x.data());
-  ASSERT_EQ(rows.size(), 15u);
-  EXPECT_EQ(rows[seed_index("eps_T1")].upper, 30.0);
+  ASSERT_EQ(rows.size(), sc::ascent_parameter_count + 1);
+  EXPECT_EQ(rows[index(P::eps_T1)].upper, 30.0);
   EXPECT_EQ(rows.back().name, "insertion_reserve_kg");
   EXPECT_TRUE(rows.back().active);
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "output/csv.hpp"
+#include "scenario/ascent_parameters.hpp"
 #include "support/slurp.hpp"
 #include "support/steps_csv.hpp"
 
@@ -138,9 +139,9 @@ TEST(RunCli, BaselineReachesTheTargetOrbit) {
   for (const auto& row : trajopt::output::parse_csv(slurp(out / "events.csv")).rows) event_times.push_back(std::stod(row[0]));
   trajopt::testing::expect_steps_tile_the_run(trajopt::output::parse_csv(slurp(out / "steps.csv")), 0.0,
                                               std::stod(fs_doc.rows[0][0]), event_times);
-  // parameters.csv: all 14 + the reserve; mbh_log.csv: one row per local solve.
+  // parameters.csv: every ascent parameter + the reserve; mbh_log.csv: one row per local solve.
   const auto params = trajopt::output::parse_csv(slurp(out / "parameters.csv"));
-  EXPECT_EQ(params.rows.size(), 15u);
+  EXPECT_EQ(params.rows.size(), trajopt::scenario::ascent_parameter_count + 1);
   const auto log = trajopt::output::parse_csv(slurp(out / "mbh_log.csv"));
   EXPECT_EQ(std::to_string(log.rows.size()), kv["local_solves"]);
 }

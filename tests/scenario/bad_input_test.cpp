@@ -331,6 +331,27 @@ const std::vector<Case>& cases() {
       {"parameter_mode_propellant_set", {{"p.yaml", "include: " + baseline + "\n"}}, "p.yaml",
        {"vehicle.stages.2.propellant_kg=30"}, "--set vehicle.stages.2.propellant_kg=30", 0,
        "vehicle.stages.2.propellant_kg", "not used in parameter mode"},
+      // Preconditions of `run` (the optimisation problem) are the loader's: an active eps_T1 whose
+      // lower bound exceeds the launch constraint, a perturb list that does not match the active
+      // parameters (none here: only the reserve is optimised).
+      {"launch_angle_below_eps_T1_lower_set", {{"p.yaml", "include: " + baseline + "\n"}}, "p.yaml",
+       {"target.max_launch_angle_from_vertical_deg=1", "ascent_parameters.eps_T1.lower=5"},
+       "--set ascent_parameters.eps_T1.lower=5", 0, "ascent_parameters.eps_T1.lower",
+       "lower bound 5 exceeds target.max_launch_angle_from_vertical_deg 1 (eps_T1 is the launch angle from the vertical)"},
+      {"launch_angle_below_eps_T1_lower",
+       {{"bad.yaml", "include: " + baseline +
+                         "\ntarget:\n  max_launch_angle_from_vertical_deg: 10\nascent_parameters:\n"
+                         "  eps_T1: {value: 20, lower: 15, upper: 35, active: true}\n"}},
+       "bad.yaml", {}, "bad.yaml", 5, "ascent_parameters.eps_T1.lower",
+       "lower bound 15 exceeds target.max_launch_angle_from_vertical_deg 10"},
+      {"perturb_list_without_active_parameters",
+       {{"bad.yaml", "include: " + baseline +
+                         "\nascent_parameters:\n  t_v: 3\n  t_T1: 20\n  eps_T1: 35\n  psi_T1: 47\n  t_1: 40\n"
+                         "  t_c1: 500\n  t_2: 30\noptimiser:\n  perturb: [0.1, 0.2]\n"}},
+       "bad.yaml", {}, "bad.yaml", 11, "optimiser.perturb", "has 2 values but there are 0 active parameters"},
+      {"parameter_inclination_out_of_range", {{"p.yaml", "include: " + baseline + "\n"}}, "p.yaml",
+       {"ascent_parameters.i=200"}, "--set ascent_parameters.i=200", 0, "ascent_parameters.i",
+       "must be in [0, 180] (the inclination of the target orbit), found 200"},
       {"kepler_end_time_conflict",
        {{"bad.yaml", "include: " + src + "/scenarios/verification/kepler.yaml\npropagation:\n  end_time_s: 10\n"}},
        "bad.yaml", {}, "bad.yaml", 3, "propagation.end_time_s", "ends after propagation.kepler.periods"},
@@ -376,6 +397,40 @@ TEST_P(BadInput, NamesFileLineAndKey) {
     prefix += ": ";
     if (!c.key.empty()) prefix += c.key + ": ";
     EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
+  }
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// `check` accepts exactly what `run` and `propagate` accept: each case stops all three with the
+// loader's message (file, line, key), exit 2, nothing on stdout and nothing written.
+TEST_P(BadInput, CheckRunAndPropagateRejectItAlike) {
+  const Case& c = GetParam();
+  TempDir t, logs;
+  t.write("base.yaml", base_yaml);
+  for (const auto& [name, content] : c.files) t.write(name, content);
+  std::string expected;
+  try {
+    (void)load_scenario(t.path(c.main), c.sets);
+  } catch (const ScenarioError& e) {
+    expected = e.what();
+  }
+  ASSERT_FALSE(expected.empty()) << c.name;
+  const std::set<std::string> before = trajopt::scenario::testing::listing(t.dir());
+  std::string sets;
+  for (const auto& s : c.sets) sets += " --set " + shell_quoted(s);
+  for (const std::string cmd : {"check", "run", "propagate"}) {
+    const std::string args =
+        cmd + " " + shell_quoted(t.path(c.main)) + sets + (cmd == "check" ? "" : " --quiet --threads 1 --out out");
+    const trajopt::scenario::testing::CliRun r = trajopt::scenario::testing::run_in(t.dir(), args, logs);
+    EXPECT_EQ(r.code, 2) << cmd << " " << c.name << ": " << r.err;
+    EXPECT_EQ(r.err, "trajopt " + cmd + ": " + expected + "\n") << cmd << " " << c.name;
+    EXPECT_EQ(r.out, "") << cmd << " " << c.name;
+    EXPECT_EQ(trajopt::scenario::testing::listing(t.dir()), before) << cmd << " " << c.name << " wrote files";
   }
 }
 

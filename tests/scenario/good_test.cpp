@@ -74,19 +74,19 @@ TEST(ScenarioGood, BaselineMatchesSpec) {
   EXPECT_EQ(s.optimiser.local, LocalSolver::slsqp);
   EXPECT_EQ(s.optimiser.seed, 1u);
   EXPECT_EQ(s.propagation.stop_at, StopAt::insertion);
-  // All 14 seed parameters, in seed order; a, e, i default to the target orbit.
-  ASSERT_EQ(s.ascent_parameters.size(), 14u);
-  EXPECT_EQ(s.ascent_parameters[0].name, "t_v");
-  EXPECT_EQ(s.ascent_parameters[13].name, "i");
+  // Every seed parameter, in seed order; a, e, i default to the target orbit.
+  ASSERT_EQ(s.ascent_parameters.size(), ascent_parameter_count);
+  EXPECT_EQ(s.ascent_parameters[0].name(), "t_v");
+  EXPECT_EQ(s.ascent_parameters[13].name(), "i");
   const double rp = 3396e3 + 460e3, ra = 3396e3 + 580e3;
-  EXPECT_DOUBLE_EQ(s.parameter("a")->value, (rp + ra) / 2);
-  EXPECT_DOUBLE_EQ(s.parameter("e")->value, (ra - rp) / (ra + rp));
-  EXPECT_EQ(s.parameter("i")->value, 45.0);
-  EXPECT_FALSE(s.parameter("a")->active);
-  EXPECT_EQ(s.parameter("T_T1")->unit, "N");
-  EXPECT_EQ(s.parameter("t_1")->lower, 40.0);
-  EXPECT_TRUE(s.parameter("t_1")->active);
-  EXPECT_EQ(s.parameter("t_1")->scale, 60.0);  // default scale = upper − lower
+  EXPECT_DOUBLE_EQ(s.parameter(AscentParameter::a)->value, (rp + ra) / 2);
+  EXPECT_DOUBLE_EQ(s.parameter(AscentParameter::e)->value, (ra - rp) / (ra + rp));
+  EXPECT_EQ(s.parameter(AscentParameter::i)->value, 45.0);
+  EXPECT_FALSE(s.parameter(AscentParameter::a)->active);
+  EXPECT_EQ(s.parameter(AscentParameter::T_T1)->unit(), "N");
+  EXPECT_EQ(s.parameter(AscentParameter::t_1)->lower, 40.0);
+  EXPECT_TRUE(s.parameter(AscentParameter::t_1)->active);
+  EXPECT_EQ(s.parameter(AscentParameter::t_1)->scale, 60.0);  // default scale = upper − lower
 }
 
 // Full-precision coefficients of docs/model.md §4.1, typed here independently of the config.
@@ -222,8 +222,8 @@ TEST(ScenarioGood, SetOverridesAfterIncludes) {
   EXPECT_EQ(s.integrator.tolerance, 1e-12);
   EXPECT_EQ(s.vehicle.stages[1].thrust_n, 2800.0);
   EXPECT_EQ(s.optimiser.seed, 42u);
-  EXPECT_EQ(s.parameter("t_2")->value, 60.0);
-  EXPECT_EQ(s.parameter("t_2")->lower, 10.0);  // the rest of the parameter is kept
+  EXPECT_EQ(s.parameter(AscentParameter::t_2)->value, 60.0);
+  EXPECT_EQ(s.parameter(AscentParameter::t_2)->lower, 10.0);  // the rest of the parameter is kept
   EXPECT_EQ(s.optimiser.perturb.size(), 7u);
   EXPECT_EQ(s.output.sample_step_s, 0.5);
   EXPECT_EQ(s.aerodynamics.cd_mach.size(), 2u);

@@ -57,7 +57,7 @@ Comparison compare(const AscentProblem& p, const std::vector<double>& x) {
     integ::Trace<trajopt::ode::AscentSystem> trace;
     const auto params = p.parameters(x.data());
     const auto ev = trajopt::mission::evaluate_ascent_traced(p.scenario(), params, p.reserve_kg(x.data()), false, trace);
-    const auto d = trajopt::mission::ascent_sensitivities(p.scenario(), params, p.reserve_kg(x.data()), p.active_indices(), ev, trace);
+    const auto d = trajopt::mission::ascent_sensitivities(p.scenario(), params, p.reserve_kg(x.data()), p.active_parameters(), ev, trace);
     EXPECT_TRUE(d.ok) << d.reason;
   }
   opt::Gradient g;
@@ -134,14 +134,13 @@ void expect_every_event_kind(const AscentProblem& p, const std::vector<double>& 
 
 std::vector<double> at(const AscentProblem& p, std::vector<std::pair<std::string, double>> values) {
   auto params = p.parameters(p.nominal_point().data());
-  const auto& names = sc::ascent_parameter_names();
   double reserve = p.nominal_point().back();
   for (const auto& [k, v] : values) {
     if (k == "reserve") {
       reserve = v;
       continue;
     }
-    params[static_cast<std::size_t>(std::find(names.begin(), names.end(), k) - names.begin())] = v;
+    params[sc::index(*sc::ascent_parameter_named(k))] = v;
   }
   return p.point(params, reserve);
 }

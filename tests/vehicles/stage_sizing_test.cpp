@@ -14,7 +14,7 @@ namespace trajopt {
 namespace {
 
 const std::string sizing = std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/mav_sizing.yaml";
-constexpr std::size_t t1_index = 5;  // seed order: t_v, t_T1, T_T1, eps_T1, psi_T1, t_1
+constexpr std::size_t t1_index = scenario::index(scenario::AscentParameter::t_1);
 
 struct Optimum {
   double glom_kg = 0, t1_s = 0;
