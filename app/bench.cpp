@@ -75,11 +75,12 @@ int bench_optimisations(const BenchOptions& o, const scenario::Scenario& sc,
   if (!rep.reference_feasible) kv.set("status", "reference_failed");
   if (rep.interrupted) kv.set("status", "interrupted");
   kv.set("mode", "run").set("reference", rep.reference);
-  kv.set("reference_feasible", rep.reference_feasible ? "true" : "false").set("reference_GLOM_kg", rep.reference_glom_kg);
+  kv.set("reference_feasible", rep.reference_feasible ? "true" : "false")
+      .set("reference_" + rep.objective + "_kg", rep.reference_objective_kg);
   kv.set("columns",
          "cpu_s = process CPU time of one whole optimisation; steps = propagations; rhs_evaluations = local "
          "solves; position/velocity_error = final state of the optimum vs the reference optimum; mass_error_kg = "
-         "|GLOM - reference GLOM|");
+         "|" + rep.objective + " - reference " + rep.objective + "|");
   kv.set("threads", static_cast<long long>(optimise::effective_threads(static_cast<unsigned>(o.common.threads),
                                                                          static_cast<unsigned>(sc.optimiser.chains))));
   kv.set("threads_requested", static_cast<long long>(o.common.threads));
