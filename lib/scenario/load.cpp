@@ -706,6 +706,21 @@ void check_explicit_liftoff_mass(const Section& s, const Vehicle& v) {
              " kg dropped); give initial_mass_kg or propellant_kg");
 }
 
+// Element groups ignite relative to their stage's first burn (mission/ascent_from_scenario.cpp):
+// a stage with element groups needs a burn.
+void check_element_groups_ignite(const Section& vehicle, const Vehicle& v, const std::vector<Burn>& burns) {
+  for (std::size_t i = 0; i < v.stages.size(); ++i) {
+    const int stage = static_cast<int>(i) + 1;
+    if (v.stages[i].element_groups.empty() ||
+        std::any_of(burns.begin(), burns.end(), [&](const Burn& b) { return b.stage == stage; }))
+      continue;
+    const auto items = to_list(vehicle.require("stages"), vehicle.key("stages"));
+    const Section st(&items[i], vehicle.key("stages") + "." + std::to_string(stage), items[i].pos);
+    fail(st.pos_of("element_groups"), st.key("element_groups"),
+         "stage " + std::to_string(stage) + " has element groups but no burn in burns ignites it");
+  }
+}
+
 std::vector<Burn> read_burns(const Node& list, const std::string& key, Vehicle& vehicle) {
   std::vector<Burn> burns;
   const auto items = to_list(list, key);
@@ -1387,6 +1402,7 @@ Scenario scenario_from_tree(const Node& root) {
     } else {
       if (!r.has("burns")) fail(r.where(), "burns", "missing required section (or give ascent_parameters)");
       sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);
+      check_element_groups_ignite(r.sub("vehicle"), sc.vehicle, sc.burns);
       sc.guidance = read_guidance(r.require_sub("guidance"));
       check_explicit_liftoff_mass(r.sub("vehicle"), sc.vehicle);
       if (r.has("design")) {

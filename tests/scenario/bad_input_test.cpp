@@ -352,6 +352,14 @@ const std::vector<Case>& cases() {
       {"parameter_inclination_out_of_range", {{"p.yaml", "include: " + baseline + "\n"}}, "p.yaml",
        {"ascent_parameters.i=200"}, "--set ascent_parameters.i=200", 0, "ascent_parameters.i",
        "must be in [0, 180] (the inclination of the target orbit), found 200"},
+      {"element_groups_on_a_stage_that_never_burns",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  payload_kg: 5\n  stages:\n"
+                     "    - {name: s1, inert_kg: 25, thrust_n: 5300, isp_s: 328.6}\n"
+                     "    - name: s2\n      inert_kg: 20\n      thrust_n: 2700\n      isp_s: 328.6\n"
+                     "      element_groups: [{name: b, thrust_n: 100, isp_s: 200, propellant_kg: 10, inert_kg: 5}]\n"
+                     "burns:\n  - {stage: 1, start_s: 0, duration_s: 70}\n"}},
+       "bad.yaml", {}, "bad.yaml", 10, "vehicle.stages.2.element_groups",
+       "stage 2 has element groups but no burn in burns ignites it"},
       {"kepler_end_time_conflict",
        {{"bad.yaml", "include: " + src + "/scenarios/verification/kepler.yaml\npropagation:\n  end_time_s: 10\n"}},
        "bad.yaml", {}, "bad.yaml", 3, "propagation.end_time_s", "ends after propagation.kepler.periods"},

@@ -1,8 +1,10 @@
 // `check` accepts exactly what `propagate` accepts: what the model layer would reject is rejected
-// by the loader, with file, line and key; what the loader accepts propagates (exit 0 or 1).
+// by the loader, with file, line and key; what the loader accepts propagates (exit 0 or 1). (The
+// whole bad-input table goes through check, run and propagate in bad_input_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <string>
 
 #include "scenario_test_util.hpp"
@@ -73,4 +75,15 @@ TEST(CheckAgreement, HugeThrustThatCheckAcceptsPropagates) {
   const CliRun p = run_in(cwd.dir(), "propagate " + src + "/scenarios/mav_baseline.yaml --quiet --out out" + set, logs);
   EXPECT_TRUE(p.code == 0 || p.code == 1) << p.code << ": " << p.err;
   EXPECT_EQ(p.err.find("must be > 0"), std::string::npos) << p.err;
+}
+
+TEST(CheckAgreement, RunNamesTheFileOfAScenarioThatIsNotAnOptimisationProblem) {
+  // Valid for check and propagate (explicit mode without a design): run has nothing to optimise.
+  TempDir cwd, logs;
+  EXPECT_EQ(run_in(cwd.dir(), "check " + v2, logs).code, 0);
+  const CliRun r = run_in(cwd.dir(), "run " + v2 + " --quiet --out out", logs);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("trajopt run: " + v2 + ": the optimisation problem needs an ascent scenario in parameter mode", 0), 0u)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(cwd.dir() / "out"));
 }
