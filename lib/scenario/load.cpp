@@ -647,7 +647,7 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
   const Node& list = s.require("stages");
   const auto items = to_list(list, s.key("stages"));
   if (items.empty()) fail(list.pos, s.key("stages"), "needs at least one stage");
-  double dry = v.payload_kg;
+  double dry = v.payload_kg, loaded = 0;
   bool has_groups = false;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
@@ -673,6 +673,10 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
     if (auto a = st.opt_num("reference_area_m2")) g.reference_area_m2 = non_negative(st, "reference_area_m2", *a);
     dry += g.inert_kg;
     for (const auto& e : g.element_groups) dry += e.count * e.inert_kg;
+    // Loaded for certain (mission/ascent_from_scenario.cpp explicit_initial_mass_kg): the given
+    // propellant_kg with its inert share, the element groups' propellant.
+    loaded += g.propellant_kg.value_or(0.0) * (1.0 + g.inert_per_propellant);
+    for (const auto& e : g.element_groups) loaded += e.count * e.propellant_kg;
     has_groups = has_groups || !g.element_groups.empty();
     v.stages.push_back(std::move(g));
   }
@@ -680,6 +684,9 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
     check(*v.initial_mass_kg >= dry, s, "initial_mass_kg",
           "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses " +
               fmt_num(dry) + (has_groups ? " (element groups included)" : ""));
+    check(*v.initial_mass_kg >= (dry + loaded) * (1 - 1e-9), s, "initial_mass_kg",
+          "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses + loaded propellant " +
+              fmt_num(dry + loaded) + " (propellant_kg and its inert_per_propellant share, element groups)");
     // Separations drop at most the inert masses of all stages but the last: something must remain.
     double dropped = 0;
     for (std::size_t i = 0; i + 1 < v.stages.size(); ++i) dropped += v.stages[i].inert_kg;

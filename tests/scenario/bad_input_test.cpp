@@ -253,6 +253,12 @@ const std::vector<Case>& cases() {
       {"initial_mass_below_dry",
        {{"bad.yaml", "include: base.yaml\nvehicle:\n  initial_mass_kg: 40\n"}}, "bad.yaml", {},
        "bad.yaml", 3, "vehicle.initial_mass_kg", "is less than payload + inert masses 50"},
+      {"initial_mass_below_dry_and_loaded_propellant",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  initial_mass_kg: 100\n  stages:\n"
+                     "    - {name: s1, inert_kg: 25, propellant_kg: 60, thrust_n: 5300, isp_s: 328.6}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 3, "vehicle.initial_mass_kg",
+       "initial_mass_kg 100 is less than payload + inert masses + loaded propellant 110"},
       {"name_not_a_folder_name", {{"bad.yaml", "include: base.yaml\nname: a/b\n"}}, "bad.yaml", {},
        "bad.yaml", 2, "name", "may contain only letters"},
       // name: one plain path component ("." and ".." pass the character check).
