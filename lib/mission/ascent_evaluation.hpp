@@ -64,8 +64,8 @@ AscentEvaluation evaluate_ascent(const scenario::Scenario& s, const std::vector<
 // max_acceleration_mps2 or min_altitude_m): the evaluation must track them.
 bool has_path_limits(const scenario::Scenario& s);
 
-// parameters.csv rows: the 14 seed parameters (scenario bounds, units, active flags) and the
-// insertion reserve.
+// parameters.csv rows: the ascent parameters in seed order (scenario bounds, units, active flags)
+// and the insertion reserve.
 std::vector<output::ParameterRow> parameter_rows(const scenario::Scenario& s,
                                                  const std::vector<double>& params,
                                                  double reserve_kg);
