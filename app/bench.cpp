@@ -13,7 +13,9 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "bench_lists.hpp"
 #include "commands.hpp"
+#include "machine_info.hpp"
 #include "mission/bench.hpp"
 #include "mission/bench_run.hpp"
 #include "optimise/mbh.hpp"
@@ -46,7 +48,7 @@ BenchTable collect(const std::vector<mission::BenchRow>& rows) {
 // Returns exit_ok, or exit_write_failed (after printing why) when the files cannot be written.
 int write_bench_files(const BenchOptions& o, const scenario::Scenario& sc, const BenchTable& t, int failed,
                        const char* cpu_clock, double wall0, output::KeyValueTable& kv, std::filesystem::path& out) {
-  const mission::MachineInfo mi = mission::machine_info();
+  const MachineInfo mi = machine_info();
   kv.set("settings", static_cast<long long>(t.rows.size())).set("failed_settings", static_cast<long long>(failed));
   kv.set("failures", t.failures);
   kv.set("repeats", o.repeat).set("warmup_runs", 1).set("cpu_clock", cpu_clock);
@@ -75,11 +77,12 @@ int bench_optimisations(const BenchOptions& o, const scenario::Scenario& sc,
   if (!rep.reference_feasible) kv.set("status", "reference_failed");
   if (rep.interrupted) kv.set("status", "interrupted");
   kv.set("mode", "run").set("reference", rep.reference);
-  kv.set("reference_feasible", rep.reference_feasible ? "true" : "false").set("reference_GLOM_kg", rep.reference_glom_kg);
+  kv.set("reference_feasible", rep.reference_feasible ? "true" : "false")
+      .set("reference_" + rep.objective + "_kg", rep.reference_objective_kg);
   kv.set("columns",
          "cpu_s = process CPU time of one whole optimisation; steps = propagations; rhs_evaluations = local "
          "solves; position/velocity_error = final state of the optimum vs the reference optimum; mass_error_kg = "
-         "|GLOM - reference GLOM|");
+         "|" + rep.objective + " - reference " + rep.objective + "|");
   kv.set("threads", static_cast<long long>(optimise::effective_threads(static_cast<unsigned>(o.common.threads),
                                                                          static_cast<unsigned>(sc.optimiser.chains))));
   kv.set("threads_requested", static_cast<long long>(o.common.threads));
@@ -107,9 +110,9 @@ int run_bench(const BenchOptions& o) {
   scenario::Scenario sc;
   std::vector<mission::BenchSetting> settings;
   try {
-    settings = mission::bench_settings({o.integrators, o.orders, o.tolerances, o.steps});
+    settings = mission::bench_settings(parse_bench_lists(o.integrators, o.orders, o.tolerances, o.steps));
     sc = scenario::load_scenario(o.common.scenario, o.common.sets);
-  } catch (const std::exception& e) {  // ScenarioError, BenchInputError
+  } catch (const std::exception& e) {  // ScenarioError, BenchListError
     fmt::print(stderr, "trajopt bench: {}\n", e.what());
     return exit_usage;
   }

@@ -1,5 +1,5 @@
 #pragma once
-// `run` with optimiser.refine: collocation (docs/formulation.md §10): the refinement of the best
+// `run` with optimiser.refine: collocation (docs/formulation.md §11): the refinement of the best
 // program-mode point, its result files and summary keys, and its derivative check.
 #include <functional>
 #include <vector>

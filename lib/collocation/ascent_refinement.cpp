@@ -287,7 +287,7 @@ AscentRefinement refine_ascent(const scenario::Scenario& s, const std::vector<do
                               std::remainder(az / constants::deg, 360.0)});
     }
     // The controls' quadratics sampled at 1/q_n of every interval: the piecewise-linear
-    // programme the re-propagation flies is within (h/q_n)²/8·|u''| of them (docs/formulation.md §10).
+    // programme the re-propagation flies is within (h/q_n)²/8·|u''| of them (docs/formulation.md §11).
     constexpr int q_n = 32;
     for (int k = 0; k < mesh.intervals(); ++k) {
       const double ta = t0 + mesh.tau[k] * (t1 - t0), tb = t0 + mesh.tau[k + 1] * (t1 - t0);

@@ -1,5 +1,5 @@
 #pragma once
-// Optimal-control refinement of a program-mode ascent (docs/formulation.md §10): the best
+// Optimal-control refinement of a program-mode ascent (docs/formulation.md §11): the best
 // design of the parametrised search, propagated, is the initial guess of a multiphase
 // Hermite–Simpson collocation problem over the same vehicle and phase structure with the thrust
 // direction (elevation, azimuth) free at every collocation point, solved by Ipopt with mesh

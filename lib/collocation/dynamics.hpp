@@ -1,6 +1,6 @@
 #pragma once
 // The right-hand side of one collocation phase, ẋ = f(t, x, u), with its exact Jacobian
-// (docs/formulation.md §10). Implementations evaluate a scalar-generic model once over dual
+// (docs/formulation.md §11). Implementations evaluate a scalar-generic model once over dual
 // numbers: the Jacobian is the derivative of the same code that gives f.
 #include <array>
 

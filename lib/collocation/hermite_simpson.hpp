@@ -1,5 +1,5 @@
 #pragma once
-// Hermite–Simpson collocation in separated form (docs/formulation.md §10): on an interval of
+// Hermite–Simpson collocation in separated form (docs/formulation.md §11): on an interval of
 // length h with node states x_a, x_b, midpoint state x_m and f = f(t, x, u) at the three points,
 //   Hermite:  x_m − (x_a + x_b)/2 − h/8 (f_a − f_b) = 0
 //   Simpson:  x_b − x_a − h/6 (f_a + 4 f_m + f_b) = 0.

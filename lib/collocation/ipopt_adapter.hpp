@@ -1,7 +1,7 @@
 #pragma once
 // Solves a collocation Nlp with Ipopt's sparse interface: triplet Jacobian from the pattern
 // computed once, the linear solver MUMPS, a limited-memory (L-BFGS) Hessian
-// (docs/formulation.md §10).
+// (docs/formulation.md §11).
 #include <string>
 #include <vector>
 

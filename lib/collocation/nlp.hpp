@@ -1,5 +1,5 @@
 #pragma once
-// The collocation problem as a sparse NLP (docs/formulation.md §10). Variables, scaled to O(1)
+// The collocation problem as a sparse NLP (docs/formulation.md §11). Variables, scaled to O(1)
 // by the problem's scales: for each phase and collocation point the states then the controls,
 // then the free boundary times. Constraint rows, in this order:
 //   per phase, per interval: n Hermite and n Simpson defects (divided by the state scales);

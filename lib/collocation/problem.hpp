@@ -1,5 +1,5 @@
 #pragma once
-// A multiphase optimal-control problem for direct collocation (docs/formulation.md §10).
+// A multiphase optimal-control problem for direct collocation (docs/formulation.md §11).
 //
 // Phase p runs from boundary time t_p to t_{p+1} (times fixed or free within bounds), with its
 // own dynamics and mesh; every phase has the same state and control dimensions. Linkage: the

@@ -1,5 +1,5 @@
 #pragma once
-// Mesh refinement (docs/formulation.md §10): solve, estimate every interval's relative local
+// Mesh refinement (docs/formulation.md §11): solve, estimate every interval's relative local
 // error (hermite_simpson.hpp), split the intervals above the tolerance — into 2 to 4 pieces by
 // how far above, as the local error falls like h⁴ — interpolate the solution onto the new mesh
 // as the next start, and repeat until the largest error is below the tolerance and the objective

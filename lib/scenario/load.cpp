@@ -12,6 +12,7 @@
 #include "output/csv.hpp"
 #include "scenario/text_file.hpp"
 #include "models/vehicle.hpp"
+#include "scenario/ascent_parameters.hpp"
 #include "scenario/element_model.hpp"
 #include "scenario/tree.hpp"
 
@@ -92,21 +93,6 @@ std::string_view to_string(Gradient v) { return name_of(gradient_names, v); }
 std::string_view to_string(Refine v) { return name_of(refine_names, v); }
 std::string_view to_string(StateRepresentation v) { return name_of(state_names, v); }
 std::string_view to_string(ThrustLaw v) { return name_of(thrust_law_names, v); }
-
-const std::vector<std::string>& ascent_parameter_names() {
-  static const std::vector<std::string> names{"t_v",  "t_T1", "T_T1",   "eps_T1", "psi_T1",
-                                              "t_1",  "t_c1", "t_2",    "t_T2",   "eps_T2",
-                                              "T_T2", "a",    "e",      "i"};
-  return names;
-}
-
-std::string ascent_parameter_unit(const std::string& n) {
-  if (n == "T_T1" || n == "T_T2") return "N";
-  if (n == "eps_T1" || n == "psi_T1" || n == "eps_T2" || n == "i") return "deg";
-  if (n == "a") return "m";
-  if (n == "e") return "1";
-  return "s";
-}
 
 // ------------------------------------------------------------------------ scalar readers ----
 
@@ -577,7 +563,7 @@ Aerodynamics read_aerodynamics(const Section& s, const Atmosphere& atm) {
 }
 
 Launch read_launch(const Section& s) {
-  s.allow({"latitude_deg", "longitude_deg", "altitude_m"});
+  s.allow({"latitude_deg", "longitude_deg", "altitude_m", "azimuth_deg"});  // azimuth_deg: read_guidance
   Launch l;
   l.latitude_deg = in_range(s, "latitude_deg", s.num("latitude_deg"), -90, 90);
   l.longitude_deg = in_range(s, "longitude_deg", s.num("longitude_deg"), -360, 360);
@@ -663,7 +649,7 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
   const Node& list = s.require("stages");
   const auto items = to_list(list, s.key("stages"));
   if (items.empty()) fail(list.pos, s.key("stages"), "needs at least one stage");
-  double dry = v.payload_kg;
+  double dry = v.payload_kg, loaded = 0;
   bool has_groups = false;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
@@ -689,6 +675,10 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
     if (auto a = st.opt_num("reference_area_m2")) g.reference_area_m2 = non_negative(st, "reference_area_m2", *a);
     dry += g.inert_kg;
     for (const auto& e : g.element_groups) dry += e.count * e.inert_kg;
+    // Loaded for certain (mission/ascent_from_scenario.cpp explicit_initial_mass_kg): the given
+    // propellant_kg with its inert share, the element groups' propellant.
+    loaded += g.propellant_kg.value_or(0.0) * (1.0 + g.inert_per_propellant);
+    for (const auto& e : g.element_groups) loaded += e.count * e.propellant_kg;
     has_groups = has_groups || !g.element_groups.empty();
     v.stages.push_back(std::move(g));
   }
@@ -696,6 +686,9 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
     check(*v.initial_mass_kg >= dry, s, "initial_mass_kg",
           "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses " +
               fmt_num(dry) + (has_groups ? " (element groups included)" : ""));
+    check(*v.initial_mass_kg >= (dry + loaded) * (1 - 1e-9), s, "initial_mass_kg",
+          "initial_mass_kg " + fmt_num(*v.initial_mass_kg) + " is less than payload + inert masses + loaded propellant " +
+              fmt_num(dry + loaded) + " (propellant_kg and its inert_per_propellant share, element groups)");
     // Separations drop at most the inert masses of all stages but the last: something must remain.
     double dropped = 0;
     for (std::size_t i = 0; i + 1 < v.stages.size(); ++i) dropped += v.stages[i].inert_kg;
@@ -720,6 +713,21 @@ void check_explicit_liftoff_mass(const Section& s, const Vehicle& v) {
          "missing: the lift-off mass payload + inert + propellant_kg = " + fmt_num(m) +
              " kg leaves no mass after the separations (" + fmt_num(dropped) +
              " kg dropped); give initial_mass_kg or propellant_kg");
+}
+
+// Element groups ignite relative to their stage's first burn (mission/ascent_from_scenario.cpp):
+// a stage with element groups needs a burn.
+void check_element_groups_ignite(const Section& vehicle, const Vehicle& v, const std::vector<Burn>& burns) {
+  for (std::size_t i = 0; i < v.stages.size(); ++i) {
+    const int stage = static_cast<int>(i) + 1;
+    if (v.stages[i].element_groups.empty() ||
+        std::any_of(burns.begin(), burns.end(), [&](const Burn& b) { return b.stage == stage; }))
+      continue;
+    const auto items = to_list(vehicle.require("stages"), vehicle.key("stages"));
+    const Section st(&items[i], vehicle.key("stages") + "." + std::to_string(stage), items[i].pos);
+    fail(st.pos_of("element_groups"), st.key("element_groups"),
+         "stage " + std::to_string(stage) + " has element groups but no burn in burns ignites it");
+  }
 }
 
 std::vector<Burn> read_burns(const Node& list, const std::string& key, Vehicle& vehicle) {
@@ -801,7 +809,9 @@ AngleProgram read_angle(const Node& n, const std::string& key) {
   return a;
 }
 
-Guidance read_guidance(const Section& s) {
+// launch_azimuth: launch.azimuth_deg, the azimuth of every angles / linear_tangent phase that
+// gives none (*used set when one does).
+Guidance read_guidance(const Section& s, std::optional<double> launch_azimuth, bool* used) {
   s.allow({"phases"});
   Guidance g;
   const Node& list = s.require("phases");
@@ -841,7 +851,12 @@ Guidance read_guidance(const Section& s) {
     const bool gim = ph.steering == Steering::gimbal;
     const bool lin = ph.steering == Steering::linear_tangent;
     ph.elevation_deg = angle("elevation_deg", ang, true, 0);
-    ph.azimuth_deg = angle("azimuth_deg", ang || lin, true, 0);
+    if ((ang || lin) && launch_azimuth && !p.has("azimuth_deg")) {
+      ph.azimuth_deg.deg.push_back(*launch_azimuth);
+      *used = true;
+    } else {
+      ph.azimuth_deg = angle("azimuth_deg", ang || lin, true, 0);
+    }
     if (lin) {
       ph.tan_a = p.num("tan_a");
       ph.tan_b_per_s = p.num("tan_b_per_s", 0.0);
@@ -882,10 +897,21 @@ ElementsTarget read_elements_target(const Section& s) {
   return t;
 }
 
+// The path limits, allowed beside either kind of target.
+void read_path_limits(const Section& s, Target& t) {
+  if (auto q = s.opt_num("max_dynamic_pressure_pa")) t.max_dynamic_pressure_pa = positive(s, "max_dynamic_pressure_pa", *q);
+  if (auto a = s.opt_num("max_acceleration_mps2")) t.max_acceleration_mps2 = positive(s, "max_acceleration_mps2", *a);
+  if (auto h = s.opt_num("min_altitude_m")) {
+    check(std::isfinite(*h), s, "min_altitude_m", "must be finite, found " + fmt_num(*h));
+    t.min_altitude_m = *h;
+  }
+}
+
 Target read_target(const Section& s, const Body& body) {
   if (s.has("elements")) {
-    s.allow({"elements"});
+    s.allow({"elements", "max_dynamic_pressure_pa", "max_acceleration_mps2", "min_altitude_m"});
     Target t;
+    read_path_limits(s, t);
     t.elements = read_elements_target(s.sub("elements"));
     if (const auto& a = t.elements->semi_major_axis_m) {
       const Section e = s.sub("elements").sub("semi_major_axis_m");
@@ -896,7 +922,7 @@ Target read_target(const Section& s, const Body& body) {
   }
   s.allow({"elements", "periapsis_altitude_m", "apoapsis_altitude_m", "inclination_deg",
            "inclination_tolerance_deg", "max_launch_angle_from_vertical_deg",
-           "max_dynamic_pressure_pa"});
+           "max_dynamic_pressure_pa", "max_acceleration_mps2", "min_altitude_m"});
   Target t;
   t.periapsis_altitude_m = positive(s, "periapsis_altitude_m", s.num("periapsis_altitude_m"));
   t.apoapsis_altitude_m = positive(s, "apoapsis_altitude_m", s.num("apoapsis_altitude_m"));
@@ -910,43 +936,45 @@ Target read_target(const Section& s, const Body& body) {
   check(t.max_launch_angle_from_vertical_deg > 0 && t.max_launch_angle_from_vertical_deg <= 90, s,
         "max_launch_angle_from_vertical_deg",
         "must be in (0, 90], found " + fmt_num(t.max_launch_angle_from_vertical_deg));
-  if (auto q = s.opt_num("max_dynamic_pressure_pa"))
-    t.max_dynamic_pressure_pa = positive(s, "max_dynamic_pressure_pa", *q);
+  read_path_limits(s, t);
   return t;
 }
 
-// The physical domain of an ascent parameter, checked on value, lower and upper (in that order,
-// so a negative value with a still lower bound names the value). The model would otherwise fail
-// later without a key (negative times or thrusts: "ascent config: burns/phases ..."; e < 0:
-// target apoapsis below periapsis) or fly towards a meaningless target (e >= 1 is not an orbit,
-// a <= R lies inside the body). `at(field)` locates "value"/"lower"/"upper".
+// The physical domain of an ascent parameter (ascent_parameters.hpp), checked on value, lower and
+// upper (in that order, so a negative value with a still lower bound names the value). The model
+// would otherwise fail later without a key (negative times or thrusts: "ascent config: burns/phases
+// ..."; e < 0: target apoapsis below periapsis) or fly towards a meaningless target (e >= 1 is not
+// an orbit, a <= R lies inside the body). `at(field)` locates "value"/"lower"/"upper".
 template <class At>
 void check_parameter_domain(const Parameter& p, const Body& body, At at) {
   const std::pair<const char*, double> fields[] = {{"value", p.value}, {"lower", p.lower}, {"upper", p.upper}};
-  static const std::vector<std::string> times{"t_v", "t_T1", "t_1", "t_c1", "t_2", "t_T2"};
+  const ParameterDomain domain = info(p.id).domain;
   for (const auto& fx : fields) {
-    const char* field = fx.first;  // not a structured binding: clang 14 cannot capture those
-    const double x = fx.second;
-    auto bad = [&](const std::string& msg) {
-      const auto [pos, key] = at(field);
-      fail(pos, key, msg + ", found " + fmt_num(x));
-    };
-    if (std::find(times.begin(), times.end(), p.name) != times.end()) {
-      if (!(x >= 0)) bad("must be >= 0 (a time)");
-    } else if (p.name == "T_T1" || p.name == "T_T2") {
-      if (!(x >= 0)) bad("must be >= 0 (a thrust)");
-    } else if (p.name == "e") {
-      if (!(x >= 0 && x < 1)) bad("must be in [0, 1) (the eccentricity of the target orbit)");
-    } else if (p.name == "a") {
-      if (!(x > body.radius_m))
-        bad("must be > body.radius_m " + fmt_num(body.radius_m) + " (the semi-major axis of the target orbit)");
-    }
+    if (in_domain(domain, fx.second, body.radius_m)) continue;
+    const auto [pos, key] = at(fx.first);
+    fail(pos, key, domain_rule(domain, "body.radius_m " + fmt_num(body.radius_m)) + ", found " + fmt_num(fx.second));
   }
+}
+
+// The value of a parameter the scenario does not give.
+double default_value(ParameterDefault d, const Vehicle& v, const Body& body, const Target& target) {
+  const double rp = body.radius_m + target.periapsis_altitude_m, ra = body.radius_m + target.apoapsis_altitude_m;
+  switch (d) {
+    case ParameterDefault::required:
+    case ParameterDefault::zero: return 0;
+    case ParameterDefault::stage1_thrust: return v.stages[0].thrust_n;
+    case ParameterDefault::stage2_thrust: return v.stages[1].thrust_n;
+    case ParameterDefault::target_semi_major_axis: return 0.5 * (rp + ra);
+    case ParameterDefault::target_eccentricity: return (ra - rp) / (ra + rp);
+    case ParameterDefault::target_inclination: return target.inclination_deg;
+  }
+  return 0;
 }
 
 std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const Body& body,
                                        const std::optional<Target>& target) {
-  const auto& names = ascent_parameter_names();
+  std::vector<std::string> names;
+  for (const auto& d : ascent_parameter_table) names.emplace_back(d.name);
   s.allow(names);
   if (v.stages.size() != 2)
     fail(s.where(), s.path(),
@@ -957,23 +985,16 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
     fail(s.where(), "target.elements",
          "parameter mode targets periapsis/apoapsis altitude and inclination; target.elements needs explicit mode "
          "(burns, guidance and a design section)");
-  const double rp = body.radius_m + target->periapsis_altitude_m;
-  const double ra = body.radius_m + target->apoapsis_altitude_m;
-  std::map<std::string, double> defaults{
-      {"t_v", 0},  {"t_T1", 0},   {"T_T1", v.stages[0].thrust_n}, {"eps_T1", 0},
-      {"psi_T1", 0}, {"t_c1", 0}, {"t_T2", 0},   {"eps_T2", 0},
-      {"T_T2", v.stages[1].thrust_n}, {"a", 0.5 * (rp + ra)},  {"e", (ra - rp) / (ra + rp)},
-      {"i", target->inclination_deg}};
   std::vector<Parameter> out;
-  for (const auto& name : names) {
+  for (const auto& d : ascent_parameter_table) {
     Parameter p;
-    p.name = name;
-    p.unit = ascent_parameter_unit(name);
+    p.id = d.id;
+    const std::string name(d.name);
     const Node* n = s.get(name);
     const std::string key = s.key(name);
     if (!n) {
-      if (name == "t_1" || name == "t_2") s.missing(name);
-      p.value = p.lower = p.upper = defaults.at(name);
+      if (d.fallback == ParameterDefault::required) s.missing(name);
+      p.value = p.lower = p.upper = default_value(d.fallback, v, body, *target);
       p.active = false;
     } else if (n->is_scalar()) {  // shorthand: a fixed value
       p.value = p.lower = p.upper = to_finite(*n, key);
@@ -990,7 +1011,8 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
       p.active = q.has("active") ? to_bool(q.require("active"), q.key("active")) : false;
       if (q.has("unit")) {
         const std::string u = q.str("unit");
-        check(u == p.unit, q, "unit", "the unit of " + name + " is '" + p.unit + "', found '" + u + "'");
+        check(u == d.unit, q, "unit",
+              "the unit of " + name + " is '" + std::string(d.unit) + "', found '" + u + "'");
       }
       check(p.lower <= p.upper, q, "upper",
             "lower bound " + fmt_num(p.lower) + " is greater than upper bound " + fmt_num(p.upper));
@@ -1010,19 +1032,32 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
   }
   // t_1 / t_2 are the burn times of stages 1 / 2: none may outlast its stage's thrust table,
   // which gives no thrust after its last row.
+  const AscentParameter burn_times[] = {AscentParameter::t_1, AscentParameter::t_2};
   for (std::size_t k = 0; k < 2; ++k) {
     const auto& table = v.stages[k].thrust_table;
-    const char* name = k == 0 ? "t_1" : "t_2";
-    const auto it = std::find_if(out.begin(), out.end(), [&](const Parameter& p) { return p.name == name; });
-    if (table.empty() || it == out.end()) continue;
-    const double longest = it->active ? it->upper : it->value;
+    const Parameter& t = out[index(burn_times[k])];
+    const std::string name(t.name());
+    if (table.empty()) continue;
+    const double longest = t.active ? t.upper : t.value;
     if (longest > table.back().time_s) {
       const Node* n = s.get(name);
-      const Node* field = n && !n->is_scalar() ? Section(n, s.key(name), n->pos).get(it->active ? "upper" : "value") : nullptr;
-      fail(field ? field->pos : n->pos, s.key(name) + (field ? (it->active ? ".upper" : ".value") : ""),
+      const Node* field = n && !n->is_scalar() ? Section(n, s.key(name), n->pos).get(t.active ? "upper" : "value") : nullptr;
+      fail(field ? field->pos : n->pos, s.key(name) + (field ? (t.active ? ".upper" : ".value") : ""),
            "a stage-" + std::to_string(k + 1) + " burn of " + fmt_num(longest) + " s outlasts its thrust_table, which ends " +
                fmt_num(table.back().time_s) + " s after ignition (no thrust after its last row)");
     }
+  }
+  // eps_T1 tilts the first control phase from the vertical: the launch constraint bounds an
+  // active eps_T1 above by target.max_launch_angle_from_vertical_deg (docs/formulation.md §2).
+  const Parameter& tilt = out[index(AscentParameter::eps_T1)];
+  const double max_tilt = target->max_launch_angle_from_vertical_deg;
+  if (tilt.active && tilt.lower > max_tilt) {
+    const Node* n = s.get("eps_T1");
+    const Section q(n, s.key("eps_T1"), n->pos);
+    const char* field = q.has("lower") ? "lower" : "value";
+    fail(q.pos_of(field), q.key(field),
+         "lower bound " + fmt_num(tilt.lower) + " exceeds target.max_launch_angle_from_vertical_deg " +
+             fmt_num(max_tilt) + " (eps_T1 is the launch angle from the vertical)");
   }
   return out;
 }
@@ -1222,7 +1257,8 @@ Integrator read_integrator(const Section& s) {
   return x;
 }
 
-Optimiser read_optimiser(const Section& s, std::size_t n_active) {
+// n_active: the number of optimised parameters (parameter or program mode), else nullopt.
+Optimiser read_optimiser(const Section& s, std::optional<std::size_t> n_active) {
   s.allow({"local", "seed", "hops", "stop", "perturb", "perturbation", "chains", "max_evaluations",
            "max_wall_s", "xtol_rel", "ftol_rel", "constraint_tolerance", "local_max_evaluations",
            "gradients", "gradient", "refine", "refine_tolerance"});
@@ -1247,10 +1283,10 @@ Optimiser read_optimiser(const Section& s, std::size_t n_active) {
     for (double p : o.perturb)
       check(p > 0 && p <= 1, s, "perturb",
             "must be in (0, 1] (a fraction of upper − lower), found " + fmt_num(p));
-    if (o.perturb.size() > 1 && n_active > 0)
-      check(o.perturb.size() == n_active, s, "perturb",
+    if (o.perturb.size() > 1 && n_active)
+      check(o.perturb.size() == *n_active, s, "perturb",
             "has " + std::to_string(o.perturb.size()) + " values but there are " +
-                std::to_string(n_active) + " active parameters");
+                std::to_string(*n_active) + " active parameters");
   }
   if (const Node* n = s.get("perturbation"))
     o.perturbation = to_enum(*n, s.key("perturbation"), perturbation_names, "perturbation");
@@ -1376,25 +1412,34 @@ Scenario scenario_from_tree(const Node& root) {
     sc.body = read_body(r.require_sub("body"));
   }
 
-  std::size_t n_active = 0;
+  std::optional<std::size_t> n_active;
   if (sc.kind == Kind::ascent) {
     sc.atmosphere = read_atmosphere(r.require_sub("atmosphere"));
     if (sc.atmosphere.model != AtmosphereModel::none || r.has("aerodynamics"))
       sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"), sc.atmosphere);
-    sc.launch = read_launch(r.require_sub("launch"));
+    const Section launch = r.require_sub("launch");
+    sc.launch = read_launch(launch);
     sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"));
     if (r.has("target")) sc.target = read_target(r.sub("target"), sc.body);
     if (r.has("ascent_parameters")) {
       for (const char* k : {"burns", "guidance", "design"})
         r.forbid(k, "not allowed together with ascent_parameters (the parameters define the "
                     "burns and guidance phases, docs/formulation.md)");
+      launch.forbid("azimuth_deg", "used by the guidance phases of explicit mode (parameter mode steers by psi_T1, psi_T2)");
       sc.ascent_parameters =
           read_parameters(r.sub("ascent_parameters"), sc.vehicle, sc.body, sc.target);
-      for (const auto& p : sc.ascent_parameters) n_active += p.active ? 1 : 0;
+      n_active = static_cast<std::size_t>(std::count_if(sc.ascent_parameters.begin(), sc.ascent_parameters.end(),
+                                                        [](const Parameter& p) { return p.active; }));
     } else {
       if (!r.has("burns")) fail(r.where(), "burns", "missing required section (or give ascent_parameters)");
       sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);
-      sc.guidance = read_guidance(r.require_sub("guidance"));
+      check_element_groups_ignite(r.sub("vehicle"), sc.vehicle, sc.burns);
+      std::optional<double> azimuth = launch.opt_num("azimuth_deg");
+      if (azimuth) in_range(launch, "azimuth_deg", *azimuth, -360, 360);
+      bool azimuth_used = false;
+      sc.guidance = read_guidance(r.require_sub("guidance"), azimuth, &azimuth_used);
+      check(!azimuth || azimuth_used, launch, "azimuth_deg",
+            "no guidance phase uses it (only angles and linear_tangent phases without their own azimuth_deg do)");
       check_explicit_liftoff_mass(r.sub("vehicle"), sc.vehicle);
       if (r.has("design")) {
         sc.design = read_design(r.sub("design"), r.sub("vehicle"), sc);
