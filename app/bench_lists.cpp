@@ -8,17 +8,11 @@
 #include <string_view>
 
 #include "integrators/taylor/taylor_stepper.hpp"
+#include "core/text.hpp"
 #include "output/csv.hpp"
 
 namespace trajopt::app {
 namespace {
-
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t");
-  return std::string(s.substr(b, e - b + 1));
-}
 
 double parse_positive(const std::string& raw, const char* option, const char* what) {
   const std::optional<double> number = output::parse_number(raw);

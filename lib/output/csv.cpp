@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/text.hpp"
+
 namespace trajopt::output {
 
 std::string format_double(double v) {
@@ -154,11 +156,7 @@ CsvDocument parse_csv(std::string_view text) {
 
 namespace {
 
-std::string_view trim_blanks(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\f\v");
-  if (b == std::string_view::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t\f\v") - b + 1);
-}
+std::string_view trim_blanks(std::string_view s) { return trim_view(s, " \t\f\v"); }
 
 std::string unquote(std::string_view s) {
   s = trim_blanks(s);

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/constants.hpp"
+#include "core/text.hpp"
 #include "output/csv.hpp"
 #include "scenario/text_file.hpp"
 #include "models/vehicle.hpp"
@@ -111,13 +112,6 @@ std::string fmt_num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
-}
-
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return std::string(s.substr(b, e - b + 1));
 }
 
 // Numbers: decimal/exponent notation, .inf / -.inf (YAML); NaN is never a valid input.

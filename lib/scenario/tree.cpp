@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/text.hpp"
 #include "scenario/error.hpp"
 #include "scenario/limits.hpp"
 #include "scenario/text_file.hpp"
@@ -151,13 +152,6 @@ Node parse_yaml_text(std::string_view text, const std::string& file) {
 // ---------------------------------------------------------------------------------- INI ----
 
 namespace {
-
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return std::string(s.substr(b, e - b + 1));
-}
 
 std::vector<std::string> split(std::string_view s, char sep) {
   std::vector<std::string> out;
