@@ -5,7 +5,7 @@
 // and after every event), never at output samples, so the extrema do not depend on
 // output.sample_step_s. Between two consecutive accepted points of one mode the solution is
 // smooth; where the cubic Hermite polynomial through (f, ḟ) at both ends has a stationary point
-// inside, the interval is flown again from its start with `refine_steps` classical RK4 steps of
+// inside that could replace the running extremum, the interval is flown again from its start with `refine_steps` classical RK4 steps of
 // the same right-hand side, f and ḟ are evaluated at each, and the extremum is located on the
 // Hermite cubics of those short sub-intervals. Kinks (ḟ jumps at staging or thrust changes) are
 // always interval ends, where f itself is exact.
