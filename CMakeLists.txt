@@ -12,6 +12,9 @@ endif()
 option(TRAJOPT_WERROR "Treat warnings as errors in project code" ON)
 option(TRAJOPT_BUILD_TESTS "Build the test suite" ON)
 option(TRAJOPT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# No fused multiply-add contraction: a function compiled for a wider instruction set
+# (core/vector_isa.hpp) then gives the same bits as its baseline variant.
+add_compile_options(-ffp-contract=off)
 option(TRAJOPT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 if(TRAJOPT_SANITIZE)
   # float-cast-overflow (a NaN or out-of-range double converted to an integer) is not part of

@@ -103,6 +103,15 @@ int write_run(const RunOptions& o, const scenario::Scenario& sc, const mission::
   summary.set("hops", static_cast<long long>(res.hops));
   summary.set("funnels", static_cast<long long>(res.funnels));
   summary.set("local_solves", static_cast<long long>(res.log.size()));
+  long long feasible_solves = 0, evaluation_capped = 0, iteration_capped = 0;
+  for (const auto& row : res.log) {
+    feasible_solves += row.feasible;
+    evaluation_capped += row.local_status == optimise::LocalStatus::evaluation_limit;
+    iteration_capped += row.local_status == optimise::LocalStatus::iteration_limit;
+  }
+  summary.set("local_solves_feasible", feasible_solves);
+  summary.set("local_solves_at_evaluation_limit", evaluation_capped);
+  summary.set("local_solves_at_iteration_limit", iteration_capped);
   // Every problem evaluation (finite differences included) is one full propagation.
   summary.set("propagations", static_cast<long long>(res.evaluations));
   summary.set("propagations_per_s", res.wall_s > 0 ? static_cast<double>(res.evaluations) / res.wall_s : 0.0);

@@ -12,8 +12,10 @@ namespace trajopt {
 template <int P>
 struct Dual {
   static constexpr int directions = P;
-  double v = 0.0;
+  // d before v: a copy is then one store of the directions (a whole vector register at P = 8)
+  // and one of the value, so loading d back is forwarded from a single store.
   std::array<double, P> d{};
+  double v = 0.0;
 
   Dual() = default;
   Dual(double value) : v(value) {}  // NOLINT: implicit, as S(0.0) and S + double require

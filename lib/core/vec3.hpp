@@ -12,8 +12,10 @@ struct Vec3 {
   Vec3() = default;
   Vec3(S x_, S y_, S z_) : x(std::move(x_)), y(std::move(y_)), z(std::move(z_)) {}
 
-  Vec3& operator+=(const Vec3& o) { x = x + o.x; y = y + o.y; z = z + o.z; return *this; }
-  Vec3& operator-=(const Vec3& o) { x = x - o.x; y = y - o.y; z = z - o.z; return *this; }
+  // always_inline: GCC's flatten (the dual RK step, integrators/sensitivity.hpp) leaves these
+  // out of line otherwise, compiled for the baseline instruction set.
+  [[gnu::always_inline]] Vec3& operator+=(const Vec3& o) { x = x + o.x; y = y + o.y; z = z + o.z; return *this; }
+  [[gnu::always_inline]] Vec3& operator-=(const Vec3& o) { x = x - o.x; y = y - o.y; z = z - o.z; return *this; }
 };
 
 template <class S> Vec3<S> operator+(const Vec3<S>& a, const Vec3<S>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }

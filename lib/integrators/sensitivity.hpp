@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "core/dual.hpp"
+#include "core/vector_isa.hpp"
 #include "integrators/propagate.hpp"
 #include "ode/hybrid_system.hpp"
 
@@ -130,7 +131,8 @@ using DualState = std::array<Dual<P>, N>;
 // dual product per stage and component instead of one per coefficient; a step whose length
 // does not depend on the parameters (most of them) multiplies by a double.
 template <class T, int P, int N, class Model, class Mode>
-[[gnu::flatten]] void rk_step_dual(const Model& model, const Mode& mode, const Dual<P>& t, DualState<P, N>& x, const Dual<P>& h) {
+[[gnu::always_inline]] inline void rk_step_dual_body(const Model& model, const Mode& mode, const Dual<P>& t,
+                                                     DualState<P, N>& x, const Dual<P>& h) {
   bool h_dual = false;
   for (int k = 0; k < P; ++k) h_dual = h_dual || h.d[k] != 0.0;
   std::array<DualState<P, N>, T::stages> k;
@@ -142,8 +144,8 @@ template <class T, int P, int N, class Model, class Mode>
         if (w[j] != 0.0) acc.add_scaled(w[j], k[j][i]);
       if (h_dual) acc *= h;
       else acc *= h.v;
-      out[i] = base[i];
-      out[i] += acc;
+      acc += base[i];  // base + acc (commutative: the same bits), formed in place: copying base
+      out[i] = acc;    // into out first stalled on store forwarding
     }
   };
   for (int s = 0; s < T::stages; ++s) {
@@ -152,6 +154,38 @@ template <class T, int P, int N, class Model, class Mode>
     model.rhs(t + h * T::c[s], y.data(), k[s].data(), mode);
   }
   combine(T::b, T::stages, x, x);
+}
+
+// The step with every model call inlined, once per instruction set (core/vector_isa.hpp): a
+// Dual<8>'s directions fill one AVX-512 register. The variants give the same bits.
+template <class T, int P, int N, class Model, class Mode>
+[[gnu::flatten]] void rk_step_dual_baseline(const Model& model, const Mode& mode, const Dual<P>& t, DualState<P, N>& x,
+                                            const Dual<P>& h) {
+  rk_step_dual_body<T, P, N>(model, mode, t, x, h);
+}
+#if TRAJOPT_HAVE_ISA_VARIANTS
+template <class T, int P, int N, class Model, class Mode>
+[[gnu::flatten]] TRAJOPT_TARGET_AVX2 void rk_step_dual_avx2(const Model& model, const Mode& mode, const Dual<P>& t,
+                                                            DualState<P, N>& x, const Dual<P>& h) {
+  rk_step_dual_body<T, P, N>(model, mode, t, x, h);
+}
+template <class T, int P, int N, class Model, class Mode>
+[[gnu::flatten]] TRAJOPT_TARGET_AVX512 void rk_step_dual_avx512(const Model& model, const Mode& mode, const Dual<P>& t,
+                                                                DualState<P, N>& x, const Dual<P>& h) {
+  rk_step_dual_body<T, P, N>(model, mode, t, x, h);
+}
+#endif
+
+template <class T, int P, int N, class Model, class Mode>
+void rk_step_dual(VectorIsa isa, const Model& model, const Mode& mode, const Dual<P>& t, DualState<P, N>& x,
+                  const Dual<P>& h) {
+#if TRAJOPT_HAVE_ISA_VARIANTS
+  if (isa == VectorIsa::avx512) return rk_step_dual_avx512<T, P, N>(model, mode, t, x, h);
+  if (isa == VectorIsa::avx2) return rk_step_dual_avx2<T, P, N>(model, mode, t, x, h);
+#else
+  (void)isa;
+#endif
+  rk_step_dual_baseline<T, P, N>(model, mode, t, x, h);
 }
 
 template <int P, int N>
@@ -180,6 +214,7 @@ ReplayResult<P, Sys::N> replay(const Model& model, const std::vector<typename Tr
   ReplayResult<P, N> res;
   DualState<P, N> x = x0;
   D t = t0;
+  const VectorIsa isa = vector_isa();
   auto set_values = [&](const auto& xv) {
     for (int i = 0; i < N; ++i) x[i].v = xv[i];
   };
@@ -194,7 +229,7 @@ ReplayResult<P, Sys::N> replay(const Model& model, const std::vector<typename Tr
         end = next.event && next.source == EventSource::time_event ? model.time_event_time(next) : D(next.t);
         end.v = next.t;
       }
-      rk_step_dual<T, P, N>(model, n.mode, t, x, end - t);
+      rk_step_dual<T, P, N>(isa, model, n.mode, t, x, end - t);
       t = end;
       continue;
     }

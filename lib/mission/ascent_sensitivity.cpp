@@ -66,8 +66,10 @@ bool config_values_at(const scenario::Scenario& s, const std::vector<double>& pa
   }
 }
 
-// d(config values)/d(variable k) for every variable: J[k][i]. The map is multi-linear in the
-// parameters (ascent_sensitivity.hpp), so the step only has to keep the structure.
+// d(config values)/d(variable k) for every variable: J[k][i]. The map is affine in each
+// parameter alone (multi-linear: thrust × burn time in the propellant; ascent_sensitivity.hpp),
+// so a one-sided difference is its derivative up to rounding; the step only has to keep the
+// structure (backwards where a forward step would change it).
 bool config_jacobian(const scenario::Scenario& s, const std::vector<double>& params, double reserve,
                      const std::vector<scenario::AscentParameter>& active, const ConfigValues& nominal,
                      std::vector<std::vector<double>>& J, std::string& why) {
@@ -78,19 +80,18 @@ bool config_jacobian(const scenario::Scenario& s, const std::vector<double>& par
     double r = reserve;
     double& xk = k < active.size() ? p[scenario::index(active[k])] : r;
     const double x0 = xk, h = 1e-4 * std::max(1.0, std::abs(x0));
-    ConfigValues up, down;
-    xk = x0 + h;
-    const double xu = xk;
-    const bool ok_up = config_values_at(s, p, r, up) && up.structure == nominal.structure;
-    xk = x0 - h;
-    const double xd = xk;
-    const bool ok_down = config_values_at(s, p, r, down) && down.structure == nominal.structure;
-    for (std::size_t i = 0; i < nominal.v.size(); ++i) {
-      if (ok_up && ok_down) J[k][i] = (up.v[i] - down.v[i]) / (xu - xd);
-      else if (ok_up) J[k][i] = (up.v[i] - nominal.v[i]) / (xu - x0);
-      else if (ok_down) J[k][i] = (nominal.v[i] - down.v[i]) / (x0 - xd);
+    ConfigValues moved;
+    bool ok = false;
+    for (const double step : {h, -h}) {
+      xk = x0 + step;
+      if (config_values_at(s, p, r, moved) && moved.structure == nominal.structure) {
+        const double dx = xk - x0;
+        for (std::size_t i = 0; i < nominal.v.size(); ++i) J[k][i] = (moved.v[i] - nominal.v[i]) / dx;
+        ok = true;
+        break;
+      }
     }
-    if (!ok_up && !ok_down) {
+    if (!ok) {
       why = "the phase structure changes on both sides of variable " + std::to_string(k);
       return false;
     }

@@ -5,9 +5,9 @@
 //
 //   * parameters → configuration (event times, a phase's own thrust and angles, lift-off and
 //     inert masses, target orbit): this map is affine in every parameter, or bilinear (thrust ×
-//     burn time in the loaded propellant, a(1 − e)), so a central difference of the map itself is
-//     its derivative up to rounding (~1e-11 relative) wherever it keeps its structure (the phases,
-//     burns and separations it builds); one-sided where a perturbation would change it;
+//     burn time in the loaded propellant, a(1 − e)): affine in each parameter alone, so a one-sided
+//     difference of the map itself is its derivative up to rounding (~1e-11 relative) wherever
+//     it keeps its structure (the phases, burns and separations it builds);
 //   * the propagation: the recorded step and event sequence replayed with the state, the time
 //     and those configuration values as dual numbers (integrators/sensitivity.hpp), the model
 //     written once (ode/ascent.hpp rhs with AscentPhaseValues);

@@ -28,6 +28,10 @@ struct LocalOptions {
   double optimality_tolerance = 1e-8;  // Ipopt `tol`
   int max_iterations = 500;            // NLopt maxeval (objective calls), Ipopt max_iter
   std::size_t max_evaluations = 100000;  // problem evaluations incl. finite differences
+  // Gradients per solve (one per SQP iteration), however they are computed: with exact
+  // gradients an iteration costs one evaluation, so max_evaluations alone would allow far more
+  // iterations than with finite differences.
+  std::size_t max_gradients = std::numeric_limits<std::size_t>::max();
   GradientMode gradient = GradientMode::automatic;
   int log_level = 0;                   // Ipopt journal level captured into LocalResult::log (0 none, 5 iterations)
 };
@@ -145,6 +149,7 @@ class TrackedProblem {
     if (!have_grad_) {
       const GradientStatus st = compute_gradient(p_, x_.data(), eval_, opt_.gradient, grad_);
       evaluations_ += st.evaluations;
+      ++gradients_;
       const std::size_t n = scaling_.size(), m = p_.n_constraints();
       for (std::size_t i = 0; i < n; ++i) {
         const double f = scaling_.factor(i);
@@ -160,6 +165,7 @@ class TrackedProblem {
   LocalStatus limit() const {
     if (ctl_.stop && ctl_.stop->load(std::memory_order_relaxed)) return LocalStatus::interrupted;
     if (evaluations_ >= std::min(opt_.max_evaluations, ctl_.max_evaluations)) return LocalStatus::evaluation_limit;
+    if (gradients_ >= opt_.max_gradients) return LocalStatus::iteration_limit;
     if (ctl_.past_deadline()) return LocalStatus::time_limit;
     return LocalStatus::success;
   }
@@ -211,7 +217,7 @@ class TrackedProblem {
   Gradient grad_;
   bool have_eval_ = false, have_grad_ = false, have_best_ = false;
   Assessment first_, best_;
-  std::size_t evaluations_ = 0;
+  std::size_t evaluations_ = 0, gradients_ = 0;
 };
 
 }  // namespace detail

@@ -323,6 +323,7 @@ std::string to_yaml(const Scenario& s) {
   o.kv(1, "ftol_rel", num(x.ftol_rel));
   o.kv(1, "constraint_tolerance", num(x.constraint_tolerance));
   o.kv(1, "local_max_evaluations", std::to_string(x.local_max_evaluations));
+  o.kv(1, "local_max_iterations", std::to_string(x.local_max_iterations));
   o.kv(1, "gradients", std::string(to_string(x.gradient)));
   if (x.refine != Refine::none || x.refine_tolerance != Optimiser{}.refine_tolerance) {
     o.kv(1, "refine", std::string(to_string(x.refine)));

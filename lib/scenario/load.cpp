@@ -1254,7 +1254,7 @@ Integrator read_integrator(const Section& s) {
 // n_active: the number of optimised parameters (parameter or program mode), else nullopt.
 Optimiser read_optimiser(const Section& s, std::optional<std::size_t> n_active) {
   s.allow({"local", "seed", "hops", "stop", "perturb", "perturbation", "chains", "max_evaluations",
-           "max_wall_s", "xtol_rel", "ftol_rel", "constraint_tolerance", "local_max_evaluations",
+           "max_wall_s", "xtol_rel", "ftol_rel", "constraint_tolerance", "local_max_evaluations", "local_max_iterations",
            "gradients", "gradient", "refine", "refine_tolerance"});
   Optimiser o;
   auto integer = [&](const char* k, long long def, long long lo, long long hi) {
@@ -1291,6 +1291,7 @@ Optimiser read_optimiser(const Section& s, std::optional<std::size_t> n_active) 
   o.ftol_rel = positive(s, "ftol_rel", s.num("ftol_rel", o.ftol_rel));
   o.constraint_tolerance = positive(s, "constraint_tolerance", s.num("constraint_tolerance", o.constraint_tolerance));
   o.local_max_evaluations = static_cast<int>(integer("local_max_evaluations", o.local_max_evaluations, 1, 100'000'000));
+  o.local_max_iterations = static_cast<int>(integer("local_max_iterations", o.local_max_iterations, 0, 100'000'000));
   // `gradient` is the older spelling of `gradients`.
   check(!(s.get("gradients") && s.get("gradient")), s, "gradient", "give either gradients or gradient, not both");
   for (const char* k : {"gradients", "gradient"})

@@ -346,6 +346,7 @@ struct Optimiser {
   double ftol_rel = 1e-10;
   double constraint_tolerance = 1e-6;
   int local_max_evaluations = 500;
+  int local_max_iterations = 0;  // gradients (SQP iterations) per local solve; 0: no limit
   Gradient gradient = Gradient::forward;  // optimiser.gradients (exact: docs/formulation.md, measured slower)
   Refine refine = Refine::none;
   double refine_tolerance = 1e-8;  // largest relative local error of a collocation interval

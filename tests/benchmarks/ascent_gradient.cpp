@@ -3,8 +3,10 @@
 // rtol 1e-10):
 //   Evaluate/forward     one evaluation as the finite-difference runs make it (no trace)
 //   Evaluate/exact       one evaluation that also records its trace (what `exact` evaluates)
-//   Gradient/exact       the exact gradient at the point just evaluated: the configuration's
-//                        differences and the dual replay (8 directions), no propagation
+//   Gradient/exact/ISA   the exact gradient at the point just evaluated: the configuration's
+//                        differences and the dual replay (8 directions), no propagation, with
+//                        the dual RK step's variant for ISA (core/vector_isa.hpp; those the CPU
+//                        lacks are skipped)
 //   Gradient/forward     the forward-difference gradient: 8 perturbed evaluations
 //   Gradient/central     16 perturbed evaluations
 #include <benchmark/benchmark.h>
@@ -12,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/vector_isa.hpp"
 #include "mission/ascent_problem.hpp"
 #include "optimise/gradients.hpp"
 #include "scenario/load.hpp"
@@ -32,7 +35,11 @@ void Evaluate(benchmark::State& state, const char* gradients) {
   for (auto _ : state) benchmark::DoNotOptimize(p.evaluate(x.data()));
 }
 
-void GradientExact(benchmark::State& state) {
+void GradientExact(benchmark::State& state, VectorIsa isa) {
+  if (!force_vector_isa(isa)) {
+    state.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
   const auto p = problem("exact");
   const auto x = p.nominal_point();
   p.evaluate(x.data());
@@ -41,6 +48,7 @@ void GradientExact(benchmark::State& state) {
     if (!p.gradient(x.data(), g)) state.SkipWithError("no exact gradient at the nominal point");
     benchmark::DoNotOptimize(g);
   }
+  force_vector_isa(std::nullopt);
 }
 
 void GradientFd(benchmark::State& state, optimise::FdScheme scheme) {
@@ -53,7 +61,9 @@ void GradientFd(benchmark::State& state, optimise::FdScheme scheme) {
 
 BENCHMARK_CAPTURE(Evaluate, forward, "forward")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(Evaluate, exact, "exact")->Unit(benchmark::kMicrosecond);
-BENCHMARK(GradientExact)->Name("Gradient/exact")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(GradientExact, baseline, VectorIsa::baseline)->Name("Gradient/exact/baseline")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(GradientExact, avx2, VectorIsa::avx2)->Name("Gradient/exact/avx2")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(GradientExact, avx512, VectorIsa::avx512)->Name("Gradient/exact/avx512")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(GradientFd, forward, optimise::FdScheme::forward)->Name("Gradient/forward")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(GradientFd, central, optimise::FdScheme::central)->Name("Gradient/central")->Unit(benchmark::kMicrosecond);
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 
 #include "optimise/ipopt_solver.hpp"
 #include "optimise/nlopt_slsqp.hpp"
@@ -94,6 +95,37 @@ TEST_P(BothSolvers, EvaluationBudgetHonoured) {
   const auto r = make()->solve(p, {1.0, 5.0, 5.0, 1.0}, ctl);
   EXPECT_EQ(r.status, opt::LocalStatus::evaluation_limit) << r.message;
   EXPECT_LE(r.evaluations, 12u + 4u + 1u);
+}
+
+// The gradient cap counts analytic gradients too (they cost no evaluation): HS71 needs more than
+// three iterations from this start, so the solve stops on the cap, with at most 3 gradients.
+TEST_P(BothSolvers, GradientCapCountsAnalyticGradients) {
+  class Counting final : public opt::Problem {
+   public:
+    std::size_t dimension() const override { return h_.dimension(); }
+    std::size_t n_eq() const override { return h_.n_eq(); }
+    std::size_t n_ineq() const override { return h_.n_ineq(); }
+    std::vector<double> lower() const override { return h_.lower(); }
+    std::vector<double> upper() const override { return h_.upper(); }
+    opt::Evaluation evaluate(const double* x) const override { return h_.evaluate(x); }
+    bool has_gradient() const override { return true; }
+    bool gradient(const double* x, opt::Gradient& g) const override {
+      ++gradients;
+      return h_.gradient(x, g);
+    }
+    Hs71 h_{true};
+    mutable int gradients = 0;
+  } p;
+  opt::LocalOptions o = tight();
+  o.max_gradients = 3;
+  const auto r = make(o)->solve(p, {1.0, 5.0, 5.0, 1.0});
+  EXPECT_EQ(r.status, opt::LocalStatus::iteration_limit) << r.message;
+  EXPECT_LE(p.gradients, 3);
+  EXPECT_GT(std::abs(r.objective - kHs71F), 1e-6);  // stopped short of the optimum
+  Counting uncapped;
+  const auto full = make()->solve(uncapped, {1.0, 5.0, 5.0, 1.0});
+  EXPECT_EQ(full.status, opt::LocalStatus::success) << full.message;
+  EXPECT_GT(uncapped.gradients, 3);
 }
 
 TEST_P(BothSolvers, FailingEvaluationIsSurvived) {

@@ -171,6 +171,8 @@ const std::vector<Case>& cases() {
        "bad.yaml", 2, "kind", "unknown kind 'low_thrust'; did you mean 'lowthrust'?"},
       {"unknown_local_solver", {{"bad.yaml", "include: base.yaml\noptimiser: {local: snopt}\n"}},
        "bad.yaml", {}, "bad.yaml", 2, "optimiser.local", "(valid: slsqp, ipopt)"},
+      {"negative_local_max_iterations", {{"bad.yaml", "include: base.yaml\noptimiser:\n  local_max_iterations: -1\n"}},
+       "bad.yaml", {}, "bad.yaml", 3, "optimiser.local_max_iterations", "-1"},
       {"bad_set_path", {}, "base.yaml", {"integrator.metod=rk4"}, "--set integrator.metod=rk4", 0,
        "integrator.metod", "did you mean 'method'?"},
       {"bad_set_top_level_path", {}, "base.yaml", {"integratr.method=rk4"}, "--set integratr.method=rk4",

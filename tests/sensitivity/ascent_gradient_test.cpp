@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/vector_isa.hpp"
 #include "mission/ascent_problem.hpp"
 #include "mission/ascent_sensitivity.hpp"
 #include "optimise/gradients.hpp"
@@ -184,6 +185,43 @@ TEST(AscentGradient, RhsParametersAndTargetOrbitActive) {
   RecordProperty("max_relative_difference", std::to_string(c.worst));
   std::printf("13 parameters: max relative difference %.3g at %s\n", c.worst, c.where.c_str());
   EXPECT_LT(c.worst, 2e-6) << c.where;
+}
+
+// The dual RK step's variants for wider instruction sets (core/vector_isa.hpp) give the
+// baseline's bits: every entry of the gradient, at points with every event kind and with 14
+// variables (Dual<16>).
+TEST(AscentGradient, EveryInstructionSetGivesTheSameBits) {
+  using trajopt::VectorIsa;
+  if (trajopt::detected_vector_isa() == VectorIsa::baseline) GTEST_SKIP() << "this CPU has no wider instruction set";
+  const AscentProblem p(tight());
+  const AscentProblem wide(tight({"ascent_parameters.T_T1.active=true", "ascent_parameters.T_T1.lower=4000",
+                                  "ascent_parameters.T_T1.upper=5300", "ascent_parameters.T_T2.value=2500",
+                                  "ascent_parameters.T_T2.active=true", "ascent_parameters.T_T2.lower=2000",
+                                  "ascent_parameters.T_T2.upper=2700", "ascent_parameters.i.value=45",
+                                  "ascent_parameters.i.active=true", "ascent_parameters.i.lower=40",
+                                  "ascent_parameters.i.upper=50"}));
+  ASSERT_GT(wide.dimension(), 8u);
+  for (const AscentProblem* q : {&p, &wide}) {
+    const auto x = q->nominal_point();
+    q->evaluate(x.data());
+    auto gradient = [&](VectorIsa isa) {
+      EXPECT_TRUE(trajopt::force_vector_isa(isa));
+      opt::Gradient g;
+      EXPECT_TRUE(q->gradient(x.data(), g));
+      trajopt::force_vector_isa(std::nullopt);
+      std::vector<double> all = g.objective;
+      all.insert(all.end(), g.jacobian.begin(), g.jacobian.end());
+      return all;
+    };
+    const auto base = gradient(VectorIsa::baseline);
+    for (VectorIsa isa : {VectorIsa::avx2, VectorIsa::avx512}) {
+      if (static_cast<int>(isa) > static_cast<int>(trajopt::detected_vector_isa())) continue;
+      const auto g = gradient(isa);
+      ASSERT_EQ(g.size(), base.size());
+      for (std::size_t i = 0; i < g.size(); ++i)
+        EXPECT_EQ(g[i], base[i]) << trajopt::to_string(isa) << ", entry " << i << " of " << q->dimension() << " variables";
+    }
+  }
 }
 
 // TSI has no sensitivity pass: the problem says so and the solvers use finite differences.
