@@ -16,4 +16,4 @@ optimiser:
   # (relative tolerance 1e-10 of ~4000 km is ~0.4 mm, amplified by the event location).
   constraint_tolerance: 1.0e-3
   local_max_evaluations: 500
-  gradients: forward
+  gradients: automatic

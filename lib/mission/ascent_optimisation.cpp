@@ -24,6 +24,7 @@ optimise::LocalOptions local_options(const scenario::Optimiser& o) {
   l.max_iterations = o.local_max_evaluations;  // never the binding limit: every iteration costs ≥ 1 evaluation
   if (o.local_max_iterations > 0) l.max_gradients = static_cast<std::size_t>(o.local_max_iterations);
   switch (o.gradient) {
+    case scenario::Gradient::automatic:
     case scenario::Gradient::exact: l.gradient = optimise::GradientMode::automatic; break;
     case scenario::Gradient::forward: l.gradient = optimise::GradientMode::forward; break;
     case scenario::Gradient::central: l.gradient = optimise::GradientMode::central; break;

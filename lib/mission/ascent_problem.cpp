@@ -89,7 +89,8 @@ AscentProblem::AscentProblem(scenario::Scenario s) : s_(std::move(s)) {
   lower_.push_back(0.0);
   upper_.push_back(m_dry);
   scale_.push_back(m_dry * noise_factor_);
-  exact_gradients_ = s_.optimiser.gradient == scenario::Gradient::exact && sensitivities_unavailable(s_).empty();
+  const auto g = s_.optimiser.gradient;
+  exact_gradients_ = (g == scenario::Gradient::automatic || g == scenario::Gradient::exact) && sensitivities_unavailable(s_).empty();
 }
 
 std::vector<std::string> AscentProblem::variable_names() const {

@@ -68,7 +68,8 @@ constexpr EnumName<Perturbation> perturbation_names[] = {{"uniform", Perturbatio
                                                          {"cauchy", Perturbation::cauchy},
                                                          {"pareto", Perturbation::pareto}};
 constexpr EnumName<Gradient> gradient_names[] = {
-    {"exact", Gradient::exact}, {"forward", Gradient::forward}, {"central", Gradient::central}};
+    {"automatic", Gradient::automatic}, {"exact", Gradient::exact}, {"forward", Gradient::forward},
+    {"central", Gradient::central}};
 constexpr EnumName<Refine> refine_names[] = {{"none", Refine::none}, {"collocation", Refine::collocation}};
 
 template <class E, std::size_t N>

@@ -327,7 +327,9 @@ enum class LocalSolver { slsqp, ipopt };
 enum class Perturbation { uniform, cauchy, pareto };
 // Derivatives for the local solver: exact (forward sensitivities where the problem has them,
 // forward differences elsewhere), or finite differences.
-enum class Gradient { exact, forward, central };
+// automatic: exact where the problem has it (docs/formulation.md §9), forward differences
+// otherwise; exact: the same, with a warning where it falls back.
+enum class Gradient { automatic, exact, forward, central };
 // After the search, program mode only: none, or the free-steering optimum by direct collocation
 // started from the best point (docs/formulation.md §11).
 enum class Refine { none, collocation };
@@ -347,7 +349,7 @@ struct Optimiser {
   double constraint_tolerance = 1e-6;
   int local_max_evaluations = 500;
   int local_max_iterations = 0;  // gradients (SQP iterations) per local solve; 0: no limit
-  Gradient gradient = Gradient::forward;  // optimiser.gradients (exact: docs/formulation.md, measured slower)
+  Gradient gradient = Gradient::automatic;  // optimiser.gradients
   Refine refine = Refine::none;
   double refine_tolerance = 1e-8;  // largest relative local error of a collocation interval
   friend bool operator==(const Optimiser&, const Optimiser&) = default;

@@ -413,8 +413,12 @@ TEST(AscentProblem, ForwardAndCentralDifferencesAgree) {
 // with both locations at that point): a discontinuity of the problem that SLSQP reaches or not
 // by path luck, not integration noise. So: the scenario's integrator, one restart from where
 // SLSQP stopped (what MBH does anyway), then the physical checks.
+// With forward differences (the analysis above). With exact gradients (the preset's) a solve from
+// the nominal start stops 0.05 from the apoapsis equality at that discontinuity, and restarts from
+// the same point repeat it (no noise to move it): MBH's perturbed restarts get it feasible (the
+// golden case mav_baseline_run_slsqp, 8 hops).
 TEST(AscentProblem, SlsqpFromTheNominalStartIsFeasible) {
-  const auto s = load();
+  const auto s = load({"optimiser.gradients=forward"});
   const AscentProblem p(s);
   const opt::NloptSlsqp slsqp = slsqp_of(s);
   const std::vector<double> x0 = p.nominal_point();
@@ -439,5 +443,6 @@ TEST(AscentProblem, SlsqpFromTheNominalStartIsFeasible) {
   EXPECT_NE(e_cut.reason.find("max_time_s"), std::string::npos) << e_cut.reason;
   EXPECT_LE(std::fabs(e_cut.eq[0]), 1e-3);
 }
+
 
 }  // namespace
