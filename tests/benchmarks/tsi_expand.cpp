@@ -5,10 +5,13 @@
 // expansion, µs per double RHS in that mode, ratio), and the cost of recording a tape (tracing
 // the model code) against building its TaylorTape. Second argument 1: the same expansions by
 // compiled kernels (TaylorTape::set_compiled; compiled before the timing, into
-// TRAJOPT_KERNEL_CACHE).
+// TRAJOPT_KERNEL_CACHE). BM_Interleaved: the interpreter against the compiled kernels on V2's modes
+// (all in turn, as bench_tsi_expand's table) and on the 10-year low-thrust tape (Cartesian), in
+// interleaved rounds: min and median per expansion over 15 rounds, the ratio of the medians.
 //   bench_tsi_expand [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -17,8 +20,10 @@
 #include "integrators/propagate.hpp"
 #include "integrators/taylor/taylor_stepper.hpp"
 #include "mission/ascent_from_scenario.hpp"
+#include "mission/lowthrust_from_scenario.hpp"
 #include "mission/propagation_run.hpp"
 #include "ode/ascent.hpp"
+#include "ode/lowthrust.hpp"
 #include "scenario/load.hpp"
 
 namespace {
@@ -114,6 +119,83 @@ void BM_ExpandAllModes(benchmark::State& state) {
   state.counters["rhs_equiv"] = exp_s / rhs_s;
 }
 BENCHMARK(BM_ExpandAllModes)->ArgsProduct({{10, 20, 30}, {0, 1}})->Iterations(200)->Unit(benchmark::kMicrosecond);
+
+// One tape per (t, x) point, expanded by the interpreter or by kernels (BM_Interleaved).
+struct TapeSet {
+  std::vector<taylor::TaylorTape> tapes;
+  std::vector<double> t;
+  std::vector<std::vector<double>> x;
+  void expand_all() {
+    for (std::size_t i = 0; i < tapes.size(); ++i) {
+      (void)tapes[i].expand(t[i], x[i].data());
+      benchmark::DoNotOptimize(tapes[i].state_series(0)[tapes[i].order()]);
+    }
+  }
+};
+
+void print_interleaved(const char* name, int order, std::vector<TapeSet>& sets, int calls) {
+  const char* way[] = {"interpreted", "compiled"};
+  std::vector<std::vector<double>> us(sets.size());
+  for (int round = 0; round < 15; ++round)
+    for (std::size_t w = 0; w < sets.size(); ++w)
+      us[w].push_back(1e6 * seconds_per([&] { sets[w].expand_all(); }, calls) / static_cast<double>(sets[w].tapes.size()));
+  std::vector<double> med(sets.size());
+  for (std::size_t w = 0; w < sets.size(); ++w) {
+    std::sort(us[w].begin(), us[w].end());
+    med[w] = us[w][us[w].size() / 2];
+  }
+  std::printf("%-10s order %2d:", name, order);
+  for (std::size_t w = 0; w < sets.size(); ++w)
+    std::printf("  %s %.3f / %.3f us (%.2fx)", way[w], us[w].front(), med[w], med[w] / med[0]);
+  std::printf("   [min / median per expansion, ratio of medians]\n");
+}
+
+// Every state series of both ways is the same double (checked here, asserted in the tests).
+bool same_series(const TapeSet& p, const TapeSet& q) {
+  for (std::size_t i = 0; i < p.tapes.size(); ++i)
+    for (int s = 0; s < p.tapes[i].num_states(); ++s)
+      for (int k = 0; k <= p.tapes[i].order(); ++k)
+        if (!(p.tapes[i].state_series(s)[k] == q.tapes[i].state_series(s)[k])) return false;
+  return true;
+}
+
+void BM_Interleaved(benchmark::State& state) {
+  const int order = static_cast<int>(state.range(0));
+  auto build = [&](auto&& make, std::size_t n) {
+    std::vector<TapeSet> sets(2);
+    for (int w = 0; w < 2; ++w) {
+      for (std::size_t i = 0; i < n; ++i) make(sets[static_cast<std::size_t>(w)], i);
+      for (auto& t : sets[static_cast<std::size_t>(w)].tapes) t.set_compiled(w == 1);
+      sets[static_cast<std::size_t>(w)].expand_all();  // compiles the kernels, outside the timing
+    }
+    if (!same_series(sets[0], sets[1])) std::printf("DIFFERENT SERIES at order %d\n", order);
+    return sets;
+  };
+  Fixture& fx = fixture();
+  auto v2 = build(
+      [&](TapeSet& s, std::size_t i) {
+        const auto& smp = fx.samples[i];
+        s.tapes.emplace_back(taylor::record_tape(fx.sys, smp.mode), Sys::N, order);
+        s.t.push_back(smp.t);
+        s.x.emplace_back(smp.x.data(), smp.x.data() + Sys::N);
+      },
+      fx.samples.size());
+  const auto lsc = scenario::load_scenario(std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/verification/lowthrust_tangential_asteroid.yaml");
+  const ode::LowThrustCartesianSystem lsys(mission::lowthrust_config(lsc));
+  auto lt = build(
+      [&](TapeSet& s, std::size_t) {
+        const auto x0 = lsys.initial_state();
+        s.tapes.emplace_back(taylor::record_tape(lsys, ode::LowThrustMode{0}), ode::LowThrustCartesianSystem::N, order);
+        s.t.push_back(0.0);
+        s.x.emplace_back(x0.begin(), x0.end());
+      },
+      1);
+  for (auto _ : state) {
+    print_interleaved("V2", order, v2, 100);
+    print_interleaved("low thrust", order, lt, 1000);
+  }
+}
+BENCHMARK(BM_Interleaved)->ArgsProduct({{10, 12, 15, 20}})->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_RecordAllModes(benchmark::State& state) {
   Fixture& fx = fixture();
