@@ -618,5 +618,28 @@ TEST(CompareHeyoka, TableColumnsAlign) {
   EXPECT_EQ(r.out, expected);
 }
 
+// The V2 tapes that compare-heyoka gives heyoka (bench_tsi_export), evaluated by the script's
+// own reading of the operations in Python's double arithmetic: the model's double right-hand side
+// (AscentSystem::rhs<double>, printed with each tape) to the last bit, for every mode flown.
+TEST(CompareHeyoka, ExportedV2TapesAreTheModelsRightHandSide) {
+  const fs::path exporter = fs::path(TRAJOPT_EXE).parent_path().parent_path() / "tests" / "bench_tsi_export";
+  if (!fs::exists(exporter)) GTEST_SKIP() << "no " << exporter << " (benchmarks not built)";
+  const fs::path json = temp_dir() / "v2_tapes.json";
+  ASSERT_EQ(std::system(("'" + exporter.string() + "' > '" + json.string() + "'").c_str()), 0);
+  const std::string py =
+      "import json, importlib.machinery as m, importlib.util as u; "
+      "l = m.SourceFileLoader('ch', 'scripts/compare-heyoka'); mod = u.module_from_spec(u.spec_from_loader('ch', l)); "
+      "l.exec_module(mod); d = json.load(open('" + json.string() + "')); "
+      "print(len(d['tapes']), len(d['segments']), sum(mod.tape_values(t, t['check']['t'], t['check']['x'])[:d['n']] == t['check']['f'] "
+      "for t in d['tapes']))";
+  const ScriptRun r = run("/usr/bin/python3 -B -c \"" + py + "\"", "heyoka_tapes");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto f = split(r.out.substr(0, r.out.find('\n')), ' ');
+  ASSERT_EQ(f.size(), 3u) << r.out;
+  EXPECT_GE(std::stoi(f[0]), 10) << "modes";       // V2 flies 13 tape structures
+  EXPECT_GE(std::stoi(f[1]), std::stoi(f[0]));     // segments between the kinks
+  EXPECT_EQ(f[2], f[0]) << "tapes whose Python evaluation is not the model's RHS bit for bit";
+}
+
 }  // namespace
 }  // namespace trajopt
