@@ -176,7 +176,8 @@ TEST(PathLimits, SensedAccelerationIsThrustOverMassInVacuum) {
   const auto& a = ev.outcome.max_sensed_acceleration_mps2.extremum();
   EXPECT_NEAR(a.t_s, t_end, 1e-9);
   EXPECT_NEAR(a.value, 15600.0 / (4700.0 - mdot * t_end), 1e-9);
-  const auto& r = record(p.constraint_records(ev), "max_acceleration");
+  const auto records = p.constraint_records(ev);  // record() returns a reference into it
+  const auto& r = record(records, "max_acceleration");
   EXPECT_EQ(r.value, a.value);
   EXPECT_EQ(r.satisfied(), a.value <= 5.0);
 }
