@@ -35,6 +35,12 @@ struct PropagateOptions {
   std::string params_csv;             // --params parameters.csv
 };
 
+// `trajopt refine SCENARIO --from RESULT_DIR`: the collocation refinement of a run's best design.
+struct RefineOptions {
+  CommonOptions common;
+  std::string from_dir;               // a result folder of `run` on the same scenario
+};
+
 struct BenchOptions {
   CommonOptions common;
   std::vector<std::string> integrators, orders, tolerances, steps;
@@ -91,5 +97,6 @@ int run_diff(const DiffOptions& o);
 int run_propagate(const PropagateOptions& o);
 int run_optimise(const RunOptions& o);
 int run_bench(const BenchOptions& o);
+int run_refine(const RefineOptions& o);
 
 }  // namespace trajopt::app

@@ -46,6 +46,11 @@ int main(int argc, char** argv) {
   prop_cmd->add_option("--params", prop.params_csv, "parameters.csv of an earlier run, or a name,value file")
       ->check(CLI::ExistingFile);
 
+  RefineOptions refine;
+  auto* refine_cmd = app.add_subcommand("refine", "refine the best design of an earlier run by direct collocation (free steering)");
+  add_common(refine_cmd, refine.common);
+  refine_cmd->add_option("--from", refine.from_dir, "result folder of `trajopt run` on the same scenario")->required();
+
   BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "CPU time and accuracy per integrator/order/tolerance");
   add_common(bench_cmd, bench.common);
@@ -139,6 +144,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return run_optimise(run);
     if (*prop_cmd) return run_propagate(prop);
     if (*bench_cmd) return run_bench(bench);
+    if (*refine_cmd) return run_refine(refine);
     if (*check_cmd) return run_check(check);
     if (*sweep_cmd) return run_sweep(sweep);
     if (*diff_cmd) return run_diff(diff);

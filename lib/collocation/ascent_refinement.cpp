@@ -9,7 +9,10 @@
 #include <fmt/format.h>
 
 #include "collocation/ascent_dynamics.hpp"
+#include "collocation/ascent_path.hpp"
 #include "collocation/hermite_simpson.hpp"
+#include "collocation/ipopt_adapter.hpp"
+#include "collocation/nlp.hpp"
 #include "core/constants.hpp"
 #include "core/elements.hpp"
 #include "core/frames.hpp"
@@ -59,6 +62,26 @@ const output::TrajectoryRow& row_at(const std::vector<output::TrajectoryRow>& ro
 
 std::array<double, nx> state_of(const output::TrajectoryRow& r) {
   return {r.x_m, r.y_m, r.z_m, r.vx_mps, r.vy_mps, r.vz_mps, r.mass_kg};
+}
+
+// The path constraints of a phase from t0 in mode m: the altitude never below the model's impact
+// surface (the parametrised problem's propagation ends there as a failure) nor, after the vertical
+// rise, below target.min_altitude_m; the target's q and acceleration limits.
+std::shared_ptr<const PointConstraints> path_constraints(const scenario::Scenario& s, const ode::AscentSystem& flown,
+                                                         std::shared_ptr<const ode::AscentSystem> sys,
+                                                         const ode::AscentMode& m, double t0) {
+  AscentPathLimits l;
+  const auto& end = flown.config().end;
+  if (end.stop_at_impact) l.min_altitude_m = flown.config().launch.altitude_m - end.impact_margin_m;
+  if (s.target) {
+    const bool after_rise = t0 + 1e-9 * std::max(1.0, t0) >= flown.rise_end_s();
+    if (s.target->min_altitude_m && after_rise)
+      l.min_altitude_m = std::max(l.min_altitude_m.value_or(-inf), *s.target->min_altitude_m);
+    l.max_dynamic_pressure_pa = s.target->max_dynamic_pressure_pa;
+    l.max_acceleration_mps2 = s.target->max_acceleration_mps2;
+  }
+  if (!l.any()) return nullptr;
+  return std::make_shared<AscentPathConstraints>(std::move(sys), m, l);
 }
 
 }  // namespace
@@ -148,6 +171,8 @@ AscentCollocation ascent_collocation(const scenario::Scenario& s, const std::vec
   if (!(ac.mass_reference_kg > 0)) ac.mass_reference_kg = 1.0;
 
   ac.guess.times = bounds;
+  const auto& el = *s.target->elements;
+  const bool plane_targeted = el.inclination_deg || el.raan_deg;
   double previous_azimuth = std::nan("");
   for (int p = 0; p < np; ++p) {
     const auto& mesh = meshes[static_cast<std::size_t>(p)];
@@ -191,6 +216,11 @@ AscentCollocation ascent_collocation(const scenario::Scenario& s, const std::vec
     ph.state_upper.assign(nx, inf);
     ph.state_lower[6] = ac.mass_reference_kg;  // never below the empty last stage with its payload
     ph.controls_fixed = mode.burn < 0 && mode.groups == 0;  // a coast: the direction does nothing
+    // No target on the orbit plane: the azimuth is held at the scenario's own steering (a
+    // rotation of the ascent about the launch vertical changes only the body-rotation gain, a
+    // nearly flat direction that the solver wanders along; docs/formulation.md §11).
+    if (!plane_targeted) ph.controls_held = {false, true};
+    ph.path = path_constraints(s, flown, sys, mode, t0);
     ph.control_lower = {-0.5 * constants::pi, -inf};
     ph.control_upper = {0.5 * constants::pi, inf};
     ac.phase_names.push_back(ph.name);
@@ -238,6 +268,80 @@ AscentCollocation ascent_collocation(const scenario::Scenario& s, const std::vec
   return ac;
 }
 
+namespace {
+
+// The refined steering of sol (on the meshes of p): the controls' quadratics sampled at 1/q_n of
+// every interval become piecewise-linear `angles` programmes, one guidance phase per collocation
+// phase, within (h/q_n)²/8·|u''| of them (docs/formulation.md §11); the last burn ends at the
+// refined cutoff.
+ode::AscentConfig refined_steering(const AscentCollocation& ac, const Problem& p, const Solution& sol) {
+  constexpr int q_n = 32;
+  ode::AscentConfig c = ac.system->config();
+  c.phases.clear();
+  for (std::size_t q = 0; q < p.phases.size(); ++q) {
+    const auto& mesh = p.phases[q].mesh;
+    const auto& ph = sol.phases[q];
+    const double t0 = sol.times[q], t1 = sol.times[q + 1];
+    models::GuidancePhase gp;
+    gp.name = ac.phase_names[q];
+    gp.start_s = t0;
+    gp.law = models::SteeringLaw::angles;
+    gp.thrust_n = ac.system->config().phases[static_cast<std::size_t>(ac.modes[q].phase)].thrust_n;
+    gp.elevation.time_s.clear();
+    gp.elevation.angle_deg.clear();
+    gp.azimuth = gp.elevation;
+    for (int k = 0; k < mesh.intervals(); ++k) {
+      const double ta = t0 + mesh.tau[k] * (t1 - t0), tb = t0 + mesh.tau[k + 1] * (t1 - t0);
+      for (int i = 0; i < q_n || (i == q_n && k + 1 == mesh.intervals()); ++i) {
+        double u[2];
+        const double sq = static_cast<double>(i) / q_n;
+        quadratic_control(2, sq, &ph.u[2 * (2 * k)], &ph.u[2 * (2 * k + 1)], &ph.u[2 * (2 * k + 2)], u);
+        const double t = ta + sq * (tb - ta);
+        gp.elevation.time_s.push_back(t);
+        gp.elevation.angle_deg.push_back(u[0] / constants::deg);
+        gp.azimuth.time_s.push_back(t);
+        gp.azimuth.angle_deg.push_back(u[1] / constants::deg);
+      }
+    }
+    c.phases.push_back(std::move(gp));
+  }
+  const int last_burn = ac.modes.back().burn;
+  if (last_burn < 0) throw std::invalid_argument("the last phase does not burn");
+  auto& b = c.burns[static_cast<std::size_t>(last_burn)];
+  b.duration_s = sol.times.back() - b.start_s;
+  c.end.end_time_s = sol.times.back();
+  return c;
+}
+
+// The final state and the path extrema (docs/formulation.md §10) of the refined steering flown by
+// DOPRI8(7) at rtol 1e-12; throws on failure.
+struct Flight {
+  std::vector<double> final_x;
+  ode::PathExtremaValues path;
+};
+Flight fly_refined(const scenario::Scenario& s, const AscentCollocation& ac, const Problem& p, const Solution& sol) {
+  const ode::AscentSystem vsys(refined_steering(ac, p, sol));
+  scenario::Integrator integ = s.integrator;
+  integ.method = scenario::Method::dopri87;
+  integ.tolerance = 1e-12;
+  ode::AscentOutcome outcome;
+  outcome.track_path = true;
+  const mission::PropagationReport rep =
+      mission::run_propagation(vsys, integ, 0.0, mission::to_state<nx>(vsys.initial_state()), sol.times.back(), 0.0,
+                               false, std::span<const double>{}, false, nullptr, std::function<void(double)>{}, false,
+                               static_cast<integrators::Trace<ode::AscentSystem>*>(nullptr), &outcome);
+  if (!rep.success() || rep.final_x.size() != static_cast<std::size_t>(nx))
+    throw std::runtime_error("propagation " + rep.message);
+  return {rep.final_x, outcome.path_values()};
+}
+
+const double* final_state(const Solution& sol) {
+  const auto& last = sol.phases.back().x;
+  return &last[last.size() - nx];
+}
+
+}  // namespace
+
 AscentRefinement refine_ascent(const scenario::Scenario& s, const std::vector<double>& x,
                                const AscentRefineOptions& options) {
   const double cpu0 = mission::process_cpu_seconds();
@@ -249,31 +353,77 @@ AscentRefinement refine_ascent(const scenario::Scenario& s, const std::vector<do
   set.error_tolerance = options.error_tolerance;
   set.objective_tolerance = options.objective_tolerance_kg / ac.mass_reference_kg;
   set.max_mesh_iterations = options.max_mesh_iterations;
-  const RefineResult r = refine(ac.problem, ac.guess, set);
+  RefineResult r = refine(ac.problem, ac.guess, set);
   out.success = r.success;
   out.message = r.message;
   out.log = r.log;
+
+  // Verification: the refined steering re-propagated. The collocation's own discretisation error
+  // (and that of the sampled steering) moves the re-propagated elements a little off the
+  // collocation's; a solution on the edge of a tolerance then lands just outside it. Where it
+  // does, the targets are shifted by that bias and the last mesh solved again from its solution
+  // (at most twice): the re-propagated orbit is what has to be within tolerance.
+  const auto& goals = ac.target->goals();
+  auto slack = [&](std::size_t k) { return s.optimiser.constraint_tolerance * mission::element_unit(goals[k].element); };
+  std::vector<double> propagated;
+  auto fly = [&] {
+    propagated.clear();
+    out.verification.clear();
+    try {
+      const Flight f = fly_refined(s, ac, r.problem, r.solution);
+      out.propagated_final_mass_kg = f.final_x[6];
+      out.propagated_path = f.path;
+      propagated = ac.target->values(f.final_x.data());
+    } catch (const std::exception& e) {
+      out.verification = std::string("the re-propagation failed: ") + e.what();
+    }
+  };
+  auto outside = [&] {
+    for (std::size_t k = 0; k < goals.size(); ++k)
+      if (!(std::abs(propagated[k] - goals[k].target.value) <= goals[k].target.tolerance + slack(k))) return true;
+    return false;
+  };
+  fly();
+  std::vector<mission::ElementGoal> aimed = goals;
+  for (int correction = 1; correction <= 2 && out.success && !propagated.empty() && outside(); ++correction) {
+    const std::vector<double> achieved = ac.target->values(final_state(r.solution));
+    for (std::size_t k = 0; k < goals.size(); ++k) aimed[k].target.value -= propagated[k] - achieved[k];
+    Problem q = r.problem;
+    q.final_constraints = std::make_shared<const ElementConstraints>(aimed, s.body.mu_m3ps2);
+    const Nlp nlp(q, r.solution);
+    const IpoptReport rep = solve_with_ipopt(nlp, nlp.start(), set.ipopt);
+    MeshIteration log = r.log.back();
+    log.iteration = static_cast<int>(r.log.size()) + 1;
+    log.objective = nlp.objective(rep.z.data());
+    log.objective_change = log.objective - r.log.back().objective;
+    log.ipopt_iterations = rep.iterations;
+    log.cpu_s = rep.cpu_s;
+    log.status = "target_bias_correction:" + rep.status;
+    r.log.push_back(log);
+    out.log = r.log;
+    if (!rep.success) {
+      out.success = false;
+      out.message = fmt::format("target bias correction {}: Ipopt did not converge ({})", correction, rep.status);
+      break;
+    }
+    r.solution = nlp.solution(rep.z.data());
+    const auto errors = mesh_errors(r.problem, r.solution);
+    out.log.back().max_error = 0;
+    for (const auto& e : errors)
+      for (double v : e) out.log.back().max_error = std::max(out.log.back().max_error, v);
+    r.log.back().max_error = out.log.back().max_error;
+    fly();
+  }
+
   const Solution& sol = r.solution;
   const int np = static_cast<int>(r.problem.phases.size());
-  const auto& last = sol.phases.back().x;
-  out.final_mass_kg = last[last.size() - 1];
+  out.final_mass_kg = final_state(sol)[6];
   out.final_time_s = sol.times.back();
-
   // Rows at every collocation point, and the controls as directions.
-  ode::AscentConfig verify = ac.system->config();
-  verify.phases.clear();
   for (int p = 0; p < np; ++p) {
     const auto& mesh = r.problem.phases[p].mesh;
     const auto& ph = sol.phases[p];
     const double t0 = sol.times[p], t1 = sol.times[p + 1];
-    models::GuidancePhase gp;
-    gp.name = ac.phase_names[p];
-    gp.start_s = t0;
-    gp.law = models::SteeringLaw::angles;
-    gp.thrust_n = ac.system->config().phases[static_cast<std::size_t>(ac.modes[p].phase)].thrust_n;
-    gp.elevation.time_s.clear();
-    gp.elevation.angle_deg.clear();
-    gp.azimuth = gp.elevation;
     for (int j = 0; j < mesh.points(); ++j) {
       const double t = t0 + mesh.point_tau(j) * (t1 - t0);
       Eigen::Matrix<double, nx, 1> xs;
@@ -286,49 +436,9 @@ AscentRefinement refine_ascent(const scenario::Scenario& s, const std::vector<do
       out.controls.push_back({t, ac.phase_names[p], u.x, u.y, u.z, el / constants::deg,
                               std::remainder(az / constants::deg, 360.0)});
     }
-    // The controls' quadratics sampled at 1/q_n of every interval: the piecewise-linear
-    // programme the re-propagation flies is within (h/q_n)²/8·|u''| of them (docs/formulation.md §11).
-    constexpr int q_n = 32;
-    for (int k = 0; k < mesh.intervals(); ++k) {
-      const double ta = t0 + mesh.tau[k] * (t1 - t0), tb = t0 + mesh.tau[k + 1] * (t1 - t0);
-      for (int q = 0; q < q_n || (q == q_n && k + 1 == mesh.intervals()); ++q) {
-        double u[2];
-        const double sq = static_cast<double>(q) / q_n;
-        quadratic_control(2, sq, &ph.u[2 * (2 * k)], &ph.u[2 * (2 * k + 1)], &ph.u[2 * (2 * k + 2)], u);
-        const double t = ta + sq * (tb - ta);
-        gp.elevation.time_s.push_back(t);
-        gp.elevation.angle_deg.push_back(u[0] / constants::deg);
-        gp.azimuth.time_s.push_back(t);
-        gp.azimuth.angle_deg.push_back(u[1] / constants::deg);
-      }
-    }
-    verify.phases.push_back(std::move(gp));
   }
-
-  // Verification: the refined steering flown by DOPRI8(7) at 1e-12 to the refined cutoff.
-  const std::vector<double> achieved = ac.target->values(&last[last.size() - nx]);
-  std::vector<double> propagated;
-  try {
-    const int last_burn = ac.modes.back().burn;
-    if (last_burn < 0) throw std::invalid_argument("the last phase does not burn");
-    auto& b = verify.burns[static_cast<std::size_t>(last_burn)];
-    b.duration_s = out.final_time_s - b.start_s;
-    verify.end.end_time_s = out.final_time_s;
-    const ode::AscentSystem vsys(verify);
-    scenario::Integrator integ = s.integrator;
-    integ.method = scenario::Method::dopri87;
-    integ.tolerance = 1e-12;
-    const mission::PropagationReport rep = mission::run_propagation(
-        vsys, integ, 0.0, mission::to_state<nx>(vsys.initial_state()), out.final_time_s, 0.0, false);
-    if (!rep.success() || rep.final_x.size() != static_cast<std::size_t>(nx))
-      throw std::runtime_error("propagation " + rep.message);
-    out.propagated_final_mass_kg = rep.final_x[6];
-    propagated = ac.target->values(rep.final_x.data());
-  } catch (const std::exception& e) {
-    out.verification = std::string("the re-propagation failed: ") + e.what();
-  }
+  const std::vector<double> achieved = ac.target->values(final_state(sol));
   out.verified = !propagated.empty();
-  const auto& goals = ac.target->goals();
   for (std::size_t k = 0; k < goals.size(); ++k) {
     ElementMiss m;
     m.name = mission::element_name(goals[k].element);
@@ -338,14 +448,29 @@ AscentRefinement refine_ascent(const scenario::Scenario& s, const std::vector<do
     m.propagated = propagated.empty() ? std::nan("") : propagated[k];
     // feasible as the parametrised problem judges it: within the tolerance plus
     // optimiser.constraint_tolerance of the element's unit
-    const double slack = s.optimiser.constraint_tolerance * mission::element_unit(goals[k].element);
-    if (!propagated.empty() && !(std::abs(m.propagated - m.target) <= m.tolerance + slack)) {
+    if (!propagated.empty() && !(std::abs(m.propagated - m.target) <= m.tolerance + slack(k))) {
       out.verified = false;
       out.verification += fmt::format("{}{} re-propagated {} is {:.3g} from the target {} (tolerance {})",
                                       out.verification.empty() ? "" : "; ", m.name, m.propagated,
                                       m.propagated - m.target, m.target, m.tolerance);
     }
     out.elements.push_back(m);
+  }
+  // The path limits on the re-propagation's located extrema, as the parametrised problem judges
+  // them (the minimum altitude is checked at the collocation points only: the re-propagation's
+  // minimum includes the pad).
+  if (s.target && !propagated.empty()) {
+    auto check = [&](const char* name, const std::optional<double>& limit, double value, double unit) {
+      if (limit && !(value <= *limit + s.optimiser.constraint_tolerance * unit)) {
+        out.verified = false;
+        out.verification += fmt::format("{}re-propagated {} {} is above the limit {}", out.verification.empty() ? "" : "; ",
+                                        name, value, *limit);
+      }
+    };
+    check("max_dynamic_pressure", s.target->max_dynamic_pressure_pa, out.propagated_path.max_dynamic_pressure_pa,
+          AscentPathConstraints::dynamic_pressure_unit_pa);
+    check("max_acceleration", s.target->max_acceleration_mps2, out.propagated_path.max_sensed_acceleration_mps2,
+          AscentPathConstraints::acceleration_unit_mps2);
   }
   out.cpu_s = mission::process_cpu_seconds() - cpu0;
   return out;

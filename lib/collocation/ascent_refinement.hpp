@@ -73,6 +73,7 @@ struct AscentRefinement {
   bool verified = false;
   std::string verification;  // what failed
   double propagated_final_mass_kg = 0;
+  ode::PathExtremaValues propagated_path;  // q max, sensed-acceleration max of the re-propagation
 };
 
 // Never throws for a solver failure (success false, message); throws std::invalid_argument as

@@ -19,8 +19,9 @@ class PhaseDynamics {
 };
 
 // f and its Jacobian from one evaluation of rhs(t, x, u, f), a callable generic over its scalar
-// (double, or Dual with NX + NU + 1 directions: x, u, t).
-template <int NX, int NU, class Rhs>
+// (double, or Dual with NX + NU + 1 directions: x, u, t); f has NF components (the states', or
+// those of a constraint function).
+template <int NX, int NU, class Rhs, int NF = NX>
 void evaluate_with_duals(const Rhs& rhs, double t, const double* x, const double* u, double* f, double* jac) {
   if (jac == nullptr) {
     rhs(t, x, u, f);
@@ -30,12 +31,12 @@ void evaluate_with_duals(const Rhs& rhs, double t, const double* x, const double
   using D = Dual<P>;
   std::array<D, NX> xd;
   std::array<D, NU> ud;
-  std::array<D, NX> fd;
+  std::array<D, NF> fd;
   for (int i = 0; i < NX; ++i) xd[i] = D::variable(x[i], i);
   for (int i = 0; i < NU; ++i) ud[i] = D::variable(u[i], NX + i);
   const D td = D::variable(t, NX + NU);
   rhs(td, xd.data(), ud.data(), fd.data());
-  for (int i = 0; i < NX; ++i) {
+  for (int i = 0; i < NF; ++i) {
     f[i] = fd[i].v;
     for (int k = 0; k < P; ++k) jac[i * P + k] = fd[i].d[k];
   }

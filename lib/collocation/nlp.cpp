@@ -89,6 +89,23 @@ Nlp::Nlp(const Problem& problem, const Solution& guess) : p_(problem), n_(proble
       }
     row += p_.final_constraints->size();
   }
+  path_row0_ = row;
+  for (int p = 0; p < np; ++p) {
+    const auto& c = p_.phases[p].path;
+    if (!c) continue;
+    for (int j = 0; j < p_.phases[p].mesh.points(); ++j)
+      for (int r = 0; r < c->size(); ++r, ++row) {
+        for (int i = 0; i < pv; ++i) {
+          jac_rows_.push_back(row);
+          jac_cols_.push_back(point_index(p, j) + i);
+        }
+        for (int t : {time_var_[p], time_var_[p + 1]})
+          if (t >= 0) {
+            jac_rows_.push_back(row);
+            jac_cols_.push_back(t);
+          }
+      }
+  }
   n_con_ = row;
 }
 
@@ -144,8 +161,9 @@ void Nlp::bounds(double* xl, double* xu, double* gl, double* gu) const {
       }
       for (int i = 0; i < nu_; ++i) {
         const int c = o + n_ + i;
-        xl[c] = ph.controls_fixed ? start_[c] : ph.control_lower[i] / var_scale_[c];
-        xu[c] = ph.controls_fixed ? start_[c] : ph.control_upper[i] / var_scale_[c];
+        const bool held = ph.controls_fixed || (!ph.controls_held.empty() && ph.controls_held[i]);
+        xl[c] = held ? start_[c] : ph.control_lower[i] / var_scale_[c];
+        xu[c] = held ? start_[c] : ph.control_upper[i] / var_scale_[c];
       }
     }
   }
@@ -163,6 +181,44 @@ void Nlp::bounds(double* xl, double* xu, double* gl, double* gu) const {
       gl[final_row0_ + r] = p_.final_constraints->lower(r);
       gu[final_row0_ + r] = p_.final_constraints->upper(r);
     }
+  int row = path_row0_;
+  for (const auto& ph : p_.phases)
+    if (ph.path)
+      for (int j = 0; j < ph.mesh.points(); ++j)
+        for (int r = 0; r < ph.path->size(); ++r, ++row) {
+          gl[row] = ph.path->lower(r);
+          gu[row] = ph.path->upper(r);
+        }
+}
+
+void Nlp::path_values(const double* z, double* g, double* jac) const {
+  const int pv = n_ + nu_;
+  std::vector<double> x(static_cast<std::size_t>(n_)), u(static_cast<std::size_t>(nu_)), c, cj;
+  int row = path_row0_, nz = 0;
+  for (int p = 0; p < static_cast<int>(p_.phases.size()); ++p) {
+    const auto& ph = p_.phases[p];
+    if (!ph.path) continue;
+    const int m = ph.path->size();
+    c.resize(static_cast<std::size_t>(m));
+    cj.resize(static_cast<std::size_t>(m * (pv + 1)));
+    const double t0 = time_value(z, p), t1 = time_value(z, p + 1);
+    for (int j = 0; j < ph.mesh.points(); ++j) {
+      const int o = point_index(p, j);
+      for (int i = 0; i < n_; ++i) x[i] = z[o + i] * var_scale_[o + i];
+      for (int i = 0; i < nu_; ++i) u[i] = z[o + n_ + i] * var_scale_[o + n_ + i];
+      const double tau = ph.mesh.point_tau(j);
+      ph.path->evaluate(t0 + tau * (t1 - t0), x.data(), u.data(), c.data(), jac ? cj.data() : nullptr);
+      for (int r = 0; r < m; ++r, ++row) {
+        if (g) g[row] = c[r];
+        if (!jac) continue;
+        const double* d = &cj[r * (pv + 1)];
+        for (int i = 0; i < pv; ++i) jac[nz++] = d[i] * var_scale_[o + i];
+        // t = t_start + τ (t_end − t_start)
+        if (time_var_[p] >= 0) jac[nz++] = d[pv] * (1 - tau) * p_.time_scale;
+        if (time_var_[p + 1] >= 0) jac[nz++] = d[pv] * tau * p_.time_scale;
+      }
+    }
+  }
 }
 
 double Nlp::objective(const double* z) const {
@@ -233,6 +289,7 @@ void Nlp::constraint_values(const double* z, double* g) const {
     for (int i = 0; i < n_; ++i) xf[i] = z[last + i] * var_scale_[last + i];
     p_.final_constraints->evaluate(xf.data(), g + row, nullptr);
   }
+  path_values(z, g, nullptr);
 }
 
 void Nlp::jacobian_values(const double* z, double* values) const {
@@ -281,6 +338,7 @@ void Nlp::jacobian_values(const double* z, double* values) const {
     for (int r = 0; r < m; ++r)
       for (int i = 0; i < n_; ++i) values[nz++] = jac[r * n_ + i] * var_scale_[last + i];
   }
+  path_values(z, nullptr, values + nz);
 }
 
 }  // namespace trajopt::collocation

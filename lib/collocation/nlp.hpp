@@ -5,7 +5,8 @@
 //   per phase, per interval: n Hermite and n Simpson defects (divided by the state scales);
 //   per phase boundary: n linkage rows x_{p+1}(0) − x_p(end) − jump = 0;
 //   per phase with a free boundary time: its duration ≥ 0 (divided by the time scale);
-//   the final constraints.
+//   the final constraints;
+//   per phase with path constraints, per collocation point: its rows.
 // The Jacobian's sparsity pattern (a dense block per interval over its three points and the
 // phase's free times) is computed once, in the constructor.
 #include <vector>
@@ -39,6 +40,8 @@ class Nlp {
  private:
   int point_index(int phase, int point) const { return var_offset_[phase] + point * (n_ + nu_); }
   double time_value(const double* z, int boundary) const;
+  // The path rows of every phase (values, and the Jacobian entries in pattern order when jac).
+  void path_values(const double* z, double* g, double* jac) const;
   void evaluate_phase_points(const double* z, int phase, bool with_jacobian, std::vector<PointEvaluation>& out,
                              std::vector<double>& x, std::vector<double>& u) const;
 
@@ -47,7 +50,7 @@ class Nlp {
   std::vector<int> var_offset_;    // per phase
   std::vector<int> time_var_;      // per boundary time: variable index or −1
   std::vector<int> duration_rows_; // per phase: row index of its duration ≥ 0, or −1
-  int link_row0_ = 0, final_row0_ = 0;
+  int link_row0_ = 0, final_row0_ = 0, path_row0_ = 0;
   std::vector<double> var_scale_, start_;
   std::vector<int> jac_rows_, jac_cols_;
 };

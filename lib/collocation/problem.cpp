@@ -29,6 +29,7 @@ void Problem::validate() const {
     if (p.state_lower.size() != n || p.state_upper.size() != n || p.control_lower.size() != nu ||
         p.control_upper.size() != nu)
       fail("phase '" + p.name + "': bounds of the wrong size");
+    if (!p.controls_held.empty() && p.controls_held.size() != nu) fail("phase '" + p.name + "': held controls of the wrong size");
     if (p.mesh.intervals() < 1) fail("phase '" + p.name + "': empty mesh");
   }
 }

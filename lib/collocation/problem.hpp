@@ -21,6 +21,19 @@ struct BoundaryTime {
   double lower = 0, upper = 0;  // when free
 };
 
+// c(t, x, u) with bounds lower ≤ c ≤ upper at every collocation point of a phase (a path
+// constraint). Rows should be O(1).
+class PointConstraints {
+ public:
+  virtual ~PointConstraints() = default;
+  virtual int size() const = 0;
+  virtual double lower(int row) const = 0;
+  virtual double upper(int row) const = 0;
+  // c (size() values) and, when jac is not null, ∂c/∂(x, u, t) row-major: size() rows of
+  // states + controls + 1 columns (as PhaseDynamics::evaluate).
+  virtual void evaluate(double t, const double* x, const double* u, double* c, double* jac) const = 0;
+};
+
 struct Phase {
   std::string name;
   std::shared_ptr<const PhaseDynamics> dynamics;
@@ -28,6 +41,8 @@ struct Phase {
   std::vector<double> state_lower, state_upper;      // per state component (±inf allowed)
   std::vector<double> control_lower, control_upper;  // per control component
   bool controls_fixed = false;  // controls without effect (a coast): held at the guess
+  std::vector<bool> controls_held;  // per control component (empty: none): held at the guess
+  std::shared_ptr<const PointConstraints> path;  // at every collocation point (may be null)
 };
 
 // g(x_f) with bounds lower ≤ g ≤ upper; rows should be O(1).
