@@ -12,6 +12,13 @@ chosen from what the trajectory is:
     the initial value; μ from the body (by its radius) unless an unpowered stretch contradicts
     it, or --mu; the ground track about a rotating body, else the orbit in the x–y plane.
 
+A run folder that also holds the collocation refinement (refined_trajectory.csv and
+refined_controls.csv of optimiser.refine: collocation or `trajopt refine`) gets instead the two
+solutions together: altitude, speed, pitch and mass of the parametrised and the refined ascent
+(pitch: the refined thrust elevation above the local horizontal; trajectory.csv has no thrust
+direction, so for the parametrised solution its flight-path angle is drawn — the thrust
+direction of a gravity turn, not of other laws — with the refined flight-path angle beside it).
+
 Guidance phases are coloured bands in every time panel, named in the legend at the top. The
 ground track is broken where it crosses the ±180° meridian (split_track) and drawn with equal
 degrees on both axes over a latitude/longitude graticule (no coastlines)."""
@@ -22,6 +29,7 @@ from .common import Command, InputError, as_float, import_pyplot, read_csv, read
 
 NEED = ["t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps", "mass_kg", "altitude_m", "latitude_deg",
         "longitude_deg", "ground_speed_mps", "mach", "dynamic_pressure_pa", "thrust_n", "phase"]
+OPTIONAL = ["flight_path_angle_deg"]
 
 # Central bodies by reference radius (|r| − altitude): name and μ for the orbital elements.
 # Values of configs/mars.yaml and scenarios/verification/lowthrust_*.yaml; --mu overrides.
@@ -65,7 +73,7 @@ class Trajectory:
         rows = read_csv(path)
         require_columns(path, rows, NEED, "a trajectory.csv of trajopt run/propagate")
         self.path = path
-        self.c = {k: [as_float(r[k]) for r in rows] for k in NEED if k != "phase"}
+        self.c = {k: [as_float(r[k]) for r in rows] for k in NEED + OPTIONAL if k != "phase" and k in rows[0]}
         self.phase = [r["phase"] for r in rows]
         for k in ("t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps", "altitude_m"):
             bad = next((i for i, v in enumerate(self.c[k]) if not math.isfinite(v)), None)
@@ -426,8 +434,61 @@ def flat_figure(plt, tr, f):
     return fig
 
 
+def refined_figure(plt, tr, folder):
+    """The parametrised (trajectory.csv) and refined (refined_trajectory.csv, refined_controls.csv)
+    solutions together: altitude, speed, pitch, mass."""
+    ref = Trajectory(os.path.join(folder, "refined_trajectory.csv"))
+    cpath = os.path.join(folder, "refined_controls.csv")
+    controls = read_csv(cpath)
+    require_columns(cpath, controls, ["t_s", "pitch_deg"], "a refined_controls.csv of trajopt")
+    ct = [as_float(r["t_s"]) for r in controls]
+    pitch = [as_float(r["pitch_deg"]) for r in controls]
+    end = max(tr.t[-1], ref.t[-1])
+    div, unit = time_unit(end - min(tr.t[0], ref.t[0]), True)
+    fig = plt.figure(figsize=(13, 9))
+    gs = fig.add_gridspec(2, 2)
+    panels = [
+        ("altitude", "altitude [km]", [(tr.t, [h / 1e3 for h in tr.c["altitude_m"]], "parametrised", "-"),
+                                        (ref.t, [h / 1e3 for h in ref.c["altitude_m"]], "refined", "-")]),
+        ("speed", "inertial speed |v| [m/s]", [(tr.t, tr.v, "parametrised", "-"), (ref.t, ref.v, "refined", "-")]),
+        ("pitch", "angle above the local horizontal [deg]",
+         [(tr.t, tr.c["flight_path_angle_deg"] if "flight_path_angle_deg" in tr.c else [], "parametrised: flight-path angle", "--"),
+          (ref.t, ref.c["flight_path_angle_deg"] if "flight_path_angle_deg" in ref.c else [], "refined: flight-path angle", "--"),
+          (ct, pitch, "refined: thrust pitch", "-")]),
+        ("mass", "mass [kg]", [(tr.t, tr.c["mass_kg"], "parametrised", "-"), (ref.t, ref.c["mass_kg"], "refined", "-")]),
+    ]
+    for k, (title, ylabel, curves) in enumerate(panels):
+        ax = fig.add_subplot(gs[k // 2, k % 2])
+        for t, y, label, style in curves:
+            if y:
+                ax.plot([v / div for v in t], y, style, label=label, linewidth=1.5)
+        ax.set_xlabel(f"time since lift-off [{unit}]")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=10)
+        ax.grid(True, alpha=0.4)
+        ax.legend(fontsize=8.5, loc="best")
+    return fig
+
+
 def plot_trajectory(args):
     path = args.run
+    folder = path if os.path.isdir(path) else None
+    if folder and os.path.exists(os.path.join(folder, "refined_trajectory.csv")):
+        if not os.path.exists(os.path.join(folder, "trajectory.csv")):
+            raise InputError(f"{args.run}: refined_trajectory.csv without the parametrised trajectory.csv")
+        tr = Trajectory(os.path.join(folder, "trajectory.csv"), args.mu)
+        plt = import_pyplot()
+        fig = refined_figure(plt, tr, folder)
+        kv = read_key_values(os.path.join(folder, "summary.csv"))
+        title = args.title or kv.get("scenario", os.path.basename(os.path.abspath(folder)))
+        masses = ""
+        if kv.get("final_mass_kg") and kv.get("refined_final_mass_kg"):
+            masses = (f": final mass {as_float(kv['final_mass_kg']):.3f} kg parametrised, "
+                      f"{as_float(kv['refined_final_mass_kg']):.3f} kg refined")
+        fig.suptitle(f"{title}, parametrised and refined steering{masses}", fontsize=13)
+        fig.tight_layout(rect=(0, 0, 1, 0.97))
+        save(fig, args)
+        return
     if os.path.isdir(path):
         path = os.path.join(path, "trajectory.csv")
         if not os.path.exists(path):

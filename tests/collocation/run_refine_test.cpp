@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 #include <string>
@@ -68,6 +69,20 @@ TEST(RunRefine, LunarAscentConvergesAndIsVerified) {
   EXPECT_GE(refined, std::stod(kv.at("final_mass_kg")));
   EXPECT_NEAR(std::stod(kv.at("refined_propagated_final_mass_kg")), refined, 1e-3);
   EXPECT_LT(std::stod(kv.at("refine_max_relative_error")), 1e-8);
+
+  // scripts/plot trajectory on that folder: the parametrised and the refined solution together,
+  // altitude, speed, pitch, mass.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0) {
+    const std::string dump = box.path("dump.csv").string();
+    ASSERT_EQ(std::system((std::string(TRAJOPT_SOURCE_DIR) + "/scripts/plot trajectory " + box.path("out").string() +
+                           " --out " + box.path("t.png").string() + " --dump " + dump + " > /dev/null")
+                              .c_str()),
+              0);
+    const std::string d = box.slurp(dump);
+    for (const char* series : {"altitude,parametrised,", "altitude,refined,", "speed,parametrised,", "speed,refined,",
+                               "pitch,refined: thrust pitch,", "mass,parametrised,", "mass,refined,"})
+      EXPECT_NE(d.find(series), std::string::npos) << series;
+  }
 
   // `trajopt refine --from` a hand-made result folder holding the scenario's nominal design
   // (not the search's optimum): the same free-steering optimum from another start.
