@@ -1,5 +1,6 @@
 #include "collocation/ascent_path.hpp"
 
+#include <array>
 #include <limits>
 #include <type_traits>
 
@@ -10,6 +11,24 @@ namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr int nx = ode::AscentSystem::N;
 constexpr int max_rows = 3;
+
+// Dynamic pressure [Pa], sensed acceleration [m/s²] and altitude [m] of the state x whose rate is
+// dxdt, in mode m, over any scalar: the quantities of AscentSystem::path_sample (docs/formulation.md
+// §10) from the same model functions.
+template <class S>
+std::array<S, 3> path_quantities(const ode::AscentSystem& sys, const S* x, const S* dxdt, const ode::AscentMode& m) {
+  const auto& body = sys.config().body;
+  const Vec3<S> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
+  const Vec3<S> sensed = Vec3<S>{dxdt[3], dxdt[4], dxdt[5]} - models::gravity_acceleration(r, body.gravity);
+  const S acc = sm::sqrt(squared_norm(sensed));
+  const S h = norm(r) - body.reference_radius_m;
+  S q(0.0);
+  if (sys.atmosphere().has_density())
+    q = models::dynamic_pressure(sys.atmosphere().density(h, m.atmosphere_section),
+                                 squared_norm(frames::ground_velocity(r, v, body.rotation_rate_radps)));
+  return {q, acc, h};
+}
+
 }  // namespace
 
 AscentPathConstraints::AscentPathConstraints(std::shared_ptr<const ode::AscentSystem> sys, const ode::AscentMode& mode,
@@ -37,7 +56,7 @@ void AscentPathConstraints::evaluate(double t, const double* x, const double* u,
     const ode::AscentPhaseValues<S> pv{S(thrust_n_), uu[0], uu[1]};
     S dx[nx];
     sys_->rhs(tt, xx, dx, mode_, &pv);
-    const auto [q, acc, h] = sys_->path_quantities(xx, dx, mode_);
+    const auto [q, acc, h] = path_quantities(*sys_, xx, dx, mode_);
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const Row& row = rows_[r];
       out[r] = row.kind == Kind::altitude           ? (h - row.limit) / altitude_unit_m

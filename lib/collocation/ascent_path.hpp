@@ -3,7 +3,7 @@
 // point the altitude above a floor (the model's impact surface, and target.min_altitude_m after
 // the vertical rise), the dynamic pressure below target.max_dynamic_pressure_pa and the sensed
 // acceleration below target.max_acceleration_mps2 — the quantities of docs/formulation.md §10,
-// from AscentSystem::path_quantities over the phase's right-hand side, with dual numbers for
+// computed as AscentSystem::path_sample does over the phase's right-hand side, with dual numbers for
 // their exact Jacobian. Rows: (h − floor)/1 km ≥ 0, (q − limit)/1 kPa ≤ 0, (a − limit)/1 m/s² ≤ 0.
 #include <memory>
 #include <optional>

@@ -388,22 +388,15 @@ class AscentSystem {
       xd[i].d[0] = dx[i];
     }
     rhs(td, xd.data(), dxd.data(), m);
-    const auto [q, acc, h] = path_quantities(xd.data(), dxd.data(), m);
-    return {PathSample{q.v, q.d[0]}, PathSample{acc.v, acc.d[0]}, PathSample{h.v, h.d[0]}};
-  }
-  // Dynamic pressure [Pa], sensed acceleration [m/s²] and altitude [m] of the state x whose
-  // rate is dxdt, in mode m (any scalar: the path constraints of collocation use dual numbers).
-  template <class S>
-  std::array<S, 3> path_quantities(const S* x, const S* dxdt, const Mode& m) const {
-    const Vec3<S> r{x[0], x[1], x[2]}, v{x[3], x[4], x[5]};
-    const Vec3<S> sensed = Vec3<S>{dxdt[3], dxdt[4], dxdt[5]} - models::gravity_acceleration(r, cfg_.body.gravity);
-    const S acc = sm::sqrt(squared_norm(sensed));
-    const S h = norm(r) - cfg_.body.reference_radius_m;
-    S q(0.0);
+    const Vec3<D> r{xd[0], xd[1], xd[2]}, v{xd[3], xd[4], xd[5]};
+    const Vec3<D> sensed = Vec3<D>{dxd[3], dxd[4], dxd[5]} - models::gravity_acceleration(r, cfg_.body.gravity);
+    const D acc = sm::sqrt(squared_norm(sensed));
+    const D h = norm(r) - cfg_.body.reference_radius_m;
+    D q(0.0);
     if (atm_.has_density())
       q = models::dynamic_pressure(atm_.density(h, m.atmosphere_section),
                                    squared_norm(frames::ground_velocity(r, v, cfg_.body.rotation_rate_radps)));
-    return {q, acc, h};
+    return {PathSample{q.v, q.d[0]}, PathSample{acc.v, acc.d[0]}, PathSample{h.v, h.d[0]}};
   }
   // The facts of an event (x_before: the state just before it) into the outcome.
   void observe_event(const EventAction& a, const double* x_before, Outcome& o) const {
