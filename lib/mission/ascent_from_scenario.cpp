@@ -8,6 +8,7 @@
 
 #include "models/propulsion.hpp"
 #include "models/vehicle.hpp"
+#include "scenario/atmosphere_model.hpp"
 #include "scenario/element_model.hpp"
 
 namespace trajopt::mission {
@@ -17,17 +18,6 @@ models::AngleProgram angle_program(const scenario::AngleProgram& p, double fallb
   if (!p.used()) return models::AngleProgram::constant(fallback_deg);
   if (p.is_constant()) return models::AngleProgram::constant(p.deg.front());
   return {p.t_s, p.deg};
-}
-
-models::Stage stage_from(const scenario::Stage& s) {
-  models::Stage m;
-  m.name = s.name;
-  m.thrust_n = s.thrust_n;
-  m.isp_s = s.isp_s;
-  m.inert_mass_kg = s.inert_kg;
-  m.reference_area_m2 = s.reference_area_m2;
-  m.table = scenario::thrust_table_model(s.thrust_table);
-  return m;
 }
 
 // Element groups of every stage, timed from the stage's first ignition in c.burns: ignition_s
@@ -80,50 +70,12 @@ void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
   c.body.rotation_rate_radps = s.body.rotation_rate_radps;
 
   const auto& a = s.atmosphere;
-  c.atmosphere.adiabatic_index = a.gas.adiabatic_index;
-  c.atmosphere.specific_gas_constant = a.gas.universal_gas_constant_jpmolk / a.gas.molar_mass_kgpmol;
+  c.atmosphere = scenario::atmosphere_model(a, s.body);
   const auto& ae = s.aerodynamics;
   const bool any_area = ae.reference_area_m2 > 0.0 ||
                         std::any_of(s.vehicle.stages.begin(), s.vehicle.stages.end(),
                                     [](const auto& st) { return st.reference_area_m2.value_or(0.0) > 0.0; });
   c.drag_enabled = a.model != scenario::AtmosphereModel::none && ae.model != scenario::AerodynamicsModel::none && any_area;
-  switch (a.model) {
-    case scenario::AtmosphereModel::none:
-      c.atmosphere.kind = models::AtmosphereKind::none;  // vacuum: ρ = 0, no speed of sound
-      break;
-    case scenario::AtmosphereModel::mars_gram_2005_fit: {
-      c.atmosphere.kind = models::AtmosphereKind::mars_gram_2005_fit;
-      const auto& f = a.mars_gram_2005_fit;
-      auto& m = c.atmosphere.fit;
-      m.temperature_boundaries_km.clear();
-      m.temperature_coefficients.clear();
-      for (std::size_t i = 0; i < f.temperature_sections.size(); ++i) {
-        if (i > 0) m.temperature_boundaries_km.push_back(f.temperature_sections[i].lower_altitude_km);
-        m.temperature_coefficients.push_back(f.temperature_sections[i].coefficients_k);
-      }
-      m.log_density_coefficients = f.log_density_coefficients;
-      m.upper_limit_km = f.top_altitude_km();
-      m.scale_height_above_km = f.upper_density_scale_height_m / 1000.0;
-      m.temperature_above_k = f.upper_temperature_k;
-      break;
-    }
-    case scenario::AtmosphereModel::exponential:
-      c.atmosphere.kind = models::AtmosphereKind::exponential;
-      c.atmosphere.exponential.density_kgpm3 = a.exponential.surface_density_kgpm3;
-      c.atmosphere.exponential.scale_height_m = a.exponential.scale_height_m;
-      c.atmosphere.exponential.reference_altitude_m = a.exponential.reference_altitude_m;
-      c.atmosphere.exponential.temperature_k = a.exponential.temperature_k.value_or(0.0);  // 0: none
-      break;
-    case scenario::AtmosphereModel::table:
-      c.atmosphere.kind = models::AtmosphereKind::tabulated;
-      c.atmosphere.table = {};
-      for (const auto& r : a.table) {
-        c.atmosphere.table.altitude_m.push_back(r.altitude_m);
-        c.atmosphere.table.temperature_k.push_back(r.temperature_k);
-        c.atmosphere.table.density_kgpm3.push_back(r.density_kgpm3);
-      }
-      break;
-  }
   if (ae.model == scenario::AerodynamicsModel::constant) {
     c.aerodynamics.drag_coefficient = models::DragCoefficientTable::constant(ae.cd);
   } else if (ae.model == scenario::AerodynamicsModel::mach_table) {
@@ -138,7 +90,7 @@ void apply_environment(const scenario::Scenario& s, ode::AscentConfig& c) {
   c.launch.latitude_deg = s.launch.latitude_deg;
   c.launch.longitude_deg = s.launch.longitude_deg;
   c.launch.altitude_m = s.launch.altitude_m;
-  for (const auto& st : s.vehicle.stages) c.stages.push_back(stage_from(st));
+  for (const auto& st : s.vehicle.stages) c.stages.push_back(scenario::stage_model(st));
 }
 
 namespace {

@@ -15,6 +15,10 @@
 //                       ln ρ, C1 in h; each knot is a boundary. Outside the table T is held at
 //                       the end value and ln ρ continues linearly with the end slope.
 //   none                vacuum: ρ = 0 everywhere, one section, no temperature.
+// Ambient pressure p(h) (docs/model.md §4.6), for the back-pressure loss of a nozzle: the
+// exponential model's p = p_ref exp(−(h − h_ref)/H); the fit's ideal-gas p = ρ R* T; a table's
+// optional pressure column (monotone cubic Hermite on ln p); none p = 0. A table without the
+// column has no pressure (has_pressure() false).
 // An exponential atmosphere without a temperature (temperature_k = 0) has no speed of sound
 // either: has_speed_of_sound() is false and Mach is undefined (a C_D(M) table cannot be used).
 //
@@ -69,10 +73,15 @@ struct ExponentialAtmosphereParams {
   double scale_height_m = 11.1e3;   // Petrovic-LS §3.2
   double reference_altitude_m = 0.0;
   double temperature_k = 210.0;     // constant; used for the speed of sound only (0: none)
+  // Pressure at the reference altitude [Pa]; p(h) = pressure_pa · ρ(h)/ρ0. Default: hydrostatic
+  // p = ρ0 g H with the Mars surface gravity μ/R² (the scenario layer uses its own body).
+  double pressure_pa = density_kgpm3 * constants::mars::mu / (constants::mars::reference_radius * constants::mars::reference_radius) *
+                       scale_height_m;
 };
 
 struct AtmosphereTable {
   std::vector<double> altitude_m, temperature_k, density_kgpm3;  // strictly increasing altitude
+  std::vector<double> pressure_pa;  // optional (empty: no pressure); > 0 where given
 };
 
 struct AtmosphereConfig {
@@ -111,7 +120,8 @@ inline double horner(const std::vector<double>& c, double u) {
 class Atmosphere {
  public:
   Atmosphere() : Atmosphere(AtmosphereConfig{}) {}
-  explicit Atmosphere(const AtmosphereConfig& cfg) : gamma_r_(cfg.adiabatic_index * cfg.specific_gas_constant) {
+  explicit Atmosphere(const AtmosphereConfig& cfg)
+      : gamma_r_(cfg.adiabatic_index * cfg.specific_gas_constant), gas_r_(cfg.specific_gas_constant) {
     if (!(cfg.adiabatic_index > 0) || !(cfg.specific_gas_constant > 0))
       throw std::invalid_argument("atmosphere: adiabatic index and gas constant must be > 0");
     switch (cfg.kind) {
@@ -121,7 +131,8 @@ class Atmosphere {
       case AtmosphereKind::none:
         vacuum_ = true;
         has_temperature_ = false;
-        sections_.push_back({0.0, 1.0, {0.0}, {0.0}});
+        pressure_ = PressureForm::zero;
+        sections_.push_back({0.0, 1.0, {0.0}, {0.0}, {}});
         break;
     }
   }
@@ -130,6 +141,8 @@ class Atmosphere {
   bool has_density() const { return !vacuum_; }
   // False for `none` and an exponential atmosphere without temperature: no Mach number.
   bool has_speed_of_sound() const { return has_temperature_; }
+  // False only for a table without a pressure column: pressure() is then undefined.
+  bool has_pressure() const { return pressure_ != PressureForm::unavailable; }
 
   int num_sections() const { return static_cast<int>(sections_.size()); }
   // Boundaries b_1 < … < b_{n−1} [m]; section k is [b_k, b_{k+1}) with b_0 = −∞, b_n = +∞.
@@ -162,6 +175,20 @@ class Atmosphere {
     if (vacuum_) return S(0.0);
     return sm::exp(log_density(h_m, sec));
   }
+  // Ambient pressure [Pa] (0 in vacuum; requires has_pressure()).
+  template <class S>
+  S pressure(const S& h_m, int sec) const {
+    switch (pressure_) {
+      case PressureForm::zero: return S(0.0);
+      case PressureForm::ideal_gas: return gas_r_ * temperature(h_m, sec) * density(h_m, sec);
+      case PressureForm::log_polynomial: {
+        const Section& s = sections_[sec];
+        return sm::exp(detail::horner(s.log_pressure, (h_m - s.offset_m) * s.scale));
+      }
+      case PressureForm::unavailable: break;
+    }
+    throw std::logic_error("atmosphere: no pressure (a table without a pressure column)");
+  }
   // a² = γ R* T and a = sqrt(γ R* T) (docs/model.md §4.5).
   template <class S>
   S speed_of_sound_squared(const S& h_m, int sec) const {
@@ -178,7 +205,9 @@ class Atmosphere {
     double offset_m = 0, scale = 1;       // polynomial variable u = (h − offset)·scale
     std::vector<double> temperature;      // in u
     std::vector<double> log_density;      // in u
+    std::vector<double> log_pressure;     // in u (PressureForm::log_polynomial only)
   };
+  enum class PressureForm { zero, ideal_gas, log_polynomial, unavailable };
 
   void build_fit(const MarsGramFitCoefficients& c) {
     if (c.temperature_coefficients.size() != c.temperature_boundaries_km.size() + 1 ||
@@ -189,7 +218,7 @@ class Atmosphere {
         throw std::invalid_argument("mars_gram_2005_fit: boundaries must increase");
     for (std::size_t i = 0; i < c.temperature_coefficients.size(); ++i) {
       if (c.temperature_coefficients[i].empty()) throw std::invalid_argument("mars_gram_2005_fit: empty polynomial");
-      sections_.push_back({0.0, 1e-3, c.temperature_coefficients[i], c.log_density_coefficients});
+      sections_.push_back({0.0, 1e-3, c.temperature_coefficients[i], c.log_density_coefficients, {}});
     }
     for (double b : c.temperature_boundaries_km) boundaries_.push_back(b * 1e3);
     if ((!c.temperature_boundaries_km.empty() && !(c.upper_limit_km > c.temperature_boundaries_km.back())) || !(c.scale_height_above_km > 0))
@@ -197,14 +226,17 @@ class Atmosphere {
     // Above the validity limit: ln ρ = ln ρ(limit) − (h − limit)/H in u = (h − limit) km.
     const double ln_rho_limit = detail::horner(c.log_density_coefficients, c.upper_limit_km);
     boundaries_.push_back(c.upper_limit_km * 1e3);
-    sections_.push_back({c.upper_limit_km * 1e3, 1e-3, {c.temperature_above_k}, {ln_rho_limit, -1.0 / c.scale_height_above_km}});
+    sections_.push_back({c.upper_limit_km * 1e3, 1e-3, {c.temperature_above_k}, {ln_rho_limit, -1.0 / c.scale_height_above_km}, {}});
+    pressure_ = PressureForm::ideal_gas;  // the fit gives T and ρ: p = ρ R* T
   }
 
   void build_exponential(const ExponentialAtmosphereParams& p) {
-    if (!(p.density_kgpm3 > 0) || !(p.scale_height_m > 0) || !(p.temperature_k >= 0))
-      throw std::invalid_argument("exponential atmosphere: density and scale height must be > 0, temperature >= 0");
+    if (!(p.density_kgpm3 > 0) || !(p.scale_height_m > 0) || !(p.temperature_k >= 0) || !(p.pressure_pa > 0))
+      throw std::invalid_argument("exponential atmosphere: density, scale height and pressure must be > 0, temperature >= 0");
     has_temperature_ = p.temperature_k > 0;
-    sections_.push_back({p.reference_altitude_m, 1.0 / p.scale_height_m, {p.temperature_k}, {std::log(p.density_kgpm3), -1.0}});
+    pressure_ = PressureForm::log_polynomial;
+    sections_.push_back({p.reference_altitude_m, 1.0 / p.scale_height_m, {p.temperature_k}, {std::log(p.density_kgpm3), -1.0},
+                         {std::log(p.pressure_pa), -1.0}});
   }
 
   // Fritsch–Carlson monotone slopes (PCHIP interior formula, one-sided secants at the ends).
@@ -238,16 +270,27 @@ class Atmosphere {
         throw std::invalid_argument("tabulated atmosphere: temperature and density must be > 0");
       lr[i] = std::log(t.density_kgpm3[i]);
     }
+    const bool with_p = !t.pressure_pa.empty();
+    if (with_p && t.pressure_pa.size() != n) throw std::invalid_argument("tabulated atmosphere: pressure column needs one value per row");
+    std::vector<double> lp(with_p ? n : 0);
+    for (std::size_t i = 0; i < lp.size(); ++i) {
+      if (!(t.pressure_pa[i] > 0)) throw std::invalid_argument("tabulated atmosphere: pressure must be > 0");
+      lp[i] = std::log(t.pressure_pa[i]);
+    }
+    pressure_ = with_p ? PressureForm::log_polynomial : PressureForm::unavailable;
     const auto mt = pchip_slopes(t.altitude_m, t.temperature_k);
     const auto ml = pchip_slopes(t.altitude_m, lr);
-    // Below the table: T constant, ln ρ linear with the end slope (u in metres).
-    sections_.push_back({t.altitude_m[0], 1.0, {t.temperature_k[0]}, {lr[0], ml[0]}});
+    const auto mp = with_p ? pchip_slopes(t.altitude_m, lp) : std::vector<double>{};
+    // Below the table: T constant, ln ρ (and ln p) linear with the end slope (u in metres).
+    auto linear = [&](std::size_t i) { return with_p ? std::vector<double>{lp[i], mp[i]} : std::vector<double>{}; };
+    sections_.push_back({t.altitude_m[0], 1.0, {t.temperature_k[0]}, {lr[0], ml[0]}, linear(0)});
     for (std::size_t i = 0; i + 1 < n; ++i) {
       const double dh = t.altitude_m[i + 1] - t.altitude_m[i];
       sections_.push_back({t.altitude_m[i], 1.0 / dh, hermite(t.temperature_k[i], t.temperature_k[i + 1], mt[i] * dh, mt[i + 1] * dh),
-                           hermite(lr[i], lr[i + 1], ml[i] * dh, ml[i + 1] * dh)});
+                           hermite(lr[i], lr[i + 1], ml[i] * dh, ml[i + 1] * dh),
+                           with_p ? hermite(lp[i], lp[i + 1], mp[i] * dh, mp[i + 1] * dh) : std::vector<double>{}});
     }
-    sections_.push_back({t.altitude_m[n - 1], 1.0, {t.temperature_k[n - 1]}, {lr[n - 1], ml[n - 1]}});
+    sections_.push_back({t.altitude_m[n - 1], 1.0, {t.temperature_k[n - 1]}, {lr[n - 1], ml[n - 1]}, linear(n - 1)});
     boundaries_ = t.altitude_m;
   }
   // Cubic Hermite on s ∈ [0, 1] with end values y0, y1 and end derivatives (d/ds) m0, m1.
@@ -255,8 +298,9 @@ class Atmosphere {
     return {y0, m0, 3 * (y1 - y0) - 2 * m0 - m1, 2 * (y0 - y1) + m0 + m1};
   }
 
-  double gamma_r_;
+  double gamma_r_, gas_r_;
   bool vacuum_ = false, has_temperature_ = true;
+  PressureForm pressure_ = PressureForm::unavailable;
   std::vector<Section> sections_;
   std::vector<double> boundaries_;
 };

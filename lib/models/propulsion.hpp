@@ -7,6 +7,11 @@
 // A table's knots (ignition + t_k) are time events; the active table interval is part of the
 // ODE's Mode, so the thrust inside an interval is a linear function of t, traced smoothly.
 // Outside [t_0, t_last] of its table a stage gives no thrust.
+//
+// Vacuum form (nozzle_exit_area_m2 > 0, docs/model.md §6): thrust_n and isp_s are the vacuum
+// values, the mass flow T_vac/(g0 Isp_vac) is fixed, and the delivered thrust is
+// T_vac − p(h)·A_e (the back-pressure on the exit plane), so the effective Isp drops with the
+// ambient pressure. Not combined with a thrust table (validate_stage refuses it).
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -34,6 +39,8 @@ struct Stage {
   std::optional<double> propellant_kg;
   // Drag reference area while this is the lowest stage still attached; absent: the vehicle's.
   std::optional<double> reference_area_m2;
+  // Nozzle exit area A_e [m²]: > 0 makes thrust_n, isp_s vacuum values (see the header).
+  double nozzle_exit_area_m2 = 0;
   bool has_table() const { return !table.time_s.empty(); }
 };
 
@@ -54,6 +61,11 @@ template <class S>
 S mass_flow(const S& thrust_n, const S& isp_s) {
   return thrust_n / (constants::g0 * isp_s);
 }
+// Thrust a constant-thrust engine delivers at ambient pressure p [N]: throttle × T − p·A_e (the
+// vacuum form; A_e = 0: throttle × T).
+inline double delivered_thrust_n(const Stage& s, double throttle, double pressure_pa) {
+  return throttle * s.thrust_n - pressure_pa * s.nozzle_exit_area_m2;
+}
 // Tsiolkovsky: propellant Δm = m0 (1 − exp(−|ΔV|/(g0 Isp))) (Petrovic-LS eq. 6.15).
 inline double propellant_for_delta_v(double initial_mass_kg, double delta_v_mps, double isp_s) {
   return initial_mass_kg * (1.0 - std::exp(-std::abs(delta_v_mps) / (constants::g0 * isp_s)));
@@ -65,6 +77,9 @@ inline void validate_stage(const Stage& s) {
   if (!(s.inert_mass_kg >= 0)) throw std::invalid_argument("stage '" + s.name + "': inert mass must be ≥ 0");
   if (s.propellant_kg && !(*s.propellant_kg >= 0))
     throw std::invalid_argument("stage '" + s.name + "': propellant must be ≥ 0");
+  if (!(s.nozzle_exit_area_m2 >= 0)) throw std::invalid_argument("stage '" + s.name + "': nozzle exit area must be ≥ 0");
+  if (s.nozzle_exit_area_m2 > 0 && s.has_table())
+    throw std::invalid_argument("stage '" + s.name + "': a thrust table cannot be combined with a nozzle exit area");
   if (!s.has_table()) {
     if (!(s.thrust_n >= 0)) throw std::invalid_argument("stage '" + s.name + "': thrust must be ≥ 0");
     if (!(s.isp_s > 0)) throw std::invalid_argument("stage '" + s.name + "': Isp must be > 0");

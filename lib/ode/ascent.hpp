@@ -476,6 +476,8 @@ class AscentSystem {
     if (m.burn >= 0) d.thrust_n = thrust_magnitude(t, m);
     for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g)
       if (m.groups >> g & 1u) d.thrust_n += group_thrust(g, t, m);
+    if (const double ae = exit_area_m2(m); ae > 0.0 && atm_.has_density())
+      d.thrust_n -= atm_.pressure(d.altitude_m, m.atmosphere_section) * ae;
     d.phase = cfg_.phases[m.phase].name;
     return d;
   }
@@ -595,6 +597,14 @@ class AscentSystem {
     return static_cast<double>(eg.count) * models::stage_thrust(eg.element, t - eg.start_s, m.group_interval[g]);
   }
 
+  // Nozzle exit area of everything burning in mode m [m²] (vacuum-form engines, models/propulsion.hpp).
+  double exit_area_m2(const Mode& m) const {
+    double ae = m.burn >= 0 ? cfg_.stages[m.stage].nozzle_exit_area_m2 : 0.0;
+    for (int g = 0; g < static_cast<int>(cfg_.element_groups.size()); ++g)
+      if (m.groups >> g & 1u) ae += cfg_.element_groups[g].count * cfg_.element_groups[g].element.nozzle_exit_area_m2;
+    return ae;
+  }
+
   bool needs_ground_velocity(const Mode& m) const {
     const auto law = cfg_.phases[m.phase].law;
     return law == models::SteeringLaw::along_ground_velocity || law == models::SteeringLaw::gimbal;
@@ -632,6 +642,10 @@ class AscentSystem {
       flow = any ? flow + fg : fg;
       any = true;
     }
+    // Vacuum-form engines: the mass flow above is the vacuum one; the back-pressure p(h)·A_e
+    // comes off the delivered thrust only (in vacuum p = 0: nothing to subtract).
+    if (const double ae = exit_area_m2(m); ae > 0.0 && atm_.has_density())
+      thrust = thrust - atm_.pressure(norm(r) - cfg_.body.reference_radius_m, m.atmosphere_section) * ae;
     Vec3<S> u;
     auto elevation = [&] { return phase ? phase->elevation_rad : ph.elevation.value_rad(t, m.elevation_segment); };
     auto azimuth = [&] { return phase ? phase->azimuth_rad : ph.azimuth.value_rad(t, m.azimuth_segment); };
@@ -775,7 +789,31 @@ class AscentSystem {
       fail("a C_D(Mach) table needs an atmosphere with a temperature (speed of sound)");
     for (const auto& st : cfg_.stages)
       if (st.reference_area_m2 && !(*st.reference_area_m2 >= 0)) fail("stage '" + st.name + "': reference area must be ≥ 0");
+    validate_back_pressure();
     if (!(cfg_.drag_start_s >= 0)) fail("drag_start_s must be ≥ 0");
+  }
+
+  // Vacuum-form engines need p(h), and must deliver thrust on the pad, where p is largest (it
+  // decreases with altitude in every model): throttle × T_vac − p_pad·A_e > 0.
+  void validate_back_pressure() const {
+    auto fail = [](const std::string& msg) { throw std::invalid_argument("ascent config: " + msg); };
+    bool any = false;
+    for (const auto& st : cfg_.stages) any = any || st.nozzle_exit_area_m2 > 0;
+    for (const auto& g : cfg_.element_groups) any = any || g.element.nozzle_exit_area_m2 > 0;
+    if (!any) return;
+    if (!atm_.has_pressure()) fail("a nozzle exit area needs the ambient pressure: the atmosphere table has no pressure column");
+    const double h = cfg_.launch.altitude_m;
+    const double p = atm_.has_density() ? atm_.pressure(h, atm_.section_at(h)) : 0.0;
+    for (const auto& b : cfg_.burns) {
+      const auto& st = cfg_.stages[b.stage];
+      if (st.nozzle_exit_area_m2 > 0 && !(models::delivered_thrust_n(st, b.throttle, p) > 0))
+        fail("stage '" + st.name + "' delivers no thrust on the pad: throttle × vacuum thrust " + fmt(b.throttle * st.thrust_n) +
+             " N − pad pressure " + fmt(p) + " Pa × exit area " + fmt(st.nozzle_exit_area_m2) + " m² ≤ 0");
+    }
+    for (const auto& g : cfg_.element_groups)
+      if (g.element.nozzle_exit_area_m2 > 0 && !(models::delivered_thrust_n(g.element, 1.0, p) > 0))
+        fail("element group '" + g.name + "' delivers no thrust on the pad: vacuum thrust " + fmt(g.element.thrust_n) +
+             " N − pad pressure " + fmt(p) + " Pa × exit area " + fmt(g.element.nozzle_exit_area_m2) + " m² ≤ 0");
   }
 
   // A stage with loaded propellant burns until it is used up: the burn that would use more ends

@@ -55,7 +55,7 @@ AngleProgram& angle_of(Phase& p, AngleField f) {
 const char* const bindable =
     "bindable keys: burns.N.start_s, burns.N.duration_s, guidance.phases.N.until_s, guidance.phases.N.<angle>_deg "
     "(a constant angle) or guidance.phases.N.<angle>_deg.deg.K (node K of a programme), guidance.phases.N.tan_a, "
-    "guidance.phases.N.tan_b_per_s, vehicle.stages.N.thrust_n";
+    "guidance.phases.N.tan_b_per_s, vehicle.stages.N.thrust_n (vacuum_thrust_n)";
 
 }  // namespace
 
@@ -76,12 +76,19 @@ std::optional<Binding> resolve_binding(std::string_view key, const Scenario& s, 
   if (k.size() == 4 && k[0] == "vehicle" && k[1] == "stages") {
     const auto i = index(k[2], s.vehicle.stages.size(), "stage", why);
     if (!i) return std::nullopt;
-    if (k[3] != "thrust_n") return unbindable();
-    if (!s.vehicle.stages[*i].thrust_table.empty()) {
+    if (k[3] != "thrust_n" && k[3] != "vacuum_thrust_n") return unbindable();
+    const Stage& st = s.vehicle.stages[*i];
+    const bool vacuum = k[3] == "vacuum_thrust_n";
+    if (vacuum != st.nozzle_exit_area_m2.has_value()) {
+      why = "stage " + std::string(k[2]) + (vacuum ? " gives thrust_n: bind vehicle.stages." : " gives vacuum_thrust_n: bind vehicle.stages.") +
+            std::string(k[2]) + (vacuum ? ".thrust_n" : ".vacuum_thrust_n");
+      return std::nullopt;
+    }
+    if (!st.thrust_table.empty()) {
       why = "stage " + std::string(k[2]) + " has a thrust_table: its thrust_n is not used";
       return std::nullopt;
     }
-    return StageThrust{*i};
+    return StageThrust{*i, vacuum};
   }
   if (k.size() >= 4 && k[0] == "guidance" && k[1] == "phases") {
     const auto i = index(k[2], s.guidance.phases.size(), "phase", why);
@@ -143,7 +150,9 @@ std::string binding_key(const Binding& b) {
     std::string operator()(const PhaseEnd& x) const { return "guidance.phases." + n(x.phase) + ".until_s"; }
     std::string operator()(const TangentOffset& x) const { return "guidance.phases." + n(x.phase) + ".tan_a"; }
     std::string operator()(const TangentRate& x) const { return "guidance.phases." + n(x.phase) + ".tan_b_per_s"; }
-    std::string operator()(const StageThrust& x) const { return "vehicle.stages." + n(x.stage) + ".thrust_n"; }
+    std::string operator()(const StageThrust& x) const {
+      return "vehicle.stages." + n(x.stage) + (x.vacuum ? ".vacuum_thrust_n" : ".thrust_n");
+    }
     std::string operator()(const AngleNode& x) const {
       return "guidance.phases." + n(x.phase) + "." + angle_key(x.field) + (x.constant ? "" : ".deg." + n(x.node));
     }

@@ -30,7 +30,12 @@ struct AngleNode {
 // Coefficient a (offset) or b (rate, 1/s) of a linear_tangent phase: tan θ = a + b (t − t_start).
 struct TangentOffset { std::size_t phase = 0; friend bool operator==(const TangentOffset&, const TangentOffset&) = default; };
 struct TangentRate { std::size_t phase = 0; friend bool operator==(const TangentRate&, const TangentRate&) = default; };
-struct StageThrust { std::size_t stage = 0; friend bool operator==(const StageThrust&, const StageThrust&) = default; };
+// A stage's thrust_n, or its vacuum_thrust_n (vacuum form: the binding names that key).
+struct StageThrust {
+  std::size_t stage = 0;
+  bool vacuum = false;
+  friend bool operator==(const StageThrust&, const StageThrust&) = default;
+};
 
 using Binding = std::variant<BurnStart, BurnDuration, PhaseEnd, AngleNode, TangentOffset, TangentRate, StageThrust>;
 

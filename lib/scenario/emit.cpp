@@ -51,6 +51,13 @@ class Out {
   std::ostringstream s_;
 };
 
+// The engine of a stage or element: thrust_n, isp_s, or the vacuum form with the exit area.
+void engine(Out& o, int indent, double thrust_n, double isp_s, const std::optional<double>& exit_area_m2) {
+  o.kv(indent, exit_area_m2 ? "vacuum_thrust_n" : "thrust_n", num(thrust_n));
+  o.kv(indent, exit_area_m2 ? "vacuum_isp_s" : "isp_s", num(isp_s));
+  if (exit_area_m2) o.kv(indent, "nozzle_exit_area_m2", num(*exit_area_m2));
+}
+
 }  // namespace
 
 std::string to_yaml(const Scenario& s) {
@@ -90,11 +97,17 @@ std::string to_yaml(const Scenario& s) {
         o.kv(2, "scale_height_m", num(a.exponential.scale_height_m));
         o.kv(2, "reference_altitude_m", num(a.exponential.reference_altitude_m));
         if (a.exponential.temperature_k) o.kv(2, "temperature_k", num(*a.exponential.temperature_k));
+        if (a.exponential.reference_pressure_pa) o.kv(2, "reference_pressure_pa", num(*a.exponential.reference_pressure_pa));
         break;
       case AtmosphereModel::table:
-        o.line(1, "table:  # [altitude_m, temperature_k, density_kgpm3]");
-        for (const auto& r : a.table)
-          o.line(2, "- " + list({r.altitude_m, r.temperature_k, r.density_kgpm3}));
+        if (!a.table.empty() && a.table.front().pressure_pa) {
+          o.line(1, "table:  # [altitude_m, temperature_k, density_kgpm3, pressure_pa]");
+          for (const auto& r : a.table)
+            o.line(2, "- " + list({r.altitude_m, r.temperature_k, r.density_kgpm3, r.pressure_pa.value_or(0.0)}));
+        } else {
+          o.line(1, "table:  # [altitude_m, temperature_k, density_kgpm3]");
+          for (const auto& r : a.table) o.line(2, "- " + list({r.altitude_m, r.temperature_k, r.density_kgpm3}));
+        }
         break;
     }
     o.line(1, "gas:");
@@ -132,8 +145,7 @@ std::string to_yaml(const Scenario& s) {
       o.line(2, "- name: " + quote(st.name));
       o.kv(3, "inert_kg", num(st.inert_kg));
       if (st.propellant_kg) o.kv(3, "propellant_kg", num(*st.propellant_kg));
-      o.kv(3, "thrust_n", num(st.thrust_n));
-      o.kv(3, "isp_s", num(st.isp_s));
+      engine(o, 3, st.thrust_n, st.isp_s, st.nozzle_exit_area_m2);
       if (!st.thrust_table.empty()) {
         o.line(3, "thrust_table:  # [time_s, thrust_n, isp_s]");
         for (const auto& p : st.thrust_table) o.line(4, "- " + list({p.time_s, p.thrust_n, p.isp_s}));
@@ -146,8 +158,7 @@ std::string to_yaml(const Scenario& s) {
         for (const auto& g : st.element_groups) {
           o.line(4, "- name: " + quote(g.name));
           o.kv(5, "count", std::to_string(g.count));
-          o.kv(5, "thrust_n", num(g.thrust_n));
-          o.kv(5, "isp_s", num(g.isp_s));
+          engine(o, 5, g.thrust_n, g.isp_s, g.nozzle_exit_area_m2);
           if (!g.thrust_table.empty()) {
             o.line(5, "thrust_table:  # [time_s, thrust_n, isp_s]");
             for (const auto& p : g.thrust_table) o.line(6, "- " + list({p.time_s, p.thrust_n, p.isp_s}));

@@ -14,6 +14,7 @@
 #include "scenario/text_file.hpp"
 #include "models/vehicle.hpp"
 #include "scenario/ascent_parameters.hpp"
+#include "scenario/atmosphere_model.hpp"
 #include "scenario/element_model.hpp"
 #include "scenario/tree.hpp"
 
@@ -486,23 +487,33 @@ Atmosphere read_atmosphere(const Section& s) {
     }
     case AtmosphereModel::exponential: {
       const Section e = s.require_sub("exponential");
-      e.allow({"surface_density_kgpm3", "scale_height_m", "reference_altitude_m", "temperature_k"});
+      e.allow({"surface_density_kgpm3", "scale_height_m", "reference_altitude_m", "temperature_k", "reference_pressure_pa"});
       auto& x = a.exponential;
       x.surface_density_kgpm3 = positive(e, "surface_density_kgpm3", e.num("surface_density_kgpm3"));
       x.scale_height_m = positive(e, "scale_height_m", e.num("scale_height_m"));
       x.reference_altitude_m = e.num("reference_altitude_m", 0.0);
       if (auto t = e.opt_num("temperature_k")) x.temperature_k = positive(e, "temperature_k", *t);
+      if (auto p = e.opt_num("reference_pressure_pa")) x.reference_pressure_pa = positive(e, "reference_pressure_pa", *p);
       break;
     }
     case AtmosphereModel::table: {
       const std::string k = s.key("table");
       if (!s.has("table")) s.missing("table");
-      const auto rows = read_table(s.require("table"), k, 3, 3);
+      const auto rows = read_table(s.require("table"), k, 3, 4);
       if (rows.size() < 2) fail(s.pos_of("table"), k, "needs at least 2 rows");
       strictly_increasing(rows, 0, k, "altitude_m");
       column_check(rows, 1, k, "temperature_k", true);
       column_check(rows, 2, k, "density_kgpm3", true);
-      for (const auto& r : rows) a.table.push_back({r.v[0], r.v[1], r.v[2]});
+      // The optional pressure column: positive and falling with altitude (hydrostatic), so the
+      // pad is where a nozzle's back-pressure loss is largest.
+      const bool with_p = rows.front().v.size() == 4;
+      if (with_p) column_check(rows, 3, k, "pressure_pa", true);
+      for (std::size_t i = 1; with_p && i < rows.size(); ++i)
+        if (!(rows[i].v[3] < rows[i - 1].v[3]))
+          fail(rows[i].pos, k, "row " + std::to_string(i + 1) + ": pressure_pa " + fmt_num(rows[i].v[3]) +
+                                   " does not fall with altitude (previous " + fmt_num(rows[i - 1].v[3]) + ")");
+      for (const auto& r : rows)
+        a.table.push_back({r.v[0], r.v[1], r.v[2], with_p ? std::optional<double>(r.v[3]) : std::nullopt});
       break;
     }
   }
@@ -582,23 +593,48 @@ std::vector<ThrustPoint> read_thrust_table(const Section& st, double isp_s) {
   return out;
 }
 
+// The engine of a stage or element: thrust_n and isp_s (fixed thrust, or with a thrust_table),
+// or the vacuum form vacuum_thrust_n, vacuum_isp_s and nozzle_exit_area_m2, which delivers
+// T_vac − p(h)·A_e at the mass flow T_vac/(g0 Isp_vac) (docs/model.md §6).
+void read_engine(const Section& e, bool parameter_mode, double& thrust, double& isp, std::optional<double>& exit_area) {
+  const char* vacuum_keys[] = {"nozzle_exit_area_m2", "vacuum_thrust_n", "vacuum_isp_s"};
+  const char* given = nullptr;
+  for (const char* k : vacuum_keys)
+    if (!given && e.has(k)) given = k;
+  if (!given) {
+    thrust = non_negative(e, "thrust_n", e.num("thrust_n"));
+    isp = positive(e, "isp_s", e.num("isp_s"));
+    return;
+  }
+  if (parameter_mode)
+    e.forbid(given, "not used in parameter mode (its stages fly a fixed thrust, which T_T1 and T_T2 replace): use "
+                    "explicit or program mode (burns, guidance)");
+  for (const char* k : {"thrust_n", "isp_s"})
+    e.forbid(k, "give either thrust_n and isp_s (a fixed thrust) or vacuum_thrust_n, vacuum_isp_s and nozzle_exit_area_m2, not both");
+  e.forbid("thrust_table",
+           "a thrust table cannot be combined with nozzle_exit_area_m2: a table's thrust is the delivered one "
+           "(docs/model.md §6)");
+  thrust = positive(e, "vacuum_thrust_n", e.num("vacuum_thrust_n"));
+  isp = positive(e, "vacuum_isp_s", e.num("vacuum_isp_s"));
+  exit_area = non_negative(e, "nozzle_exit_area_m2", e.num("nozzle_exit_area_m2"), " (an area)");
+}
+
 // vehicle.stages.N.element_groups: parallel elements (strap-on boosters) of one stage.
-std::vector<ElementGroup> read_element_groups(const Section& st) {
+std::vector<ElementGroup> read_element_groups(const Section& st, bool parameter_mode) {
   std::vector<ElementGroup> out;
   const Node* list = st.get("element_groups");
   if (!list) return out;
   const auto items = to_list(*list, st.key("element_groups"));
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section e(&items[i], st.key("element_groups") + "." + std::to_string(i + 1), items[i].pos);
-    e.allow({"name", "count", "thrust_n", "isp_s", "thrust_table", "propellant_kg", "inert_kg", "burn_time_s",
-             "ignition_s", "after_group"});
+    e.allow({"name", "count", "thrust_n", "isp_s", "thrust_table", "vacuum_thrust_n", "vacuum_isp_s", "nozzle_exit_area_m2",
+             "propellant_kg", "inert_kg", "burn_time_s", "ignition_s", "after_group"});
     ElementGroup g;
     g.name = e.str("name", "group" + std::to_string(i + 1));
     const long long n = e.has("count") ? to_int(e.require("count"), e.key("count")) : 1;
     check(n >= 1 && n <= 1000, e, "count", "must be in 1..1000, found " + std::to_string(n));
     g.count = static_cast<int>(n);
-    g.thrust_n = non_negative(e, "thrust_n", e.num("thrust_n"));
-    g.isp_s = positive(e, "isp_s", e.num("isp_s"));
+    read_engine(e, parameter_mode, g.thrust_n, g.isp_s, g.nozzle_exit_area_m2);
     g.thrust_table = read_thrust_table(e, g.isp_s);
     g.propellant_kg = non_negative(e, "propellant_kg", e.num("propellant_kg"), " (a mass)");
     g.inert_kg = non_negative(e, "inert_kg", e.num("inert_kg"), " (a mass)");
@@ -648,18 +684,17 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
     st.allow({"name", "inert_kg", "inert_per_propellant", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
-              "separation_s", "reference_area_m2", "element_groups"});
+              "vacuum_thrust_n", "vacuum_isp_s", "nozzle_exit_area_m2", "separation_s", "reference_area_m2", "element_groups"});
     if (parameter_mode) st.forbid("propellant_kg", derived);
     Stage g;
     g.name = st.str("name", "stage" + std::to_string(i + 1));
     g.inert_kg = non_negative(st, "inert_kg", st.num("inert_kg"), " (a mass)");
     if (auto p = st.opt_num("propellant_kg"))
       g.propellant_kg = non_negative(st, "propellant_kg", *p, " (a mass)");
-    g.thrust_n = non_negative(st, "thrust_n", st.num("thrust_n"));
-    g.isp_s = positive(st, "isp_s", st.num("isp_s"));
+    read_engine(st, parameter_mode, g.thrust_n, g.isp_s, g.nozzle_exit_area_m2);
     g.thrust_table = read_thrust_table(st, g.isp_s);
     g.inert_per_propellant = non_negative(st, "inert_per_propellant", st.num("inert_per_propellant", 0.0));
-    g.element_groups = read_element_groups(st);
+    g.element_groups = read_element_groups(st, parameter_mode);
     if (auto sep = st.opt_num("separation_s")) {
       if (i + 1 == items.size())
         fail(st.pos_of("separation_s"), st.key("separation_s"),
@@ -721,6 +756,44 @@ void check_element_groups_ignite(const Section& vehicle, const Vehicle& v, const
     const Section st(&items[i], vehicle.key("stages") + "." + std::to_string(stage), items[i].pos);
     fail(st.pos_of("element_groups"), st.key("element_groups"),
          "stage " + std::to_string(stage) + " has element groups but no burn in burns ignites it");
+  }
+}
+
+// Vacuum-form engines (nozzle_exit_area_m2 > 0) need the ambient pressure p(h), and must
+// deliver thrust on the pad, where p is largest: throttle × T_vac − p_pad·A_e > 0 (docs/model.md §6).
+void check_back_pressure(const Section& vehicle, const Scenario& sc) {
+  auto area = [](const std::optional<double>& a) { return a.value_or(0.0); };
+  bool any = false;
+  for (const auto& st : sc.vehicle.stages) {
+    any = any || area(st.nozzle_exit_area_m2) > 0;
+    for (const auto& g : st.element_groups) any = any || area(g.nozzle_exit_area_m2) > 0;
+  }
+  if (!any) return;
+  const models::Atmosphere atm(atmosphere_model(sc.atmosphere, sc.body));
+  const double h = sc.launch.altitude_m;
+  const double p = atm.has_density() && atm.has_pressure() ? atm.pressure(h, atm.section_at(h)) : 0.0;
+  auto check_engine = [&](const Section& e, const models::Stage& engine, double throttle, const std::string& what) {
+    if (!(engine.nozzle_exit_area_m2 > 0)) return;
+    check(atm.has_pressure(), e, "nozzle_exit_area_m2",
+          "needs the ambient pressure, which atmosphere.table gives only with a fourth column pressure_pa");
+    const double t = models::delivered_thrust_n(engine, throttle, p);
+    check(t > 0, e, "nozzle_exit_area_m2",
+          what + " delivers " + fmt_num(t) + " N on the pad: " + fmt_num(throttle * engine.thrust_n) + " N vacuum thrust − " +
+              fmt_num(p) + " Pa × " + fmt_num(engine.nozzle_exit_area_m2) + " m² (it must stay > 0)");
+  };
+  const auto stages = to_list(vehicle.require("stages"), vehicle.key("stages"));  // Sections point into these lists
+  for (std::size_t i = 0; i < sc.vehicle.stages.size() && i < stages.size(); ++i) {
+    const Stage& st = sc.vehicle.stages[i];
+    const Section ss(&stages[i], vehicle.key("stages") + "." + std::to_string(i + 1), stages[i].pos);
+    double throttle = 1.0;
+    for (const auto& b : sc.burns)
+      if (b.stage == static_cast<int>(i) + 1) throttle = std::min(throttle, b.throttle);
+    check_engine(ss, stage_model(st), throttle, "the stage" + std::string(throttle < 1 ? " at its lowest throttle" : ""));
+    if (st.element_groups.empty()) continue;
+    const auto groups = to_list(ss.require("element_groups"), ss.key("element_groups"));
+    for (std::size_t k = 0; k < st.element_groups.size() && k < groups.size(); ++k)
+      check_engine(Section(&groups[k], ss.key("element_groups") + "." + std::to_string(k + 1), groups[k].pos),
+                   element_model(st.element_groups[k]), 1.0, "each element");
   }
 }
 
@@ -1428,6 +1501,7 @@ Scenario scenario_from_tree(const Node& root) {
       if (!r.has("burns")) fail(r.where(), "burns", "missing required section (or give ascent_parameters)");
       sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);
       check_element_groups_ignite(r.sub("vehicle"), sc.vehicle, sc.burns);
+      check_back_pressure(r.sub("vehicle"), sc);
       std::optional<double> azimuth = launch.opt_num("azimuth_deg");
       if (azimuth) in_range(launch, "azimuth_deg", *azimuth, -360, 360);
       bool azimuth_used = false;

@@ -55,6 +55,8 @@ struct ExponentialAtmosphere {
   double scale_height_m = 0;
   double reference_altitude_m = 0;
   std::optional<double> temperature_k;  // absent: no speed of sound (Mach undefined)
+  // Pressure at the reference altitude; absent: hydrostatic ρ0 g H (docs/model.md §4.6).
+  std::optional<double> reference_pressure_pa;
   friend bool operator==(const ExponentialAtmosphere&, const ExponentialAtmosphere&) = default;
 };
 
@@ -62,6 +64,7 @@ struct AtmosphereRow {
   double altitude_m = 0;
   double temperature_k = 0;
   double density_kgpm3 = 0;
+  std::optional<double> pressure_pa;  // the optional fourth column (all rows or none)
   friend bool operator==(const AtmosphereRow&, const AtmosphereRow&) = default;
 };
 
@@ -121,6 +124,9 @@ struct ElementGroup {
   double thrust_n = 0;                    // per element
   double isp_s = 0;
   std::vector<ThrustPoint> thrust_table;  // per element; empty: constant thrust_n, isp_s
+  // Vacuum form (keys vacuum_thrust_n, vacuum_isp_s): thrust_n, isp_s are vacuum values and the
+  // delivered thrust is thrust_n − p(h)·A_e (docs/model.md §6).
+  std::optional<double> nozzle_exit_area_m2;
   double propellant_kg = 0;               // loaded per element
   double inert_kg = 0;                    // per element, jettisoned at the group's burnout
   std::optional<double> burn_time_s;      // absent: until the element runs dry
@@ -134,9 +140,10 @@ struct Stage {
   double inert_kg = 0;                  // dropped at separation (except the last stage)
   double inert_per_propellant = 0;      // inert = inert_kg + inert_per_propellant × loaded propellant
   std::optional<double> propellant_kg;  // absent: loaded propellant follows from the burns
-  double thrust_n = 0;                  // vacuum-free constant thrust (seed: pressure-regulated)
+  double thrust_n = 0;                  // constant thrust (seed: pressure-regulated); vacuum form: T_vac
   double isp_s = 0;
   std::vector<ThrustPoint> thrust_table;  // empty: constant thrust_n, isp_s
+  std::optional<double> nozzle_exit_area_m2;  // vacuum form, as for ElementGroup
   // Absent: end of the stage's last burn (if it has burns in `burns`), otherwise decided by
   // the ascent problem (end of t_1 / t_2). Never applies to the last stage.
   std::optional<double> separation_s;

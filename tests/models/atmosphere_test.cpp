@@ -166,7 +166,7 @@ TEST(TabulatedAtmosphere, InterpolatesKnotsExactlyAndIsC1) {
 TEST(TabulatedAtmosphere, MonotoneDataGiveNoOvershoot) {
   AtmosphereConfig c;
   c.kind = AtmosphereKind::tabulated;
-  c.table = {{0, 1000, 2000, 3000, 4000}, {200, 200, 150, 150, 140}, {1e-2, 9e-3, 2e-3, 1.9e-3, 1e-3}};
+  c.table = {{0, 1000, 2000, 3000, 4000}, {200, 200, 150, 150, 140}, {1e-2, 9e-3, 2e-3, 1.9e-3, 1e-3}, {}};
   const Atmosphere a(c);
   for (double h = 0; h <= 4000; h += 10) {
     const double T = a.temperature(h, a.section_at(h));
@@ -180,14 +180,72 @@ TEST(TabulatedAtmosphere, MonotoneDataGiveNoOvershoot) {
 TEST(Atmosphere, InvalidInputThrows) {
   AtmosphereConfig c;
   c.kind = AtmosphereKind::tabulated;
-  c.table = {{0, 1000, 1000}, {200, 190, 180}, {1e-2, 9e-3, 8e-3}};
+  c.table = {{0, 1000, 1000}, {200, 190, 180}, {1e-2, 9e-3, 8e-3}, {}};
   EXPECT_THROW(Atmosphere{c}, std::invalid_argument);
-  c.table = {{0, 1000}, {200, -1}, {1e-2, 9e-3}};
+  c.table = {{0, 1000}, {200, -1}, {1e-2, 9e-3}, {}};
   EXPECT_THROW(Atmosphere{c}, std::invalid_argument);
   AtmosphereConfig e;
   e.kind = AtmosphereKind::exponential;
   e.exponential.scale_height_m = 0;
   EXPECT_THROW(Atmosphere{e}, std::invalid_argument);
+}
+
+// Ambient pressure of every model (docs/model.md §4.6).
+TEST(AtmospherePressure, ExponentialIsTheClosedFormWithTheDensityScaleHeight) {
+  AtmosphereConfig c;
+  c.kind = AtmosphereKind::exponential;
+  c.exponential = {1.225, 7200.0, 100.0, 0.0, 86420.0};
+  const Atmosphere a(c);
+  ASSERT_TRUE(a.has_pressure());
+  for (double h : {100.0, 0.0, 5e3, 30e3, 120e3}) {
+    const double closed = 86420.0 * std::exp(-(h - 100.0) / 7200.0);
+    EXPECT_NEAR(a.pressure(h, 0), closed, 1e-14 * 86420.0) << h;
+    EXPECT_NEAR(a.pressure(h, 0) / a.density(h, 0), 86420.0 / 1.225, 1e-9) << "p/ρ constant (isothermal)";
+  }
+  // dp/dh = −p/H through the dual path.
+  const Dual hd(5e3, 1.0);
+  EXPECT_NEAR(a.pressure(hd, 0).d, -a.pressure(5e3, 0) / 7200.0, 1e-12 * a.pressure(5e3, 0));
+}
+
+TEST(AtmospherePressure, LibraryDefaultIsHydrostaticOnMars) {
+  // ρ0 g H with g = μ/R² = 4.2828314e13 / 3396000² = 3.713613 m/s²: 0.020 · 3.713613 · 11100 = 824.42 Pa.
+  const ExponentialAtmosphereParams p;
+  EXPECT_NEAR(p.pressure_pa, 824.42, 0.01);
+}
+
+TEST(AtmospherePressure, MarsGramFitIsTheIdealGasLaw) {
+  // ρ(0) = 1.5420e-2 kg/m³, T(0) = c_0 = 194.1652 K, R* = 8.3144598/0.04334 = 191.842635 J/(kg K):
+  // p = 1.5420e-2 · 191.842635 · 194.1652 = 574.4 Pa (Mars-GRAM's mean surface pressure is ~600 Pa).
+  ASSERT_TRUE(fit().has_pressure());
+  EXPECT_NEAR(fit().pressure(0.0, 0), 574.4, 0.2);
+  const double rs = 8.3144598 / 0.04334;
+  for (double hk : {-0.6, 3.0, 20.0, 50.0, 100.0, 200.0, 400.0}) {
+    const double h = hk * 1e3;
+    const int s = fit().section_at(h);
+    EXPECT_NEAR(fit().pressure(h, s), rs * T_at(hk) * rho_at(hk), 1e-13 * fit().pressure(h, s)) << hk;
+  }
+}
+
+TEST(AtmospherePressure, TableColumnIsInterpolatedMonotonelyAndOptional) {
+  AtmosphereConfig c;
+  c.kind = AtmosphereKind::tabulated;
+  c.table = {{0, 1000, 2000, 3000}, {200, 200, 150, 150}, {1e-2, 9e-3, 2e-3, 1.9e-3}, {600, 520, 150, 140}};
+  const Atmosphere a(c);
+  ASSERT_TRUE(a.has_pressure());
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double h = c.table.altitude_m[i];
+    EXPECT_NEAR(a.pressure(h, a.section_at(h)), c.table.pressure_pa[i], 1e-12 * c.table.pressure_pa[i]);
+  }
+  for (double h = -500; h <= 4000; h += 10)
+    EXPECT_LT(a.pressure(h + 10, a.section_at(h + 10)), a.pressure(h, a.section_at(h))) << h;
+  c.table.pressure_pa.clear();
+  EXPECT_FALSE(Atmosphere(c).has_pressure());
+  EXPECT_THROW((void)Atmosphere(c).pressure(0.0, 1), std::logic_error);
+  AtmosphereConfig v;
+  v.kind = AtmosphereKind::none;
+  const Atmosphere vac(v);
+  EXPECT_TRUE(vac.has_pressure());
+  EXPECT_EQ(vac.pressure(0.0, 0), 0.0);
 }
 
 TEST(Atmosphere, DynamicPressure) { EXPECT_DOUBLE_EQ(dynamic_pressure(0.02, 100.0 * 100.0), 100.0); }

@@ -99,6 +99,8 @@ const std::vector<Bad> bad_inputs{
      "phase 1 (steering 'vertical') does not use elevation_deg"},
     {25, "    - {name: t, bind: vehicle.stages.1.isp_s, lower: 300, upper: 320}", 25, "design.variables.1.bind",
      "'vehicle.stages.1.isp_s' is not a numeric quantity"},
+    {25, "    - {name: t, bind: vehicle.stages.1.vacuum_thrust_n, lower: 1000, upper: 20000}", 25, "design.variables.1.bind",
+     "stage 1 gives thrust_n: bind vehicle.stages.1.thrust_n"},
     {25, "    - {name: t, bind: burns.1.duration_s, lower: 460, upper: 300}", 25, "design.variables.1.upper",
      "lower bound 460 must be less than upper bound 300"},
     {25, "    - {name: t, bind: burns.1.duration_s, lower: 300, upper: 400}", 25, "design.variables.1.bind",

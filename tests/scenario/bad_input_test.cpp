@@ -259,6 +259,46 @@ const std::vector<Case>& cases() {
                      "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
        "bad.yaml", {}, "bad.yaml", 3, "vehicle.initial_mass_kg",
        "initial_mass_kg 100 is less than payload + inert masses + loaded propellant 110"},
+      // The vacuum form of an engine (vacuum thrust and nozzle exit area, docs/model.md §6).
+      {"vacuum_form_with_thrust_n",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  payload_kg: 5\n  stages:\n    - {name: s1, inert_kg: 25, thrust_n: 5300, vacuum_thrust_n: 5300, vacuum_isp_s: 330, nozzle_exit_area_m2: 0.01}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 5, "vehicle.stages.1.thrust_n", "give either thrust_n and isp_s (a fixed thrust) or vacuum_thrust_n"},
+      {"vacuum_form_without_isp",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  payload_kg: 5\n  stages:\n    - {name: s1, inert_kg: 25, vacuum_thrust_n: 5300, nozzle_exit_area_m2: 0.01}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 5, "vehicle.stages.1.vacuum_isp_s", "missing required key"},
+      {"vacuum_form_with_thrust_table",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  payload_kg: 5\n  stages:\n    - {name: s1, inert_kg: 25, vacuum_thrust_n: 5300, vacuum_isp_s: 330, nozzle_exit_area_m2: 0.01, thrust_table: [[0, 5300], [100, 5300]]}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 5, "vehicle.stages.1.thrust_table", "a thrust table cannot be combined with nozzle_exit_area_m2"},
+      {"vacuum_form_negative_exit_area",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  payload_kg: 5\n  stages:\n    - {name: s1, inert_kg: 25, vacuum_thrust_n: 5300, vacuum_isp_s: 330, nozzle_exit_area_m2: -0.01}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 5, "vehicle.stages.1.nozzle_exit_area_m2", "must be >= 0 (an area), found -0.01"},
+      // p_pad = 0.015 · μ/R² · 11100 · e^(600/11100) = 652.7 Pa: 10 m² take 6527 N off 5300 N.
+      {"vacuum_form_no_thrust_on_the_pad",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  payload_kg: 5\n  stages:\n    - {name: s1, inert_kg: 25, vacuum_thrust_n: 5300, vacuum_isp_s: 330, nozzle_exit_area_m2: 10}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 5, "vehicle.stages.1.nozzle_exit_area_m2", "the stage delivers -1226"},
+      {"vacuum_form_element_no_thrust_on_the_pad",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  payload_kg: 5\n  stages:\n    - {name: s1, inert_kg: 25, thrust_n: 5300, isp_s: 328.6, element_groups: [{count: 2, vacuum_thrust_n: 100, vacuum_isp_s: 250, nozzle_exit_area_m2: 1, propellant_kg: 2, inert_kg: 1}]}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 5, "vehicle.stages.1.element_groups.1.nozzle_exit_area_m2", "each element delivers -552"},
+      {"vacuum_form_table_atmosphere_without_pressure",
+       {{"bad.yaml", "include: base.yaml\natmosphere:\n  model: table\n  table: [[-1000, 210, 0.017], [10000, 200, 0.006]]\nvehicle:\n  payload_kg: 5\n  stages:\n"
+                     "    - {name: s1, inert_kg: 25, vacuum_thrust_n: 5300, vacuum_isp_s: 330, nozzle_exit_area_m2: 0.01}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 8, "vehicle.stages.1.nozzle_exit_area_m2", "needs the ambient pressure"},
+      {"atmosphere_table_pressure_rising",
+       {{"bad.yaml", "include: base.yaml\natmosphere:\n  model: table\n  table:\n    - [-1000, 210, 0.017, 700]\n    - [10000, 200, 0.006, 710]\n"}},
+       "bad.yaml", {}, "bad.yaml", 6, "atmosphere.table", "row 2: pressure_pa 710 does not fall with altitude (previous 700)"},
+      {"exponential_reference_pressure_zero",
+       {{"bad.yaml", "include: base.yaml\natmosphere:\n  exponential:\n    reference_pressure_pa: 0\n"}},
+       "bad.yaml", {}, "bad.yaml", 4, "atmosphere.exponential.reference_pressure_pa", "must be > 0, found 0"},
+      {"vacuum_form_in_parameter_mode",
+       {{"bad.yaml", "include: " + baseline + "\n"}}, "bad.yaml", {"vehicle.stages.1.nozzle_exit_area_m2=0.01"},
+       "--set vehicle.stages.1.nozzle_exit_area_m2=0.01", 0, "vehicle.stages.1.nozzle_exit_area_m2", "not used in parameter mode"},
       {"name_not_a_folder_name", {{"bad.yaml", "include: base.yaml\nname: a/b\n"}}, "bad.yaml", {},
        "bad.yaml", 2, "name", "may contain only letters"},
       // name: one plain path component ("." and ".." pass the character check).
