@@ -132,29 +132,22 @@ namespace {
 // the dry mass: that is invalid input.
 double explicit_initial_mass_kg(const scenario::Scenario& s, ode::AscentConfig& c) {
   const auto& v = s.vehicle;
-  const std::vector<double> burned = propellant_burned_kg(c);
-  // fixed: payload, element groups (casings and their own propellant), stage inert masses (with a
-  // structural ratio, of the propellant the stage loads: as given, else what its burns use).
-  double fixed = v.payload_kg + element_groups_mass_kg(v), loaded = 0.0, unlimited_need = 0.0;
+  const scenario::MassBudget mb = explicit_mass_budget(s, c);
   for (std::size_t i = 0; i < v.stages.size(); ++i) {
-    const auto& st = v.stages[i];
-    c.stages[i].propellant_kg = st.propellant_kg;
-    c.stages[i].inert_mass_kg = st.inert_with(st.propellant_kg ? *st.propellant_kg : burned[i]);
-    fixed += c.stages[i].inert_mass_kg;
-    if (st.propellant_kg)
-      loaded += *st.propellant_kg;
-    else
-      unlimited_need += burned[i];
+    c.stages[i].propellant_kg = v.stages[i].propellant_kg;
+    c.stages[i].inert_mass_kg = mb.stage_inert_kg[i];
   }
-  if (!v.initial_mass_kg) return fixed + loaded + unlimited_need;
-  const double m0 = *v.initial_mass_kg, free = m0 - fixed - loaded;
+  if (!v.initial_mass_kg) return mb.liftoff_kg();
+  // The loader checks the scenario's own burns (scenario/load.cpp check_liftoff_budget); design
+  // variables may move them past what initial_mass_kg leaves.
+  const double m0 = *v.initial_mass_kg, free = m0 - mb.fixed_kg - mb.loaded_kg;
   auto kg = [](double m) { return fmt::format("{:.3f}", m); };
   if (free < -1e-9 * m0)
     throw std::invalid_argument("vehicle.initial_mass_kg " + kg(m0) + " kg is less than payload + inert masses + the stages' propellant_kg (" +
-                                kg(fixed + loaded) + " kg)");
-  if (unlimited_need > free + 1e-9 * m0)
+                                kg(mb.fixed_kg + mb.loaded_kg) + " kg)");
+  if (mb.burns_need_kg > free + 1e-9 * m0)
     throw std::invalid_argument("vehicle.initial_mass_kg " + kg(m0) + " kg leaves " + kg(free) +
-                                " kg of propellant, but the burns of the stages without propellant_kg use " + kg(unlimited_need) +
+                                " kg of propellant, but the burns of the stages without propellant_kg use " + kg(mb.burns_need_kg) +
                                 " kg: the mass would fall below the dry mass (give vehicle.stages.N.propellant_kg to end a "
                                 "burn when its stage runs dry)");
   return m0;
@@ -255,6 +248,10 @@ ode::AscentConfig ascent_config_from_parameters(const scenario::Scenario& s,
   c.insertion.target_periapsis_altitude_m = a * (1.0 - e) - s.body.radius_m;
   c.insertion.target_apoapsis_altitude_m = a * (1.0 + e) - s.body.radius_m;
   return c;
+}
+
+scenario::MassBudget explicit_mass_budget(const scenario::Scenario& s, const ode::AscentConfig& c) {
+  return scenario::mass_budget(s.vehicle, propellant_burned_kg(c));
 }
 
 double element_groups_mass_kg(const scenario::Vehicle& v) {

@@ -21,6 +21,7 @@
 
 #include "ode/ascent_config.hpp"
 #include "ode/ascent_propellant.hpp"
+#include "scenario/mass_budget.hpp"
 #include "scenario/scenario.hpp"
 
 namespace trajopt::mission {
@@ -44,6 +45,10 @@ double dry_mass_at_insertion(const scenario::Scenario& s);
 
 // Propellant burned by each stage over its burns [kg] (ode/ascent_propellant.hpp).
 using ode::propellant_burned_kg;
+
+// The lift-off mass budget of explicit mode for configuration c (its burns give the propellant of
+// the stages without propellant_kg).
+scenario::MassBudget explicit_mass_budget(const scenario::Scenario& s, const ode::AscentConfig& c);
 
 // Loaded mass of every element group (count × (inert + propellant)) [kg].
 double element_groups_mass_kg(const scenario::Vehicle& v);

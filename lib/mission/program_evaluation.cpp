@@ -32,6 +32,7 @@ ProgramEvaluation evaluate_program(const scenario::Scenario& s, const double* x,
       if (sep.time_s <= ev.end_time_s) ev.dropped_kg += sys.config().stages[static_cast<std::size_t>(sep.stage)].inert_mass_kg;
     for (const auto& g : sys.config().element_groups)
       if (g.end_s() <= ev.end_time_s) ev.dropped_kg += models::jettison_mass_kg(g);
+    ev.payload_kg = ev.glom_kg - explicit_mass_budget(c, sys.config()).liftoff_kg() + c.vehicle.payload_kg;
     ev.outcome.track_path = record || has_path_limits(c);
     ev.propagation = run_propagation(sys, c.integrator, 0.0, to_state<ode::AscentSystem::N>(sys.initial_state()),
                                      ev.end_time_s, c.output.sample_step_s, record, c.output.times_s,

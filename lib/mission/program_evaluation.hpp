@@ -25,6 +25,10 @@ struct ProgramEvaluation {
   // propellant left in them. Propellant burned = glom − final − dropped.
   double dropped_kg = 0;
   double propellant_kg() const { return glom_kg - final_mass_kg - dropped_kg; }
+  // What the lift-off mass leaves beside the stages (inert with their structural share, loaded
+  // propellant) and the element groups: vehicle.payload_kg plus any unallocated mass; with
+  // design.objective max_payload (payload_kg 0) the payload at this point (docs/formulation.md §8).
+  double payload_kg = 0;
   double end_time_s = 0;    // the configured end (cutoff)
   ode::AscentOutcome outcome;  // filled during the propagation (ode/ascent_outcome.hpp)
   // Path extrema located on the solution (docs/formulation.md §10), when tracked: the target

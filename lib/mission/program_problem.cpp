@@ -79,15 +79,19 @@ ProgramProblem::ProgramProblem(scenario::Scenario s) : s_(std::move(s)) {
   if (!(m_ref_ > 0)) m_ref_ = 1.0;
 }
 
-double ProgramProblem::objective_kg(double f) const {
-  return s_.design->objective == scenario::Objective::max_final_mass ? -f * m_ref_ : f * m_ref_;
+// The maximised objectives are negated.
+static bool maximised(scenario::Objective o) {
+  return o == scenario::Objective::max_final_mass || o == scenario::Objective::max_payload;
 }
+
+double ProgramProblem::objective_kg(double f) const { return maximised(s_.design->objective) ? -f * m_ref_ : f * m_ref_; }
 
 const char* ProgramProblem::objective_label() const {
   switch (s_.design->objective) {
     case scenario::Objective::max_final_mass: return "final_mass";
     case scenario::Objective::min_propellant: return "propellant";
     case scenario::Objective::min_glom: return "GLOM";
+    case scenario::Objective::max_payload: return "payload";
   }
   return "objective";
 }
@@ -96,7 +100,7 @@ std::string ProgramProblem::objective_unit() const {
   char m[32];
   std::snprintf(m, sizeof m, "%.10g", m_ref_);
   return std::string(objective_label()) + " / " + m + " kg" +
-         (s_.design->objective == scenario::Objective::max_final_mass ? ", negated" : "");
+         (maximised(s_.design->objective) ? ", negated" : "");
 }
 
 std::vector<double> ProgramProblem::nominal_point() const {
@@ -136,6 +140,7 @@ optimise::Evaluation ProgramProblem::evaluation_of(const ProgramEvaluation& ev) 
       case scenario::Objective::max_final_mass: f = -ev.final_mass_kg / m_ref_; break;
       case scenario::Objective::min_propellant: f = ev.propellant_kg() / m_ref_; break;
       case scenario::Objective::min_glom: f = ev.glom_kg / m_ref_; break;
+      case scenario::Objective::max_payload: f = -ev.payload_kg / m_ref_; break;
     }
   }
   if (!ev.propagated || !ev.bound || !std::isfinite(f))

@@ -5,7 +5,8 @@
 // Every evaluation is one propagation of the explicit scenario with x applied
 // (program_evaluation.hpp) and returns, normalised to O(1):
 //   objective  max_final_mass: −m_f / m_ref;  min_propellant: (m_0 − m_f) / m_ref;
-//              min_glom: m_0 / m_ref, with m_ref = payload + last stage's inert mass (the mass
+//              min_glom: m_0 / m_ref; max_payload: −P / m_ref (P what the fixed m_0 leaves,
+//              ProgramEvaluation::payload_kg), with m_ref = payload + last stage's inert mass (the mass
 //              left at cutoff with no propellant; the lift-off mass when that is 0)
 //   ineq       for each element of target.elements, two rows
 //              (d − tol)/unit ≤ 0 and (−d − tol)/unit ≤ 0,  d = achieved − target
@@ -63,7 +64,7 @@ class ProgramProblem final : public optimise::Problem {
   double mass_reference_kg() const { return m_ref_; }
   // Objective value → kg (the objective's own mass: final mass, propellant or GLOM).
   double objective_kg(double objective) const;
-  const char* objective_label() const;  // final_mass | propellant | GLOM
+  const char* objective_label() const;  // final_mass | propellant | GLOM | payload
   std::string objective_unit() const;    // summary.csv: e.g. "final_mass / 6644 kg, negated"
 
   std::vector<double> nominal_point() const;  // every variable at its value

@@ -247,6 +247,7 @@ std::string_view to_string(Objective o) {
     case Objective::max_final_mass: return "max_final_mass";
     case Objective::min_propellant: return "min_propellant";
     case Objective::min_glom: return "min_glom";
+    case Objective::max_payload: return "max_payload";
   }
   return "?";
 }

@@ -49,8 +49,10 @@ struct DesignVariable {
 };
 
 // What `run` optimises in program mode; every variant is evaluated at the end of the
-// propagation (the last burn's cutoff with propagation.stop_at cutoff).
-enum class Objective { max_final_mass, min_propellant, min_glom };
+// propagation (the last burn's cutoff with propagation.stop_at cutoff). max_payload: the lift-off
+// mass is fixed (vehicle.initial_mass_kg) and the payload is what the stages and element groups
+// leave of it (docs/formulation.md §8).
+enum class Objective { max_final_mass, min_propellant, min_glom, max_payload };
 
 struct Design {
   Objective objective = Objective::max_final_mass;

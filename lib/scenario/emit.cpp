@@ -133,7 +133,8 @@ std::string to_yaml(const Scenario& s) {
 
     const Vehicle& v = s.vehicle;
     o.line(0, "vehicle:");
-    o.kv(1, "payload_kg", num(v.payload_kg));
+    // max_payload: the payload is what initial_mass_kg leaves, not a key.
+    if (!(s.design && s.design->objective == Objective::max_payload)) o.kv(1, "payload_kg", num(v.payload_kg));
     if (v.initial_mass_kg) o.kv(1, "initial_mass_kg", num(*v.initial_mass_kg));
     o.line(1, "stages:");
     for (std::size_t k = 0; k < v.stages.size(); ++k) {

@@ -16,6 +16,7 @@
 #include "scenario/ascent_parameters.hpp"
 #include "scenario/atmosphere_model.hpp"
 #include "scenario/element_model.hpp"
+#include "scenario/mass_budget.hpp"
 #include "scenario/tree.hpp"
 
 namespace trajopt::scenario {
@@ -667,14 +668,21 @@ std::vector<ElementGroup> read_element_groups(const Section& st, bool parameter_
 
 // parameter_mode: the lift-off mass and loaded propellant follow from the ascent parameters
 // (burn times × mass flow + the insertion reserve), so the keys that would set them are errors.
-Vehicle read_vehicle(const Section& s, bool parameter_mode) {
+// payload_from_glom (design.objective max_payload): the lift-off mass is required and the payload
+// is what it leaves (docs/formulation.md §8), so payload_kg is an error and 0 here.
+Vehicle read_vehicle(const Section& s, bool parameter_mode, bool payload_from_glom) {
   s.allow({"payload_kg", "initial_mass_kg", "stages"});
   const std::string derived =
       "not used in parameter mode: the lift-off mass and the loaded propellant follow from the ascent parameters "
       "(burn times x mass flow, plus the insertion reserve)";
   if (parameter_mode) s.forbid("initial_mass_kg", derived);
   Vehicle v;
-  v.payload_kg = non_negative(s, "payload_kg", s.num("payload_kg"), " (a mass)");
+  if (payload_from_glom) {
+    s.forbid("payload_kg", "not used with design.objective max_payload: the payload is what initial_mass_kg leaves");
+    if (!s.has("initial_mass_kg")) fail(s.where(), s.key("initial_mass_kg"), "missing required key (design.objective max_payload fixes the lift-off mass)");
+  } else {
+    v.payload_kg = non_negative(s, "payload_kg", s.num("payload_kg"), " (a mass)");
+  }
   if (auto m = s.opt_num("initial_mass_kg")) v.initial_mass_kg = positive(s, "initial_mass_kg", *m);
   const Node& list = s.require("stages");
   const auto items = to_list(list, s.key("stages"));
@@ -742,6 +750,31 @@ void check_explicit_liftoff_mass(const Section& s, const Vehicle& v) {
          "missing: the lift-off mass payload + inert + propellant_kg = " + fmt_num(m) +
              " kg leaves no mass after the separations (" + fmt_num(dropped) +
              " kg dropped); give initial_mass_kg or propellant_kg");
+}
+
+// Explicit mode with vehicle.initial_mass_kg: the stages without propellant_kg load what their
+// burns use (at the design variables' values, as `propagate` flies them), and it must fit in what
+// the lift-off mass leaves above the payload, the element groups and the inert masses with their
+// inert_per_propellant share (scenario/mass_budget.hpp; the model would otherwise stop without
+// a line).
+void check_liftoff_budget(const Section& vehicle, const Scenario& sc) {
+  if (!sc.vehicle.initial_mass_kg) return;
+  std::vector<double> burned(sc.vehicle.stages.size(), 0.0);
+  for (const auto& b : sc.burns) {
+    const auto i = static_cast<std::size_t>(b.stage - 1);
+    burned[i] += b.throttle * models::propellant_used_kg(stage_model(sc.vehicle.stages[i]), b.duration_s);
+  }
+  const MassBudget mb = mass_budget(sc.vehicle, burned);
+  const double m0 = *sc.vehicle.initial_mass_kg, free = m0 - mb.fixed_kg - mb.loaded_kg;
+  const std::string what = sc.design && sc.design->objective == Objective::max_payload ? "" : "payload + ";
+  check(free >= -1e-9 * m0, vehicle, "initial_mass_kg",
+        "initial_mass_kg " + fmt_num(m0) + " is less than " + what + "inert masses + propellant_kg " + fmt_num(mb.fixed_kg + mb.loaded_kg) +
+            " (element groups, and the inert_per_propellant share of the " + fmt_num(mb.burns_need_kg) +
+            " kg the burns of stages without propellant_kg use)");
+  check(mb.burns_need_kg <= free + 1e-9 * m0, vehicle, "initial_mass_kg",
+        "initial_mass_kg " + fmt_num(m0) + " leaves " + fmt_num(free) + " kg of propellant, but the burns of the stages without "
+        "propellant_kg use " + fmt_num(mb.burns_need_kg) + " kg: the mass would fall below the dry mass (give "
+        "vehicle.stages.N.propellant_kg to end a burn when its stage runs dry)");
 }
 
 // Element groups ignite relative to their stage's first burn (mission/ascent_from_scenario.cpp):
@@ -1045,8 +1078,9 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
   s.allow(names);
   if (v.stages.size() != 2)
     fail(s.where(), s.path(),
-         "the ascent parameters describe a two-stage vehicle; vehicle.stages has " +
-             std::to_string(v.stages.size()));
+         "the ascent parameters are the two-stage parametrisation of docs/formulation.md §1; vehicle.stages has " +
+             std::to_string(v.stages.size()) +
+             ": for any other vehicle use program mode (burns, guidance and a design section, docs/formulation.md §7)");
   if (!target) fail(s.where(), "target", "missing required section (needed by ascent_parameters)");
   if (target->elements)
     fail(s.where(), "target.elements",
@@ -1131,7 +1165,8 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
 
 constexpr EnumName<Objective> objective_names[] = {{"max_final_mass", Objective::max_final_mass},
                                                    {"min_propellant", Objective::min_propellant},
-                                                   {"min_glom", Objective::min_glom}};
+                                                   {"min_glom", Objective::min_glom},
+                                                   {"max_payload", Objective::max_payload}};
 
 // design: {objective, variables: [{name, bind, value, lower, upper, scale}]} over the explicit
 // scenario sc (burns and guidance already read). Each binding is resolved here, once; the
@@ -1486,7 +1521,13 @@ Scenario scenario_from_tree(const Node& root) {
       sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"), sc.atmosphere);
     const Section launch = r.require_sub("launch");
     sc.launch = read_launch(launch);
-    sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"));
+    // design.objective is read with the design; whether it fixes the lift-off mass decides how
+    // the vehicle is read.
+    const Section design = r.sub("design");
+    const bool payload_from_glom = !r.has("ascent_parameters") && design.has("objective") &&
+                                   to_enum(design.require("objective"), design.key("objective"), objective_names, "objective") ==
+                                       Objective::max_payload;
+    sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"), payload_from_glom);
     if (r.has("target")) sc.target = read_target(r.sub("target"), sc.body);
     if (r.has("ascent_parameters")) {
       for (const char* k : {"burns", "guidance", "design"})
@@ -1513,6 +1554,7 @@ Scenario scenario_from_tree(const Node& root) {
         sc.design = read_design(r.sub("design"), r.sub("vehicle"), sc);
         n_active = sc.design->variables.size();
       }
+      check_liftoff_budget(r.sub("vehicle"), sc);
     }
   }
 

@@ -299,6 +299,25 @@ const std::vector<Case>& cases() {
       {"vacuum_form_in_parameter_mode",
        {{"bad.yaml", "include: " + baseline + "\n"}}, "bad.yaml", {"vehicle.stages.1.nozzle_exit_area_m2=0.01"},
        "--set vehicle.stages.1.nozzle_exit_area_m2=0.01", 0, "vehicle.stages.1.nozzle_exit_area_m2", "not used in parameter mode"},
+      // Explicit mode: the burns of stages without propellant_kg (s1 burns 1.6447 kg/s × 70 s =
+      // 115.13 kg, s2 0.83787 kg/s × 50 s = 41.89 kg) and their inert share must fit in initial_mass_kg.
+      {"initial_mass_leaves_too_little_for_the_burns",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  initial_mass_kg: 150\n"}}, "bad.yaml", {}, "bad.yaml", 3,
+       "vehicle.initial_mass_kg", "initial_mass_kg 150 leaves 100 kg of propellant, but the burns of the stages without propellant_kg use 157.02"},
+      {"initial_mass_below_the_inert_share_of_the_burns",
+       {{"bad.yaml", "include: base.yaml\nvehicle:\n  initial_mass_kg: 100\n  stages:\n"
+                     "    - {name: s1, inert_kg: 25, inert_per_propellant: 0.5, thrust_n: 5300, isp_s: 328.6}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, "bad.yaml", 3, "vehicle.initial_mass_kg",
+       "initial_mass_kg 100 is less than payload + inert masses + propellant_kg 107.56"},
+      // Parameter mode is the seeds' two-stage parametrisation; program mode takes any vehicle.
+      {"parameter_mode_three_stages",
+       {{"bad.yaml", "include: " + baseline + "\nvehicle:\n  stages:\n"
+                     "    - {name: s1, inert_kg: 25, thrust_n: 5300, isp_s: 328.6}\n"
+                     "    - {name: s2, inert_kg: 20, thrust_n: 2700, isp_s: 328.6}\n"
+                     "    - {name: s3, inert_kg: 10, thrust_n: 1000, isp_s: 328.6}\n"}},
+       "bad.yaml", {}, baseline, 41, "ascent_parameters",
+       "vehicle.stages has 3: for any other vehicle use program mode (burns, guidance and a design section"},
       {"name_not_a_folder_name", {{"bad.yaml", "include: base.yaml\nname: a/b\n"}}, "bad.yaml", {},
        "bad.yaml", 2, "name", "may contain only letters"},
       // name: one plain path component ("." and ".." pass the character check).

@@ -84,14 +84,14 @@ TEST(Nozzle, PadThrustIsVacuumThrustLessPadPressureTimesExitAreaAtTheVacuumMassF
 }
 
 TEST(Nozzle, ExponentialPressureDefaultsToHydrostaticOfTheBody) {
-  // p0 = ρ0 g H, g = μ/R² = 3.986012e14/6378145² = 9.798284 m/s²: 1.225 · 9.798284 · 7200 = 86420.87 Pa;
+  // p0 = ρ0 g H, g = μ/R² = 3.986012e14/6378145² = 9.798278 m/s²: 1.225 · 9.798278 · 7200 = 86420.83 Pa;
   // p(h) = p0 exp(−h/H).
   const scenario::Scenario s = load(vacuum(1.5));
   const ode::AscentSystem sys(mission::ascent_config_explicit(s));
-  EXPECT_NEAR(sys.atmosphere().pressure(0.0, 0), 86420.87, 0.01);
-  EXPECT_NEAR(sys.atmosphere().pressure(10e3, 0), 86420.87 * std::exp(-10e3 / 7200.0), 0.01);
+  EXPECT_NEAR(sys.atmosphere().pressure(0.0, 0), 86420.83, 0.01);
+  EXPECT_NEAR(sys.atmosphere().pressure(10e3, 0), 86420.83 * std::exp(-10e3 / 7200.0), 0.01);
   const auto x0 = sys.initial_state();
-  EXPECT_NEAR(sys.diagnose(0.0, x0.data(), sys.initial_mode(0.0, x0.data())).thrust_n, 600000.0 - 1.5 * 86420.87, 0.02);
+  EXPECT_NEAR(sys.diagnose(0.0, x0.data(), sys.initial_mode(0.0, x0.data())).thrust_n, 600000.0 - 1.5 * 86420.83, 0.02);
 }
 
 TEST(Nozzle, InVacuumTheVacuumFormIsThePlainEngineToTheLastBit) {
@@ -112,7 +112,7 @@ TEST(Nozzle, ZeroExitAreaIsTodaysAscentToTheLastBit) {
   // With an exit area the same burn delivers less: lower, slower, same mass.
   const auto c = fly(load(vacuum(1.5)));
   ASSERT_TRUE(c.success()) << c.message;
-  EXPECT_EQ(c.final_x[6], b.final_x[6]);
+  EXPECT_NEAR(c.final_x[6], b.final_x[6], 1e-9) << "the same propellant (other steps: round-off)";
   EXPECT_LT(c.final_state.ground_speed_mps, b.final_state.ground_speed_mps - 10.0);
 }
 
