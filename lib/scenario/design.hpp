@@ -30,7 +30,12 @@ struct AngleNode {
 // Coefficient a (offset) or b (rate, 1/s) of a linear_tangent phase: tan θ = a + b (t − t_start).
 struct TangentOffset { std::size_t phase = 0; friend bool operator==(const TangentOffset&, const TangentOffset&) = default; };
 struct TangentRate { std::size_t phase = 0; friend bool operator==(const TangentRate&, const TangentRate&) = default; };
-struct StageThrust { std::size_t stage = 0; friend bool operator==(const StageThrust&, const StageThrust&) = default; };
+// A stage's thrust_n, or its vacuum_thrust_n (vacuum form: the binding names that key).
+struct StageThrust {
+  std::size_t stage = 0;
+  bool vacuum = false;
+  friend bool operator==(const StageThrust&, const StageThrust&) = default;
+};
 
 using Binding = std::variant<BurnStart, BurnDuration, PhaseEnd, AngleNode, TangentOffset, TangentRate, StageThrust>;
 
@@ -44,8 +49,10 @@ struct DesignVariable {
 };
 
 // What `run` optimises in program mode; every variant is evaluated at the end of the
-// propagation (the last burn's cutoff with propagation.stop_at cutoff).
-enum class Objective { max_final_mass, min_propellant, min_glom };
+// propagation (the last burn's cutoff with propagation.stop_at cutoff). max_payload: the lift-off
+// mass is fixed (vehicle.initial_mass_kg) and the payload is what the stages and element groups
+// leave of it (docs/formulation.md §8).
+enum class Objective { max_final_mass, min_propellant, min_glom, max_payload };
 
 struct Design {
   Objective objective = Objective::max_final_mass;

@@ -14,7 +14,9 @@
 #include "scenario/text_file.hpp"
 #include "models/vehicle.hpp"
 #include "scenario/ascent_parameters.hpp"
+#include "scenario/atmosphere_model.hpp"
 #include "scenario/element_model.hpp"
+#include "scenario/mass_budget.hpp"
 #include "scenario/tree.hpp"
 
 namespace trajopt::scenario {
@@ -487,23 +489,33 @@ Atmosphere read_atmosphere(const Section& s) {
     }
     case AtmosphereModel::exponential: {
       const Section e = s.require_sub("exponential");
-      e.allow({"surface_density_kgpm3", "scale_height_m", "reference_altitude_m", "temperature_k"});
+      e.allow({"surface_density_kgpm3", "scale_height_m", "reference_altitude_m", "temperature_k", "reference_pressure_pa"});
       auto& x = a.exponential;
       x.surface_density_kgpm3 = positive(e, "surface_density_kgpm3", e.num("surface_density_kgpm3"));
       x.scale_height_m = positive(e, "scale_height_m", e.num("scale_height_m"));
       x.reference_altitude_m = e.num("reference_altitude_m", 0.0);
       if (auto t = e.opt_num("temperature_k")) x.temperature_k = positive(e, "temperature_k", *t);
+      if (auto p = e.opt_num("reference_pressure_pa")) x.reference_pressure_pa = positive(e, "reference_pressure_pa", *p);
       break;
     }
     case AtmosphereModel::table: {
       const std::string k = s.key("table");
       if (!s.has("table")) s.missing("table");
-      const auto rows = read_table(s.require("table"), k, 3, 3);
+      const auto rows = read_table(s.require("table"), k, 3, 4);
       if (rows.size() < 2) fail(s.pos_of("table"), k, "needs at least 2 rows");
       strictly_increasing(rows, 0, k, "altitude_m");
       column_check(rows, 1, k, "temperature_k", true);
       column_check(rows, 2, k, "density_kgpm3", true);
-      for (const auto& r : rows) a.table.push_back({r.v[0], r.v[1], r.v[2]});
+      // The optional pressure column: positive and falling with altitude (hydrostatic), so the
+      // pad is where a nozzle's back-pressure loss is largest.
+      const bool with_p = rows.front().v.size() == 4;
+      if (with_p) column_check(rows, 3, k, "pressure_pa", true);
+      for (std::size_t i = 1; with_p && i < rows.size(); ++i)
+        if (!(rows[i].v[3] < rows[i - 1].v[3]))
+          fail(rows[i].pos, k, "row " + std::to_string(i + 1) + ": pressure_pa " + fmt_num(rows[i].v[3]) +
+                                   " does not fall with altitude (previous " + fmt_num(rows[i - 1].v[3]) + ")");
+      for (const auto& r : rows)
+        a.table.push_back({r.v[0], r.v[1], r.v[2], with_p ? std::optional<double>(r.v[3]) : std::nullopt});
       break;
     }
   }
@@ -583,23 +595,48 @@ std::vector<ThrustPoint> read_thrust_table(const Section& st, double isp_s) {
   return out;
 }
 
+// The engine of a stage or element: thrust_n and isp_s (fixed thrust, or with a thrust_table),
+// or the vacuum form vacuum_thrust_n, vacuum_isp_s and nozzle_exit_area_m2, which delivers
+// T_vac − p(h)·A_e at the mass flow T_vac/(g0 Isp_vac) (docs/model.md §6).
+void read_engine(const Section& e, bool parameter_mode, double& thrust, double& isp, std::optional<double>& exit_area) {
+  const char* vacuum_keys[] = {"nozzle_exit_area_m2", "vacuum_thrust_n", "vacuum_isp_s"};
+  const char* given = nullptr;
+  for (const char* k : vacuum_keys)
+    if (!given && e.has(k)) given = k;
+  if (!given) {
+    thrust = non_negative(e, "thrust_n", e.num("thrust_n"));
+    isp = positive(e, "isp_s", e.num("isp_s"));
+    return;
+  }
+  if (parameter_mode)
+    e.forbid(given, "not used in parameter mode (its stages fly a fixed thrust, which T_T1 and T_T2 replace): use "
+                    "explicit or program mode (burns, guidance)");
+  for (const char* k : {"thrust_n", "isp_s"})
+    e.forbid(k, "give either thrust_n and isp_s (a fixed thrust) or vacuum_thrust_n, vacuum_isp_s and nozzle_exit_area_m2, not both");
+  e.forbid("thrust_table",
+           "a thrust table cannot be combined with nozzle_exit_area_m2: a table's thrust is the delivered one "
+           "(docs/model.md §6)");
+  thrust = positive(e, "vacuum_thrust_n", e.num("vacuum_thrust_n"));
+  isp = positive(e, "vacuum_isp_s", e.num("vacuum_isp_s"));
+  exit_area = non_negative(e, "nozzle_exit_area_m2", e.num("nozzle_exit_area_m2"), " (an area)");
+}
+
 // vehicle.stages.N.element_groups: parallel elements (strap-on boosters) of one stage.
-std::vector<ElementGroup> read_element_groups(const Section& st) {
+std::vector<ElementGroup> read_element_groups(const Section& st, bool parameter_mode) {
   std::vector<ElementGroup> out;
   const Node* list = st.get("element_groups");
   if (!list) return out;
   const auto items = to_list(*list, st.key("element_groups"));
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section e(&items[i], st.key("element_groups") + "." + std::to_string(i + 1), items[i].pos);
-    e.allow({"name", "count", "thrust_n", "isp_s", "thrust_table", "propellant_kg", "inert_kg", "burn_time_s",
-             "ignition_s", "after_group"});
+    e.allow({"name", "count", "thrust_n", "isp_s", "thrust_table", "vacuum_thrust_n", "vacuum_isp_s", "nozzle_exit_area_m2",
+             "propellant_kg", "inert_kg", "burn_time_s", "ignition_s", "after_group"});
     ElementGroup g;
     g.name = e.str("name", "group" + std::to_string(i + 1));
     const long long n = e.has("count") ? to_int(e.require("count"), e.key("count")) : 1;
     check(n >= 1 && n <= 1000, e, "count", "must be in 1..1000, found " + std::to_string(n));
     g.count = static_cast<int>(n);
-    g.thrust_n = non_negative(e, "thrust_n", e.num("thrust_n"));
-    g.isp_s = positive(e, "isp_s", e.num("isp_s"));
+    read_engine(e, parameter_mode, g.thrust_n, g.isp_s, g.nozzle_exit_area_m2);
     g.thrust_table = read_thrust_table(e, g.isp_s);
     g.propellant_kg = non_negative(e, "propellant_kg", e.num("propellant_kg"), " (a mass)");
     g.inert_kg = non_negative(e, "inert_kg", e.num("inert_kg"), " (a mass)");
@@ -632,14 +669,21 @@ std::vector<ElementGroup> read_element_groups(const Section& st) {
 
 // parameter_mode: the lift-off mass and loaded propellant follow from the ascent parameters
 // (burn times × mass flow + the insertion reserve), so the keys that would set them are errors.
-Vehicle read_vehicle(const Section& s, bool parameter_mode) {
+// payload_from_glom (design.objective max_payload): the lift-off mass is required and the payload
+// is what it leaves (docs/formulation.md §8), so payload_kg is an error and 0 here.
+Vehicle read_vehicle(const Section& s, bool parameter_mode, bool payload_from_glom) {
   s.allow({"payload_kg", "initial_mass_kg", "stages"});
   const std::string derived =
       "not used in parameter mode: the lift-off mass and the loaded propellant follow from the ascent parameters "
       "(burn times x mass flow, plus the insertion reserve)";
   if (parameter_mode) s.forbid("initial_mass_kg", derived);
   Vehicle v;
-  v.payload_kg = non_negative(s, "payload_kg", s.num("payload_kg"), " (a mass)");
+  if (payload_from_glom) {
+    s.forbid("payload_kg", "not used with design.objective max_payload: the payload is what initial_mass_kg leaves");
+    if (!s.has("initial_mass_kg")) fail(s.where(), s.key("initial_mass_kg"), "missing required key (design.objective max_payload fixes the lift-off mass)");
+  } else {
+    v.payload_kg = non_negative(s, "payload_kg", s.num("payload_kg"), " (a mass)");
+  }
   if (auto m = s.opt_num("initial_mass_kg")) v.initial_mass_kg = positive(s, "initial_mass_kg", *m);
   const Node& list = s.require("stages");
   const auto items = to_list(list, s.key("stages"));
@@ -649,18 +693,17 @@ Vehicle read_vehicle(const Section& s, bool parameter_mode) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Section st(&items[i], s.key("stages") + "." + std::to_string(i + 1), items[i].pos);
     st.allow({"name", "inert_kg", "inert_per_propellant", "propellant_kg", "thrust_n", "isp_s", "thrust_table",
-              "separation_s", "reference_area_m2", "element_groups"});
+              "vacuum_thrust_n", "vacuum_isp_s", "nozzle_exit_area_m2", "separation_s", "reference_area_m2", "element_groups"});
     if (parameter_mode) st.forbid("propellant_kg", derived);
     Stage g;
     g.name = st.str("name", "stage" + std::to_string(i + 1));
     g.inert_kg = non_negative(st, "inert_kg", st.num("inert_kg"), " (a mass)");
     if (auto p = st.opt_num("propellant_kg"))
       g.propellant_kg = non_negative(st, "propellant_kg", *p, " (a mass)");
-    g.thrust_n = non_negative(st, "thrust_n", st.num("thrust_n"));
-    g.isp_s = positive(st, "isp_s", st.num("isp_s"));
+    read_engine(st, parameter_mode, g.thrust_n, g.isp_s, g.nozzle_exit_area_m2);
     g.thrust_table = read_thrust_table(st, g.isp_s);
     g.inert_per_propellant = non_negative(st, "inert_per_propellant", st.num("inert_per_propellant", 0.0));
-    g.element_groups = read_element_groups(st);
+    g.element_groups = read_element_groups(st, parameter_mode);
     if (auto sep = st.opt_num("separation_s")) {
       if (i + 1 == items.size())
         fail(st.pos_of("separation_s"), st.key("separation_s"),
@@ -710,6 +753,31 @@ void check_explicit_liftoff_mass(const Section& s, const Vehicle& v) {
              " kg dropped); give initial_mass_kg or propellant_kg");
 }
 
+// Explicit mode with vehicle.initial_mass_kg: the stages without propellant_kg load what their
+// burns use (at the design variables' values, as `propagate` flies them), and it must fit in what
+// the lift-off mass leaves above the payload, the element groups and the inert masses with their
+// inert_per_propellant share (scenario/mass_budget.hpp; the model would otherwise stop without
+// a line).
+void check_liftoff_budget(const Section& vehicle, const Scenario& sc) {
+  if (!sc.vehicle.initial_mass_kg) return;
+  std::vector<double> burned(sc.vehicle.stages.size(), 0.0);
+  for (const auto& b : sc.burns) {
+    const auto i = static_cast<std::size_t>(b.stage - 1);
+    burned[i] += b.throttle * models::propellant_used_kg(stage_model(sc.vehicle.stages[i]), b.duration_s);
+  }
+  const MassBudget mb = mass_budget(sc.vehicle, burned);
+  const double m0 = *sc.vehicle.initial_mass_kg, free = m0 - mb.fixed_kg - mb.loaded_kg;
+  const std::string what = sc.design && sc.design->objective == Objective::max_payload ? "" : "payload + ";
+  check(free >= -1e-9 * m0, vehicle, "initial_mass_kg",
+        "initial_mass_kg " + fmt_num(m0) + " is less than " + what + "inert masses + propellant_kg " + fmt_num(mb.fixed_kg + mb.loaded_kg) +
+            " (element groups, and the inert_per_propellant share of the " + fmt_num(mb.burns_need_kg) +
+            " kg the burns of stages without propellant_kg use)");
+  check(mb.burns_need_kg <= free + 1e-9 * m0, vehicle, "initial_mass_kg",
+        "initial_mass_kg " + fmt_num(m0) + " leaves " + fmt_num(free) + " kg of propellant, but the burns of the stages without "
+        "propellant_kg use " + fmt_num(mb.burns_need_kg) + " kg: the mass would fall below the dry mass (give "
+        "vehicle.stages.N.propellant_kg to end a burn when its stage runs dry)");
+}
+
 // Element groups ignite relative to their stage's first burn (mission/ascent_from_scenario.cpp):
 // a stage with element groups needs a burn.
 void check_element_groups_ignite(const Section& vehicle, const Vehicle& v, const std::vector<Burn>& burns) {
@@ -722,6 +790,44 @@ void check_element_groups_ignite(const Section& vehicle, const Vehicle& v, const
     const Section st(&items[i], vehicle.key("stages") + "." + std::to_string(stage), items[i].pos);
     fail(st.pos_of("element_groups"), st.key("element_groups"),
          "stage " + std::to_string(stage) + " has element groups but no burn in burns ignites it");
+  }
+}
+
+// Vacuum-form engines (nozzle_exit_area_m2 > 0) need the ambient pressure p(h), and must
+// deliver thrust on the pad, where p is largest: throttle × T_vac − p_pad·A_e > 0 (docs/model.md §6).
+void check_back_pressure(const Section& vehicle, const Scenario& sc) {
+  auto area = [](const std::optional<double>& a) { return a.value_or(0.0); };
+  bool any = false;
+  for (const auto& st : sc.vehicle.stages) {
+    any = any || area(st.nozzle_exit_area_m2) > 0;
+    for (const auto& g : st.element_groups) any = any || area(g.nozzle_exit_area_m2) > 0;
+  }
+  if (!any) return;
+  const models::Atmosphere atm(atmosphere_model(sc.atmosphere, sc.body));
+  const double h = sc.launch.altitude_m;
+  const double p = atm.has_density() && atm.has_pressure() ? atm.pressure(h, atm.section_at(h)) : 0.0;
+  auto check_engine = [&](const Section& e, const models::Stage& engine, double throttle, const std::string& what) {
+    if (!(engine.nozzle_exit_area_m2 > 0)) return;
+    check(atm.has_pressure(), e, "nozzle_exit_area_m2",
+          "needs the ambient pressure, which atmosphere.table gives only with a fourth column pressure_pa");
+    const double t = models::delivered_thrust_n(engine, throttle, p);
+    check(t > 0, e, "nozzle_exit_area_m2",
+          what + " delivers " + fmt_num(t) + " N on the pad: " + fmt_num(throttle * engine.thrust_n) + " N vacuum thrust − " +
+              fmt_num(p) + " Pa × " + fmt_num(engine.nozzle_exit_area_m2) + " m² (it must stay > 0)");
+  };
+  const auto stages = to_list(vehicle.require("stages"), vehicle.key("stages"));  // Sections point into these lists
+  for (std::size_t i = 0; i < sc.vehicle.stages.size() && i < stages.size(); ++i) {
+    const Stage& st = sc.vehicle.stages[i];
+    const Section ss(&stages[i], vehicle.key("stages") + "." + std::to_string(i + 1), stages[i].pos);
+    double throttle = 1.0;
+    for (const auto& b : sc.burns)
+      if (b.stage == static_cast<int>(i) + 1) throttle = std::min(throttle, b.throttle);
+    check_engine(ss, stage_model(st), throttle, "the stage" + std::string(throttle < 1 ? " at its lowest throttle" : ""));
+    if (st.element_groups.empty()) continue;
+    const auto groups = to_list(ss.require("element_groups"), ss.key("element_groups"));
+    for (std::size_t k = 0; k < st.element_groups.size() && k < groups.size(); ++k)
+      check_engine(Section(&groups[k], ss.key("element_groups") + "." + std::to_string(k + 1), groups[k].pos),
+                   element_model(st.element_groups[k]), 1.0, "each element");
   }
 }
 
@@ -973,8 +1079,9 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
   s.allow(names);
   if (v.stages.size() != 2)
     fail(s.where(), s.path(),
-         "the ascent parameters describe a two-stage vehicle; vehicle.stages has " +
-             std::to_string(v.stages.size()));
+         "the ascent parameters are the two-stage parametrisation of docs/formulation.md §1; vehicle.stages has " +
+             std::to_string(v.stages.size()) +
+             ": for any other vehicle use program mode (burns, guidance and a design section, docs/formulation.md §7)");
   if (!target) fail(s.where(), "target", "missing required section (needed by ascent_parameters)");
   if (target->elements)
     fail(s.where(), "target.elements",
@@ -1059,7 +1166,8 @@ std::vector<Parameter> read_parameters(const Section& s, const Vehicle& v, const
 
 constexpr EnumName<Objective> objective_names[] = {{"max_final_mass", Objective::max_final_mass},
                                                    {"min_propellant", Objective::min_propellant},
-                                                   {"min_glom", Objective::min_glom}};
+                                                   {"min_glom", Objective::min_glom},
+                                                   {"max_payload", Objective::max_payload}};
 
 // design: {objective, variables: [{name, bind, value, lower, upper, scale}]} over the explicit
 // scenario sc (burns and guidance already read). Each binding is resolved here, once; the
@@ -1415,7 +1523,13 @@ Scenario scenario_from_tree(const Node& root) {
       sc.aerodynamics = read_aerodynamics(r.require_sub("aerodynamics"), sc.atmosphere);
     const Section launch = r.require_sub("launch");
     sc.launch = read_launch(launch);
-    sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"));
+    // design.objective is read with the design; whether it fixes the lift-off mass decides how
+    // the vehicle is read.
+    const Section design = r.sub("design");
+    const bool payload_from_glom = !r.has("ascent_parameters") && design.has("objective") &&
+                                   to_enum(design.require("objective"), design.key("objective"), objective_names, "objective") ==
+                                       Objective::max_payload;
+    sc.vehicle = read_vehicle(r.require_sub("vehicle"), r.has("ascent_parameters"), payload_from_glom);
     if (r.has("target")) sc.target = read_target(r.sub("target"), sc.body);
     if (r.has("ascent_parameters")) {
       for (const char* k : {"burns", "guidance", "design"})
@@ -1430,6 +1544,7 @@ Scenario scenario_from_tree(const Node& root) {
       if (!r.has("burns")) fail(r.where(), "burns", "missing required section (or give ascent_parameters)");
       sc.burns = read_burns(r.require("burns"), "burns", sc.vehicle);
       check_element_groups_ignite(r.sub("vehicle"), sc.vehicle, sc.burns);
+      check_back_pressure(r.sub("vehicle"), sc);
       std::optional<double> azimuth = launch.opt_num("azimuth_deg");
       if (azimuth) in_range(launch, "azimuth_deg", *azimuth, -360, 360);
       bool azimuth_used = false;
@@ -1441,6 +1556,7 @@ Scenario scenario_from_tree(const Node& root) {
         sc.design = read_design(r.sub("design"), r.sub("vehicle"), sc);
         n_active = sc.design->variables.size();
       }
+      check_liftoff_budget(r.sub("vehicle"), sc);
     }
   }
 
