@@ -153,7 +153,7 @@ int run_bench(const BenchOptions& o) {
   kv.set("reference_final_time_s", ref.state().t_s);
   // Kept fixed across the settings (only method/order/tolerance/step vary):
   kv.set("atol_position_m", sc.integrator.atol_position_m).set("atol_velocity_mps", sc.integrator.atol_velocity_mps);
-  kv.set("atol_mass_kg", sc.integrator.atol_mass_kg).set("adaptive_initial_step_s", sc.integrator.step_s);
+  kv.set("atol_mass_kg", sc.integrator.atol_mass_kg).set("adaptive_initial_step_s", sc.integrator.initial_step_s);
   std::filesystem::path out;
   if (const int written = write_bench_files(o, sc, table, rep.failed, "thread CPU time (CLOCK_THREAD_CPUTIME_ID)",
                                             wall0, kv, out);

@@ -163,7 +163,7 @@ int check_gradients(scenario::Scenario sc) {
   const auto names = p.variable_names();
   const auto rows = p.constraint_names();
   fmt::print("exact derivatives vs central differences at the start point ({}, integrator {} rtol {:g})\n", sc.name,
-             scenario::to_string(sc.integrator.method), sc.integrator.tolerance);
+             scenario::to_string(sc.integrator.method), sc.integrator.rtol);
   fmt::print("{:<22} {:>16} {:>18}  {}\n", "variable", "value", "max_rel_difference", "row");
   for (std::size_t j = 0; j < names.size(); ++j) {
     const std::size_t r = c.variable_worst_row[j];

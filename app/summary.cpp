@@ -194,9 +194,9 @@ void add_integrator_summary(output::KeyValueTable& kv, const scenario::Scenario&
     kv.set("order", "");
   }
   if (in.method == scenario::Method::rk4) {
-    kv.set("tolerance", "").set("step_s", in.step_s);
+    kv.set("tolerance", "").set("step_s", in.initial_step_s);
   } else {
-    kv.set("tolerance", in.tolerance).set("step_s", in.step_s);
+    kv.set("tolerance", in.rtol).set("step_s", in.initial_step_s);
     kv.set("atol_position_m", in.atol_position_m).set("atol_velocity_mps", in.atol_velocity_mps);
     kv.set("atol_mass_kg", in.atol_mass_kg);
   }

@@ -317,7 +317,7 @@ AscentRefinement refine_ascent(const scenario::Scenario& s, const std::vector<do
     const ode::AscentSystem vsys(verify);
     scenario::Integrator integ = s.integrator;
     integ.method = scenario::Method::dopri87;
-    integ.tolerance = 1e-12;
+    integ.rtol = 1e-12;
     const mission::PropagationReport rep = mission::run_propagation(
         vsys, integ, 0.0, mission::to_state<nx>(vsys.initial_state()), out.final_time_s, 0.0, false);
     if (!rep.success() || rep.final_x.size() != static_cast<std::size_t>(nx))

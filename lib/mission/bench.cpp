@@ -34,7 +34,7 @@ FinalState propagate_final(const Sys& sys, const scenario::Integrator& ig,
   opt.t_end = t_end;
   opt.sample_step_s = 0.0;
   opt.max_steps = ig.max_steps;
-  opt.initial_step_s = ig.step_s;
+  opt.initial_step_s = ig.initial_step_s;
   const double c0 = thread_cpu_seconds();
   auto r = with_stepper<Sys>(ig, [&](auto& stepper) { return integrators::propagate(sys, stepper, 0.0, x0, opt); });
   const double c1 = thread_cpu_seconds();
@@ -69,7 +69,7 @@ scenario::Integrator reference_integrator(const scenario::Integrator& base, scen
   scenario::Integrator ig = base;
   ig.method = m;
   ig.order = order;
-  ig.tolerance = tol;
+  ig.rtol = tol;
   ig.atol_position_m = 1e-9;
   ig.atol_velocity_mps = 1e-12;
   ig.atol_mass_kg = 1e-12;
@@ -114,7 +114,7 @@ void bench_system(const Sys& sys, const Eigen::Matrix<double, Sys::N, 1>& x0, do
     r.integrator = std::string(scenario::to_string(st.method));
     r.order = order_column(st);
     r.tolerance = st.method == scenario::Method::rk4 ? 0.0 : st.tolerance;
-    r.step_s = ig.step_s;
+    r.step_s = ig.initial_step_s;
     r.repeats = cfg.repeat;
     r.cpu_s_median = median(times);
     r.cpu_s_min = times.empty() ? nan : *std::min_element(times.begin(), times.end());
@@ -186,9 +186,9 @@ scenario::Integrator integrator_for(const scenario::Integrator& base, const Benc
   scenario::Integrator ig = base;
   ig.method = s.method;
   if (s.method == scenario::Method::rk4) {
-    ig.step_s = s.step_s;
+    ig.initial_step_s = s.step_s;
   } else {
-    ig.tolerance = s.tolerance;
+    ig.rtol = s.tolerance;
     ig.order = s.method == scenario::Method::tsi ? s.order : base.order;
   }
   return ig;

@@ -96,7 +96,7 @@ RunBenchReport run_bench_optimisation(const scenario::Scenario& s, const std::ve
     r.integrator = std::string(scenario::to_string(st.method));
     r.order = order_column(st);
     r.tolerance = st.tolerance;
-    r.step_s = st.method == scenario::Method::rk4 ? st.step_s : si.integrator.step_s;
+    r.step_s = st.method == scenario::Method::rk4 ? st.step_s : si.integrator.initial_step_s;
     r.repeats = config.repeat;
     const Outcome warm = optimise(si, threads, config.stop);  // warm-up: also gives the counts and the optimum
     std::vector<double> times;

@@ -15,7 +15,7 @@ namespace trajopt::mission {
 
 inline double fd_noise_factor(const scenario::Integrator& in, scenario::Gradient g) {
   constexpr double eps = std::numeric_limits<double>::epsilon();
-  const double acc = in.method == scenario::Method::rk4 ? 1e-12 : std::max(in.tolerance, 4.0 * eps);
+  const double acc = in.method == scenario::Method::rk4 ? 1e-12 : std::max(in.rtol, 4.0 * eps);
   return std::max(g == scenario::Gradient::central ? std::cbrt(acc / eps) : std::sqrt(acc / eps), 1.0);
 }
 

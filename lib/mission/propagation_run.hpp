@@ -228,7 +228,7 @@ PropagationReport run_propagation(const Sys& sys, const scenario::Integrator& in
   opt.sample_step_s = record_rows ? sample_step_s : 0.0;
   if (record_rows) opt.sample_times = sample_times;
   opt.max_steps = integrator.max_steps;
-  opt.initial_step_s = integrator.step_s;
+  opt.initial_step_s = integrator.initial_step_s;
   opt.stop = stop;
   opt.progress = std::move(progress);
   const double c0 = thread_cpu_seconds();

@@ -14,41 +14,19 @@
 
 namespace trajopt::mission {
 
-inline integrators::ToleranceSettings tolerance_settings(const scenario::Integrator& c) {
-  integrators::ToleranceSettings t;
-  t.rtol = c.tolerance;
-  t.atol_position_m = c.atol_position_m;
-  t.atol_velocity_mps = c.atol_velocity_mps;
-  t.atol_mass_kg = c.atol_mass_kg;
-  t.atol_other = c.atol_other;
-  return t;
-}
-
-inline integrators::StepControl step_control(const scenario::Integrator& c) {
-  integrators::StepControl s;
-  s.initial_step_s = c.step_s;
-  s.min_step_s = c.min_step_s;
-  s.max_step_s = c.max_step_s;
-  s.safety = c.safety;
-  s.max_growth = c.max_growth;
-  s.min_shrink = c.min_shrink;
-  s.max_steps = c.max_steps;
-  return s;
-}
-
+// The TSI settings the scenario exposes; the stepper's others keep TaylorOptions' defaults.
 inline taylor::TaylorOptions taylor_options(const scenario::Integrator& c) {
   taylor::TaylorOptions o;
   o.order = c.order;  // 0 = auto
-  o.rule = c.tsi_step_rule == scenario::TsiStepRule::scott_martini ? taylor::StepSizeRule::scott_martini
-                                                                    : taylor::StepSizeRule::jorba_zou;
-  o.step_check = c.tsi_step_check == scenario::TsiStepCheck::defect ? taylor::StepCheck::defect : taylor::StepCheck::none;
+  o.rule = c.tsi_step_rule;
+  o.step_check = c.tsi_step_check;
   o.compiled = c.tsi_compile;
   return o;
 }
 
 // The TSI order actually used (resolving `auto` from the tolerance).
 inline int effective_tsi_order(const scenario::Integrator& c) {
-  return c.order > 0 ? c.order : taylor::auto_order(c.tolerance);
+  return c.order > 0 ? c.order : taylor::auto_order(c.rtol);
 }
 
 // Human-readable integrator label for summary.csv, e.g. "rkf78" or "tsi".
@@ -56,11 +34,12 @@ inline std::string method_name(const scenario::Integrator& c) { return std::stri
 
 template <ode::HybridSystem Sys, class F>
 decltype(auto) with_stepper(const scenario::Integrator& c, F&& f) {
-  const auto tol = tolerance_settings(c);
-  const auto ctl = step_control(c);
+  // The options are the steppers' ToleranceSettings and StepControl (integrators/stepper.hpp).
+  const integrators::ToleranceSettings& tol = c;
+  const integrators::StepControl& ctl = c;
   switch (c.method) {
     case scenario::Method::rk4: {
-      integrators::rk::RK4Stepper<Sys> s(c.step_s);
+      integrators::rk::RK4Stepper<Sys> s(c.initial_step_s);
       return f(s);
     }
     case scenario::Method::rkf45: {

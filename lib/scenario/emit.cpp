@@ -5,19 +5,15 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/options.hpp"
+
 namespace trajopt::scenario {
 
 namespace {
 
 // Shortest decimal that parses back to the identical double (std::to_chars), i.e. the same
 // round-trip guarantee as %.17g without the noise digits (0.1 stays 0.1).
-std::string num(double v) {
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  char buf[64];
-  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  (void)ec;
-  return std::string(buf, p);
-}
+std::string num(double v) { return core::shortest_number(v); }
 
 std::string quote(const std::string& s) {
   std::string out = "\"";
@@ -45,6 +41,16 @@ class Out {
     s_ << std::string(static_cast<std::size_t>(indent) * 2, ' ') << text << '\n';
   }
   void kv(int indent, const std::string& k, const std::string& v) { line(indent, k + ": " + v); }
+  // Every key of a declarative options section, in its rows' order.
+  template <class O>
+  void options(int indent, const O& x, std::span<const core::Option<O>> rows) {
+    bool group_default = true;
+    for (const auto& row : rows)
+      if (row.flags & core::omit_default_group) group_default &= core::format_value(x, row) == core::format_value(O{}, row);
+    for (const auto& row : rows)
+      if (!core::omitted(x, row) && !(group_default && (row.flags & core::omit_default_group)))
+        kv(indent, std::string(row.key), core::format_value(x, row));
+  }
   std::string str() const { return s_.str(); }
 
  private:
@@ -288,51 +294,14 @@ std::string to_yaml(const Scenario& s) {
     }
   }
 
-  const Integrator& i = s.integrator;
   o.line(0, "integrator:");
-  o.kv(1, "method", std::string(to_string(i.method)));
-  o.kv(1, "order", i.order == 0 ? std::string("auto") : std::to_string(i.order));
-  o.kv(1, "tolerance", num(i.tolerance));
-  o.kv(1, "step_s", num(i.step_s));
-  o.kv(1, "atol_position_m", num(i.atol_position_m));
-  o.kv(1, "atol_velocity_mps", num(i.atol_velocity_mps));
-  o.kv(1, "atol_mass_kg", num(i.atol_mass_kg));
-  o.kv(1, "atol_other", num(i.atol_other));
-  o.kv(1, "min_step_s", num(i.min_step_s));
-  o.kv(1, "max_step_s", num(i.max_step_s));
-  o.kv(1, "safety", num(i.safety));
-  o.kv(1, "max_growth", num(i.max_growth));
-  o.kv(1, "min_shrink", num(i.min_shrink));
-  o.kv(1, "max_steps", std::to_string(i.max_steps));
-  o.kv(1, "tsi_step_rule", std::string(to_string(i.tsi_step_rule)));
-  o.kv(1, "tsi_step_check", std::string(to_string(i.tsi_step_check)));
-  o.kv(1, "tsi_compile", i.tsi_compile ? "true" : "false");
+  o.options<IntegratorOptions>(1, s.integrator, integrators::integrator_options);
 
-  const Optimiser& x = s.optimiser;
   o.line(0, "optimiser:");
-  o.kv(1, "local", std::string(to_string(x.local)));
-  o.kv(1, "seed", std::to_string(x.seed));
-  o.kv(1, "hops", std::to_string(x.hops));
-  o.kv(1, "stop", std::to_string(x.stop));
-  o.kv(1, "perturb", x.perturb.size() == 1 ? num(x.perturb[0]) : list(x.perturb));
-  o.kv(1, "perturbation", std::string(to_string(x.perturbation)));
-  o.kv(1, "chains", std::to_string(x.chains));
-  o.kv(1, "max_evaluations", std::to_string(x.max_evaluations));
-  o.kv(1, "max_wall_s", num(x.max_wall_s));
-  o.kv(1, "xtol_rel", num(x.xtol_rel));
-  o.kv(1, "ftol_rel", num(x.ftol_rel));
-  o.kv(1, "constraint_tolerance", num(x.constraint_tolerance));
-  o.kv(1, "local_max_evaluations", std::to_string(x.local_max_evaluations));
-  o.kv(1, "gradients", std::string(to_string(x.gradient)));
-  if (x.refine != Refine::none || x.refine_tolerance != Optimiser{}.refine_tolerance) {
-    o.kv(1, "refine", std::string(to_string(x.refine)));
-    o.kv(1, "refine_tolerance", num(x.refine_tolerance));
-  }
+  o.options<Optimiser>(1, s.optimiser, optimiser_options);
 
   o.line(0, "output:");
-  o.kv(1, "sample_step_s", num(s.output.sample_step_s));
-  if (!s.output.times_s.empty()) o.kv(1, "times_s", list(s.output.times_s));
-  o.kv(1, "steps", s.output.steps ? "true" : "false");
+  o.options<Output>(1, s.output, output_options);
   return o.str();
 }
 

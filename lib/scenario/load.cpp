@@ -1,14 +1,19 @@
 #include "scenario/load.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <span>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 
 #include "core/constants.hpp"
+#include "core/options.hpp"
 #include "core/text.hpp"
 #include "output/csv.hpp"
 #include "scenario/text_file.hpp"
@@ -54,23 +59,6 @@ constexpr EnumName<Steering> steering_names[] = {
 constexpr EnumName<StopAt> stop_names[] = {
     {"time", StopAt::time}, {"apoapsis", StopAt::apoapsis}, {"insertion", StopAt::insertion},
     {"cutoff", StopAt::cutoff}};
-constexpr EnumName<Method> method_names[] = {{"rk4", Method::rk4},
-                                             {"rkf45", Method::rkf45},
-                                             {"rkf78", Method::rkf78},
-                                             {"dopri87", Method::dopri87},
-                                             {"tsi", Method::tsi}};
-constexpr EnumName<TsiStepRule> step_rule_names[] = {
-    {"jorba_zou", TsiStepRule::jorba_zou}, {"scott_martini", TsiStepRule::scott_martini}};
-constexpr EnumName<TsiStepCheck> step_check_names[] = {{"none", TsiStepCheck::none}, {"defect", TsiStepCheck::defect}};
-constexpr EnumName<LocalSolver> local_names[] = {{"slsqp", LocalSolver::slsqp},
-                                                 {"ipopt", LocalSolver::ipopt}};
-constexpr EnumName<Perturbation> perturbation_names[] = {{"uniform", Perturbation::uniform},
-                                                         {"cauchy", Perturbation::cauchy},
-                                                         {"pareto", Perturbation::pareto}};
-constexpr EnumName<Gradient> gradient_names[] = {
-    {"exact", Gradient::exact}, {"forward", Gradient::forward}, {"central", Gradient::central}};
-constexpr EnumName<Refine> refine_names[] = {{"none", Refine::none}, {"collocation", Refine::collocation}};
-
 template <class E, std::size_t N>
 std::string_view name_of(const EnumName<E> (&table)[N], E v) {
   for (const auto& e : table)
@@ -85,13 +73,6 @@ std::string_view to_string(AtmosphereModel v) { return name_of(atmosphere_names,
 std::string_view to_string(AerodynamicsModel v) { return name_of(aerodynamics_names, v); }
 std::string_view to_string(Steering v) { return name_of(steering_names, v); }
 std::string_view to_string(StopAt v) { return name_of(stop_names, v); }
-std::string_view to_string(Method v) { return name_of(method_names, v); }
-std::string_view to_string(TsiStepRule v) { return name_of(step_rule_names, v); }
-std::string_view to_string(TsiStepCheck v) { return name_of(step_check_names, v); }
-std::string_view to_string(LocalSolver v) { return name_of(local_names, v); }
-std::string_view to_string(Perturbation v) { return name_of(perturbation_names, v); }
-std::string_view to_string(Gradient v) { return name_of(gradient_names, v); }
-std::string_view to_string(Refine v) { return name_of(refine_names, v); }
 std::string_view to_string(StateRepresentation v) { return name_of(state_names, v); }
 std::string_view to_string(ThrustLaw v) { return name_of(thrust_law_names, v); }
 
@@ -108,11 +89,7 @@ std::string show(const Node& n) {
   return std::string(kind_name(n));
 }
 
-std::string fmt_num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string fmt_num(double v) { return core::message_number(v); }
 
 // Numbers: decimal/exponent notation, .inf / -.inf (YAML); NaN is never a valid input.
 bool parse_double(std::string_view text, double& out) {
@@ -173,24 +150,31 @@ std::string to_string_value(const Node& n, const std::string& key) {
   return trim(n.text);
 }
 
-template <class E, std::size_t N>
-E to_enum(const Node& n, const std::string& key, const EnumName<E> (&table)[N], const char* what) {
+// The index of n's text in `names` ("unknown <what> 'x'; did you mean ...?" otherwise).
+std::size_t to_choice(const Node& n, const std::string& key, std::span<const std::string_view> names, std::string_view what) {
   std::string valid;
-  std::vector<std::string> names;
-  for (const auto& e : table) {
-    valid += (valid.empty() ? "" : ", ") + std::string(e.name);
-    names.emplace_back(e.name);
+  std::vector<std::string> candidates;
+  for (std::string_view e : names) {
+    valid += (valid.empty() ? "" : ", ") + std::string(e);
+    candidates.emplace_back(e);
   }
   if (n.is_scalar() && !trim(n.text).empty()) {
     const std::string t = trim(n.text);
-    for (const auto& e : table)
-      if (t == e.name) return e.value;
-    const std::string guess = closest(t, names);
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (t == names[i]) return i;
+    const std::string guess = closest(t, candidates);
     fail(n.pos, key,
          "unknown " + std::string(what) + " '" + t + "'" +
              (guess.empty() ? "" : "; did you mean '" + guess + "'?") + " (valid: " + valid + ")");
   }
   fail(n.pos, key, "expected one of " + valid + ", found " + show(n));
+}
+
+template <class E, std::size_t N>
+E to_enum(const Node& n, const std::string& key, const EnumName<E> (&table)[N], const char* what) {
+  std::array<std::string_view, N> names;
+  for (std::size_t i = 0; i < N; ++i) names[i] = table[i].name;
+  return table[to_choice(n, key, names, what)].value;
 }
 
 // Lists: a YAML sequence, or an INI value "a, b, c".
@@ -321,6 +305,63 @@ double in_range(const Section& s, std::string_view k, double v, double lo, doubl
   check(v >= lo && v <= hi, s, k,
         "must be in [" + fmt_num(lo) + ", " + fmt_num(hi) + "], found " + fmt_num(v));
   return v;
+}
+
+// ------------------------------------------------------------ declarative options sections --
+
+// The keys of `rows` that the section gives, read into o by their types (absent keys keep the
+// struct's defaults); then the struct's own check(), its error named by key, file and line.
+// `extra`: further keys this section allows, read by the caller.
+template <class O>
+void read_options(const Section& s, O& o, std::span<const core::Option<O>> rows, std::vector<std::string> extra = {}) {
+  for (const auto& row : rows) extra.emplace_back(row.key);
+  s.allow(extra);
+  for (const auto& row : rows) {
+    const Node* n = s.get(row.key);
+    if (!n) continue;
+    const std::string key = s.key(row.key);
+    std::visit(
+        [&](const auto& m) {
+          using M = std::remove_cvref_t<decltype(m)>;
+          if constexpr (std::is_same_v<M, core::Choice<O>>) {
+            m.set(o, static_cast<int>(to_choice(*n, key, m.names, row.subject)));
+          } else {
+            auto& v = o.*m;
+            using T = std::remove_cvref_t<decltype(v)>;
+            if constexpr (std::is_same_v<T, double>) {
+              v = to_finite(*n, key);
+            } else if constexpr (std::is_same_v<T, bool>) {
+              v = to_bool(*n, key);
+            } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+              const bool list = n->is_seq() || (n->is_scalar() && n->ini_value && n->text.find(',') != std::string::npos);
+              v = (row.flags & core::scalar_or_list) && !list ? std::vector<double>{to_finite(*n, key)} : to_doubles(*n, key);
+              check(!v.empty() || !(row.flags & core::scalar_or_list), s, row.key, "needs at least one value");
+            } else if (row.flags & core::zero_is_auto) {
+              // "auto" is the word for 0, so a written 0 is out of range
+              if (n->is_scalar() && !n->quoted && trim(n->text) == "auto") {
+                v = 0;
+                return;
+              }
+              long long x = 0;
+              const std::string t = n->is_scalar() && !n->quoted ? trim(n->text) : std::string{};
+              auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
+              if (t.empty() || ec != std::errc() || ptr != t.data() + t.size())
+                fail(n->pos, key, "expected an integer >= 1 or 'auto', found " + show(*n));
+              if (!row.range.contains(static_cast<double>(x))) fail(n->pos, key, core::out_of_range(row, true, t));
+              v = static_cast<T>(x);
+            } else {
+              const long long x = to_int(*n, key);
+              if (!row.range.contains(static_cast<double>(x))) fail(n->pos, key, core::out_of_range(row, true, std::to_string(x)));
+              v = static_cast<T>(x);
+            }
+          }
+        },
+        row.member);
+  }
+  if (const auto e = o.check()) {
+    const std::string_view k = !s.has(e->key) && !e->other_key.empty() && s.has(e->other_key) ? e->other_key : e->key;
+    check(false, s, k, e->message);
+  }
 }
 
 // ---------------------------------------------------------------------------------- tables --
@@ -1200,122 +1241,29 @@ LowThrust read_lowthrust(const Section& s) {
 }
 
 Integrator read_integrator(const Section& s) {
-  s.allow({"method", "order", "tolerance", "step_s", "atol_position_m", "atol_velocity_mps",
-           "atol_mass_kg", "atol_other", "min_step_s", "max_step_s", "safety", "max_growth", "min_shrink",
-           "max_steps", "tsi_step_rule", "tsi_step_check", "tsi_compile"});
   Integrator x;
-  if (const Node* n = s.get("method")) x.method = to_enum(*n, s.key("method"), method_names, "integrator method");
-  if (const Node* n = s.get("order")) {
-    if (n->is_scalar() && !n->quoted && trim(n->text) == "auto") {
-      x.order = 0;
-    } else {
-      long long o = 0;
-      if (!n->is_scalar() || n->quoted) fail(n->pos, s.key("order"), "expected an integer >= 1 or 'auto', found " + show(*n));
-      const std::string t = trim(n->text);
-      auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), o);
-      if (ec != std::errc() || ptr != t.data() + t.size())
-        fail(n->pos, s.key("order"), "expected an integer >= 1 or 'auto', found " + show(*n));
-      if (o < 1 || o > 100)
-        fail(n->pos, s.key("order"), "TSI order must be in 1..100 or 'auto', found " + t);
-      x.order = static_cast<int>(o);
-    }
-  }
-  x.tolerance = s.num("tolerance", x.tolerance);
-  check(x.tolerance > 0 && x.tolerance < 1, s, "tolerance",
-        "must be in (0, 1), found " + fmt_num(x.tolerance));
-  x.step_s = positive(s, "step_s", s.num("step_s", x.step_s));
-  x.atol_position_m = positive(s, "atol_position_m", s.num("atol_position_m", x.atol_position_m));
-  x.atol_velocity_mps = positive(s, "atol_velocity_mps", s.num("atol_velocity_mps", x.atol_velocity_mps));
-  x.atol_mass_kg = positive(s, "atol_mass_kg", s.num("atol_mass_kg", x.atol_mass_kg));
-  x.atol_other = positive(s, "atol_other", s.num("atol_other", x.atol_other));
-  x.min_step_s = positive(s, "min_step_s", s.num("min_step_s", x.min_step_s));
-  x.max_step_s = positive(s, "max_step_s", s.num("max_step_s", x.max_step_s));
-  check(x.min_step_s <= x.max_step_s, s, s.has("max_step_s") ? "max_step_s" : "min_step_s",
-        "min_step_s " + fmt_num(x.min_step_s) + " is greater than max_step_s " + fmt_num(x.max_step_s));
-  x.safety = s.num("safety", x.safety);
-  check(x.safety > 0 && x.safety <= 1, s, "safety", "must be in (0, 1], found " + fmt_num(x.safety));
-  x.max_growth = s.num("max_growth", x.max_growth);
-  check(x.max_growth >= 1, s, "max_growth", "must be >= 1, found " + fmt_num(x.max_growth));
-  x.min_shrink = s.num("min_shrink", x.min_shrink);
-  check(x.min_shrink > 0 && x.min_shrink <= 1, s, "min_shrink",
-        "must be in (0, 1], found " + fmt_num(x.min_shrink));
-  if (const Node* n = s.get("max_steps")) {
-    x.max_steps = to_int(*n, s.key("max_steps"));
-    check(x.max_steps >= 1, s, "max_steps", "must be >= 1, found " + std::to_string(x.max_steps));
-  }
-  if (const Node* n = s.get("tsi_step_rule"))
-    x.tsi_step_rule = to_enum(*n, s.key("tsi_step_rule"), step_rule_names, "TSI step rule");
-  if (const Node* n = s.get("tsi_step_check"))
-    x.tsi_step_check = to_enum(*n, s.key("tsi_step_check"), step_check_names, "TSI step check");
-  if (const Node* n = s.get("tsi_compile")) x.tsi_compile = to_bool(*n, s.key("tsi_compile"));
+  read_options<IntegratorOptions>(s, x, integrators::integrator_options);
   return x;
 }
 
 // n_active: the number of optimised parameters (parameter or program mode), else nullopt.
 Optimiser read_optimiser(const Section& s, std::optional<std::size_t> n_active) {
-  s.allow({"local", "seed", "hops", "stop", "perturb", "perturbation", "chains", "max_evaluations",
-           "max_wall_s", "xtol_rel", "ftol_rel", "constraint_tolerance", "local_max_evaluations",
-           "gradients", "gradient", "refine", "refine_tolerance"});
-  Optimiser o;
-  auto integer = [&](const char* k, long long def, long long lo, long long hi) {
-    const Node* n = s.get(k);
-    if (!n) return def;
-    const long long v = to_int(*n, s.key(k));
-    check(v >= lo && v <= hi, s, k,
-          "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", found " + std::to_string(v));
-    return v;
-  };
-  if (const Node* n = s.get("local")) o.local = to_enum(*n, s.key("local"), local_names, "local solver");
-  o.seed = static_cast<std::uint64_t>(integer("seed", 1, 0, std::numeric_limits<long long>::max()));
-  o.hops = static_cast<int>(integer("hops", o.hops, 1, 100'000'000));
-  o.stop = static_cast<int>(integer("stop", o.stop, 1, 100'000'000));
-  if (const Node* n = s.get("perturb")) {
-    o.perturb = (n->is_seq() || (n->is_scalar() && n->ini_value && n->text.find(',') != std::string::npos))
-                    ? to_doubles(*n, s.key("perturb"))
-                    : std::vector<double>{to_finite(*n, s.key("perturb"))};
-    check(!o.perturb.empty(), s, "perturb", "needs at least one value");
-    for (double p : o.perturb)
-      check(p > 0 && p <= 1, s, "perturb",
-            "must be in (0, 1] (a fraction of upper − lower), found " + fmt_num(p));
-    if (o.perturb.size() > 1 && n_active)
-      check(o.perturb.size() == *n_active, s, "perturb",
-            "has " + std::to_string(o.perturb.size()) + " values but there are " +
-                std::to_string(*n_active) + " active parameters");
-  }
-  if (const Node* n = s.get("perturbation"))
-    o.perturbation = to_enum(*n, s.key("perturbation"), perturbation_names, "perturbation");
-  o.chains = static_cast<int>(integer("chains", o.chains, 1, 1024));
-  o.max_evaluations = integer("max_evaluations", o.max_evaluations, 1, std::numeric_limits<long long>::max());
-  o.max_wall_s = positive(s, "max_wall_s", s.num("max_wall_s", o.max_wall_s));
-  o.xtol_rel = positive(s, "xtol_rel", s.num("xtol_rel", o.xtol_rel));
-  o.ftol_rel = positive(s, "ftol_rel", s.num("ftol_rel", o.ftol_rel));
-  o.constraint_tolerance = positive(s, "constraint_tolerance", s.num("constraint_tolerance", o.constraint_tolerance));
-  o.local_max_evaluations = static_cast<int>(integer("local_max_evaluations", o.local_max_evaluations, 1, 100'000'000));
   // `gradient` is the older spelling of `gradients`.
   check(!(s.get("gradients") && s.get("gradient")), s, "gradient", "give either gradients or gradient, not both");
-  for (const char* k : {"gradients", "gradient"})
-    if (const Node* n = s.get(k)) o.gradient = to_enum(*n, s.key(k), gradient_names, "gradients");
-  if (const Node* n = s.get("refine")) o.refine = to_enum(*n, s.key("refine"), refine_names, "refinement");
-  o.refine_tolerance = positive(s, "refine_tolerance", s.num("refine_tolerance", o.refine_tolerance));
-  check(o.refine_tolerance < 1, s, "refine_tolerance", "must be < 1 (a relative error), found " + fmt_num(o.refine_tolerance));
+  Optimiser o;
+  if (const Node* n = s.get("gradient"))
+    o.gradient = static_cast<Gradient>(to_choice(*n, s.key("gradient"), gradient_names, "gradients"));
+  read_options<Optimiser>(s, o, optimiser_options, {"gradient"});
+  if (o.perturb.size() > 1 && n_active)
+    check(o.perturb.size() == *n_active, s, "perturb",
+          "has " + std::to_string(o.perturb.size()) + " values but there are " + std::to_string(*n_active) +
+              " active parameters");
   return o;
 }
 
 Output read_output(const Section& s) {
-  s.allow({"sample_step_s", "times_s", "steps"});
   Output o;
-  o.sample_step_s = positive(s, "sample_step_s", s.num("sample_step_s", 1.0));
-  if (const Node* n = s.get("steps")) o.steps = to_bool(*n, s.key("steps"));
-  if (const Node* n = s.get("times_s")) {
-    o.times_s = to_doubles(*n, s.key("times_s"));
-    for (std::size_t i = 0; i < o.times_s.size(); ++i) {
-      check(o.times_s[i] >= 0, s, "times_s", "must be >= 0, found " + fmt_num(o.times_s[i]));
-      if (i > 0)
-        check(o.times_s[i] > o.times_s[i - 1], s, "times_s",
-              "must be strictly increasing (" + fmt_num(o.times_s[i]) + " after " +
-                  fmt_num(o.times_s[i - 1]) + ")");
-    }
-  }
+  read_options<Output>(s, o, output_options);
   return o;
 }
 

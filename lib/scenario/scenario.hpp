@@ -10,8 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "integrators/stepper.hpp"
 #include "scenario/ascent_parameters.hpp"
 #include "scenario/design.hpp"
+#include "scenario/optimiser_options.hpp"
+#include "scenario/output_options.hpp"
 
 namespace trajopt::scenario {
 
@@ -298,66 +301,12 @@ struct Propagation {
   friend bool operator==(const Propagation&, const Propagation&) = default;
 };
 
-enum class Method { rk4, rkf45, rkf78, dopri87, tsi };
-enum class TsiStepRule { jorba_zou, scott_martini };
-enum class TsiStepCheck { none, defect };
-
-struct Integrator {
-  Method method = Method::rkf78;
-  int order = 0;  // TSI order ≥ 1; 0 means "auto" (chosen from the tolerance)
-  double tolerance = 1e-10;  // relative tolerance of adaptive methods
-  double step_s = 1.0;       // RK4 step; initial step of adaptive methods
-  double atol_position_m = 1e-6;
-  double atol_velocity_mps = 1e-9;
-  double atol_mass_kg = 1e-9;
-  double atol_other = 1e-12;  // components outside the r/v/m blocks (USM7 quaternion: scale 1)
-  double min_step_s = 1e-12;
-  double max_step_s = 1e6;
-  double safety = 0.9;
-  double max_growth = 5.0;
-  double min_shrink = 0.2;
-  std::int64_t max_steps = 10'000'000;
-  TsiStepRule tsi_step_rule = TsiStepRule::jorba_zou;
-  TsiStepCheck tsi_step_check = TsiStepCheck::none;  // a-posteriori check of each TSI step
-  bool tsi_compile = false;  // TSI expansions by compiled kernels (integrators/taylor/compiled_kernel.hpp)
-  friend bool operator==(const Integrator&, const Integrator&) = default;
-};
-
-enum class LocalSolver { slsqp, ipopt };
-enum class Perturbation { uniform, cauchy, pareto };
-// Derivatives for the local solver: exact (forward sensitivities where the problem has them,
-// forward differences elsewhere), or finite differences.
-enum class Gradient { exact, forward, central };
-// After the search, program mode only: none, or the free-steering optimum by direct collocation
-// started from the best point (docs/formulation.md §11).
-enum class Refine { none, collocation };
-
-struct Optimiser {
-  LocalSolver local = LocalSolver::slsqp;
-  std::uint64_t seed = 1;
-  int hops = 100;              // total MBH hops (all chains)
-  int stop = 5;                // consecutive non-improving local solves ending a funnel
-  std::vector<double> perturb{0.1};  // one value for all active parameters, or one each
-  Perturbation perturbation = Perturbation::uniform;
-  int chains = 1;
-  std::int64_t max_evaluations = 1'000'000;
-  double max_wall_s = 50.0;
-  double xtol_rel = 1e-8;
-  double ftol_rel = 1e-10;
-  double constraint_tolerance = 1e-6;
-  int local_max_evaluations = 500;
-  Gradient gradient = Gradient::forward;  // optimiser.gradients (exact: docs/formulation.md, measured slower)
-  Refine refine = Refine::none;
-  double refine_tolerance = 1e-8;  // largest relative local error of a collocation interval
-  friend bool operator==(const Optimiser&, const Optimiser&) = default;
-};
-
-struct Output {
-  double sample_step_s = 1.0;
-  std::vector<double> times_s;  // extra sample instants (strictly increasing, ≥ 0)
-  bool steps = false;           // write steps.csv (one row per integration step)
-  friend bool operator==(const Output&, const Output&) = default;
-};
+// The integrator section is the integrators' own options struct (defaults, ranges, schema rows).
+using integrators::IntegratorOptions;
+using integrators::Method;
+using Integrator = IntegratorOptions;
+using TsiStepRule = integrators::StepSizeRule;
+using TsiStepCheck = integrators::StepCheck;
 
 struct Scenario {
   std::string name;
@@ -394,13 +343,7 @@ std::string_view to_string(AtmosphereModel);
 std::string_view to_string(AerodynamicsModel);
 std::string_view to_string(Steering);
 std::string_view to_string(StopAt);
-std::string_view to_string(Refine);
-std::string_view to_string(Method);
-std::string_view to_string(TsiStepRule);
-std::string_view to_string(TsiStepCheck);
-std::string_view to_string(LocalSolver);
-std::string_view to_string(Perturbation);
-std::string_view to_string(Gradient);
+using integrators::to_string;
 std::string_view to_string(StateRepresentation);
 std::string_view to_string(ThrustLaw);
 

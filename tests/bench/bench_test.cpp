@@ -207,7 +207,7 @@ TEST(BenchLibrary, OrderAutoIsTheOrderFromTheTolerance) {
   scenario::Integrator ig = scenario::load_scenario(scenario_path("kepler")).integrator;
   ig.method = scenario::Method::tsi;
   ig.order = 0;
-  ig.tolerance = 1e-10;
+  ig.rtol = 1e-10;
   const int k = mission::effective_tsi_order(ig);
   ASSERT_GT(k, 1);
   const auto rep_k = bench("kepler", {{Method::tsi}, {k}, {tol}, {}});

@@ -308,7 +308,7 @@ TEST(AscentPropagation, ThrustTableWithLinearThrustAndIspBurnsTheClosedFormPrope
   const AscentSystem sys(c);
   scenario::Integrator integ;
   integ.method = scenario::Method::rkf78;
-  integ.tolerance = 1e-12;
+  integ.rtol = 1e-12;
   integ.atol_mass_kg = 1e-12;
   const auto rep = mission::run_propagation(sys, integ, 0.0, mission::to_state<7>(sys.initial_state()), 55.0, 1.0);
   ASSERT_TRUE(rep.success()) << rep.message;
@@ -375,7 +375,7 @@ TEST(AscentPropagation, J2CoastConservesEnergyAndPolarAngularMomentum) {
       vp * std::cos(u) * std::cos(inc), vp * std::cos(u) * std::sin(inc), 100.0;
   scenario::Integrator integ;
   integ.method = scenario::Method::rkf78;
-  integ.tolerance = 1e-13;
+  integ.rtol = 1e-13;
   integ.atol_position_m = 1e-8;
   integ.atol_velocity_mps = 1e-11;
   const auto rep = mission::run_propagation(sys, integ, 0.0, x0, c.end.end_time_s, 20.0);
@@ -435,7 +435,7 @@ TEST(AscentPropagation, PropellantBurnedFollowsThrottleAndPhaseThrustAsTheOdeDoe
   c.end.end_time_s = 30.0;
   scenario::Integrator integ;
   integ.method = scenario::Method::rkf78;
-  integ.tolerance = 1e-12;
+  integ.rtol = 1e-12;
   integ.atol_mass_kg = 1e-12;
   auto ode_burned = [&](const AscentConfig& cfg) {
     const AscentSystem sys(cfg);
@@ -486,7 +486,7 @@ TEST(AscentPropagation, CoastToApoapsisStartsWhenTheThrustTableEnds) {
   const AscentSystem sys(c);
   scenario::Integrator integ;
   integ.method = scenario::Method::rkf78;
-  integ.tolerance = 1e-12;
+  integ.rtol = 1e-12;
   const auto rep = mission::run_propagation(sys, integ, 0.0, mission::to_state<7>(sys.initial_state()), 1000.0, 0.0, false);
   ASSERT_TRUE(rep.success()) << rep.message;
   ASSERT_FALSE(rep.events.empty());

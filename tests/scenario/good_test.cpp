@@ -70,7 +70,7 @@ TEST(ScenarioGood, BaselineMatchesSpec) {
   EXPECT_EQ(s.target->inclination_tolerance_deg, 0.2);
   EXPECT_EQ(s.target->max_launch_angle_from_vertical_deg, 35.0);
   EXPECT_EQ(s.integrator.method, Method::rkf78);
-  EXPECT_EQ(s.integrator.tolerance, 1e-10);
+  EXPECT_EQ(s.integrator.rtol, 1e-10);
   EXPECT_EQ(s.optimiser.local, LocalSolver::slsqp);
   EXPECT_EQ(s.optimiser.seed, 1u);
   EXPECT_EQ(s.propagation.stop_at, StopAt::insertion);
@@ -193,9 +193,9 @@ TEST(ScenarioGood, IncludesDeepMergeInOrder) {
       "integrator:\n  tolerance: 1e-9\npropagation: {end_time_s: 1, falling_body: {g_mps2: 9.81}}\n");
   const Scenario s = load_scenario(main);
   EXPECT_EQ(s.integrator.method, Method::rk4);  // only in a
-  EXPECT_EQ(s.integrator.step_s, 0.25);         // b (later) beats a and b's own include c
+  EXPECT_EQ(s.integrator.initial_step_s, 0.25);         // b (later) beats a and b's own include c
   EXPECT_EQ(s.integrator.safety, 0.8);          // from c, merged, not replaced
-  EXPECT_EQ(s.integrator.tolerance, 1e-9);      // the including file wins
+  EXPECT_EQ(s.integrator.rtol, 1e-9);      // the including file wins
   EXPECT_EQ(s.output.sample_step_s, 2.0);
   // Errors inside included files name the included file.
   t.write("presets/sub/c.yaml", "integrator:\n  safety: 2\n");
@@ -219,7 +219,7 @@ TEST(ScenarioGood, SetOverridesAfterIncludes) {
        "integrator.order=auto"});  // later --set wins
   EXPECT_EQ(s.integrator.method, Method::tsi);
   EXPECT_EQ(s.integrator.order, 0);
-  EXPECT_EQ(s.integrator.tolerance, 1e-12);
+  EXPECT_EQ(s.integrator.rtol, 1e-12);
   EXPECT_EQ(s.vehicle.stages[1].thrust_n, 2800.0);
   EXPECT_EQ(s.optimiser.seed, 42u);
   EXPECT_EQ(s.parameter(AscentParameter::t_2)->value, 60.0);
@@ -308,7 +308,7 @@ TEST(ScenarioGood, ToYamlDoublesRoundTripBitForBit) {
     std::snprintf(a, sizeof a, "integrator.tolerance=%.17g", tol);
     std::snprintf(b, sizeof b, "launch.latitude_deg=%.17g", lat);
     const Scenario s = load_scenario(scen("verification/mav_open_loop.yaml"), {a, b});
-    ASSERT_EQ(s.integrator.tolerance, tol);
+    ASSERT_EQ(s.integrator.rtol, tol);
     ASSERT_EQ(s.launch.latitude_deg, lat);
     const Scenario r = load_scenario(t.write("r.yaml", to_yaml(s)));
     ASSERT_TRUE(r == s) << a << " " << b;

@@ -13,6 +13,7 @@
 #include "scenario/ascent_parameters.hpp"
 #include "scenario/emit.hpp"
 #include "scenario/load.hpp"
+#include "scenario/schema_tables.hpp"
 #include "support/slurp.hpp"
 #include "scenario_test_util.hpp"
 
@@ -38,6 +39,102 @@ TEST(SchemaSection, AscentParameterTableIsTheGeneratedOne) {
   EXPECT_EQ(text.substr(body, e - body), expected)
       << "SCHEMA.md is out of date: run TRAJOPT_UPDATE_SCHEMA=1 build/release/tests/test_scenario "
          "--gtest_filter='SchemaSection.*'";
+}
+
+// The integrator, optimiser and output tables come from their options rows (defaults from the
+// structs); the same update switch rewrites them.
+TEST(SchemaSection, OptionTablesAreTheGeneratedOnes) {
+  std::string text = trajopt::testing::slurp(schema_path);
+  const bool update = std::getenv("TRAJOPT_UPDATE_SCHEMA") && std::string(std::getenv("TRAJOPT_UPDATE_SCHEMA")) == "1";
+  for (const auto& t : trajopt::scenario::option_schema_tables()) {
+    const std::size_t b = text.find("<!-- generated from " + t.source);
+    ASSERT_NE(b, std::string::npos) << "no generated section for " << t.source << " in " << schema_path;
+    const std::size_t body = text.find('\n', b) + 1;
+    const std::size_t e = text.find(end_marker, body);
+    ASSERT_NE(e, std::string::npos) << t.source << ": no end marker";
+    if (update) text.replace(body, e - body, t.text);
+    else EXPECT_EQ(text.substr(body, e - body), t.text) << "SCHEMA.md's table from " << t.source
+                                                         << " is out of date: run TRAJOPT_UPDATE_SCHEMA=1 "
+                                                            "build/release/tests/test_scenario --gtest_filter='SchemaSection.*'";
+  }
+  if (update) {
+    std::ofstream(schema_path, std::ios::binary) << text;
+    GTEST_SKIP() << "rewrote the option tables of " << schema_path;
+  }
+}
+
+// Every row's default is the struct's own initialiser, and the loader reads back what `check`
+// writes: a resolved scenario with every option changed from its default loads to the same values.
+TEST(SchemaSection, OptionRowsRoundTripThroughCheck) {
+  using namespace trajopt::scenario;
+  using trajopt::core::format_value;
+  const std::string file = std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/verification/falling_body.yaml";
+  const std::vector<std::string> sets = {
+      "integrator.method=tsi", "integrator.order=17", "integrator.tolerance=1e-9", "integrator.step_s=0.5",
+      "integrator.atol_position_m=1e-5", "integrator.atol_velocity_mps=1e-8", "integrator.atol_mass_kg=1e-8",
+      "integrator.atol_other=1e-11", "integrator.min_step_s=1e-9", "integrator.max_step_s=100", "integrator.safety=0.8",
+      "integrator.max_growth=4", "integrator.min_shrink=0.3", "integrator.max_steps=12345",
+      "integrator.tsi_step_rule=scott_martini", "integrator.tsi_step_check=defect", "integrator.tsi_compile=true",
+      "optimiser.local=ipopt", "optimiser.seed=7", "optimiser.hops=9", "optimiser.stop=3", "optimiser.perturb=[0.2, 0.3]",
+      "optimiser.perturbation=cauchy", "optimiser.chains=2", "optimiser.max_evaluations=999", "optimiser.max_wall_s=3",
+      "optimiser.xtol_rel=1e-7", "optimiser.ftol_rel=1e-9", "optimiser.constraint_tolerance=1e-5",
+      "optimiser.local_max_evaluations=50", "optimiser.gradients=central", "optimiser.refine_tolerance=1e-6",
+      "output.sample_step_s=2", "output.times_s=[0.5, 3]", "output.steps=true"};
+  const Scenario s = load_scenario(file, sets);
+  EXPECT_EQ(s.integrator.order, 17);
+  EXPECT_EQ(s.integrator.rtol, 1e-9);
+  EXPECT_EQ(s.integrator.initial_step_s, 0.5);
+  EXPECT_EQ(s.integrator.tsi_step_check, trajopt::integrators::StepCheck::defect);
+  EXPECT_EQ(s.optimiser.seed, 7u);
+  EXPECT_EQ(s.optimiser.perturb, (std::vector<double>{0.2, 0.3}));
+  EXPECT_EQ(s.output.times_s, (std::vector<double>{0.5, 3}));
+  // every key was changed from its default (a new row needs a line above) ...
+  for (const auto& row : trajopt::integrators::integrator_options)
+    EXPECT_NE(format_value(s.integrator, row), format_value(IntegratorOptions{}, row)) << row.key;
+  for (const auto& row : optimiser_options)
+    if (row.key != "refine") {
+      EXPECT_NE(format_value(s.optimiser, row), format_value(Optimiser{}, row)) << row.key;
+    }
+  for (const auto& row : output_options) EXPECT_NE(format_value(s.output, row), format_value(Output{}, row)) << row.key;
+  // ... and what `check` writes loads back to the same options
+  trajopt::scenario::testing::TempDir dir;
+  const Scenario again = load_scenario(dir.write("resolved.yaml", to_yaml(s)));
+  EXPECT_EQ(again.integrator, s.integrator);
+  EXPECT_EQ(again.optimiser, s.optimiser);
+  EXPECT_EQ(again.output, s.output);
+}
+
+// IsValid (the Ceres contract) names the key; the loader turns that key into file:line:key.
+TEST(SchemaSection, IsValidNamesTheKey) {
+  using namespace trajopt::scenario;
+  std::string error;
+  IntegratorOptions i;
+  EXPECT_TRUE(i.IsValid(&error));
+  i.safety = 1.5;
+  EXPECT_FALSE(i.IsValid(&error));
+  EXPECT_EQ(error, "safety: must be in (0, 1], found 1.5");
+  i = {};
+  i.min_step_s = 2;
+  i.max_step_s = 1;
+  EXPECT_FALSE(i.IsValid(&error));
+  EXPECT_EQ(error, "max_step_s: min_step_s 2 is greater than max_step_s 1");
+  Optimiser o;
+  o.perturb = {0.1, 0};
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "perturb: must be in (0, 1] (a fraction of upper − lower), found 0");
+  Output out;
+  out.times_s = {1, 1};
+  EXPECT_FALSE(out.IsValid(&error));
+  EXPECT_EQ(error, "times_s: must be strictly increasing (1 after 1)");
+  // the given key of the two a rule is about: min_step_s alone -> min_step_s's line
+  const std::string baseline = std::string(TRAJOPT_SOURCE_DIR) + "/scenarios/mav_baseline.yaml";
+  try {
+    (void)load_scenario(baseline, {"integrator.min_step_s=1e7"});
+    ADD_FAILURE() << "min_step_s > max_step_s accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key(), "integrator.min_step_s");
+    EXPECT_NE(std::string(e.what()).find("min_step_s 10000000 is greater than max_step_s 1000000"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SchemaSection, EveryParameterHasItsOwnName) {

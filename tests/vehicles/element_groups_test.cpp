@@ -179,7 +179,7 @@ TEST(ElementGroups, VacuumMultiElementBurnFollowsTheRocketEquation) {
   c.end.end_time_s = 120;
   const ode::AscentSystem sys(c);
   scenario::Integrator in;
-  in.tolerance = 1e-12;
+  in.rtol = 1e-12;
   const auto rep = mission::run_propagation(sys, in, 0.0, mission::to_state<ode::AscentSystem::N>(sys.initial_state()), 120.0, 0.0, false);
   ASSERT_TRUE(rep.success()) << rep.message;
   auto flow = [](double T, double isp) { return T / (g0 * isp); };

@@ -93,7 +93,7 @@ TEST(Environment, VerticalFallInAnExponentialAtmosphereMatchesTheExactEnergySolu
   auto P = [&](double h) { return -2 * k * rho0 * H * std::exp(-h / H); };
   for (double t_end : {40.0, 90.0, 200.0}) {
     scenario::Integrator in;  // RKF7(8) at 1e-10
-    in.tolerance = 1e-12;
+    in.rtol = 1e-12;
     const auto rep = mission::run_propagation(sys, in, 0.0, mission::to_state<ode::AscentSystem::N>(sys.initial_state()), t_end, 0.0, false);
     ASSERT_TRUE(rep.success()) << rep.message;
     const auto& x = rep.final_x;

@@ -47,7 +47,7 @@
 // reach the first event, 5.6 s, in one step).
 // Last resort (TaylorOptions::startup_step_s): where no series exists at all (√ of an odd-order
 // zero, x/0, 0^α), one classical RK4 step with the double RHS, then TSI resumes.
-// Order: fixed by the user (1…60) or auto, K = ceil(−½ ln ε) + 1 with ε = rtol (Jorba & Zou
+// Order: fixed by the user (1…max_order) or auto, K = ceil(−½ ln ε) + 1 with ε = rtol (Jorba & Zou
 // 2005 eq. 3.8; ε = the smallest absolute tolerance if rtol = 0).
 // Re-expansion is skipped when step() is called again from exactly the same (t, x, mode) as the
 // last expansion (a driver shortening a step to land on an event costs no new evaluation).
@@ -78,8 +78,8 @@ using integrators::StepStatus;
 using integrators::ToleranceSettings;
 
 
-enum class StepSizeRule { jorba_zou, scott_martini };
-enum class StepCheck { none, defect };
+using integrators::StepCheck;
+using integrators::StepSizeRule;
 
 struct TaylorOptions {
   int order = 20;        // 1…max_order; 0 = auto from the tolerance
@@ -106,7 +106,7 @@ struct TaylorOptions {
   // Expand with compiled kernels (compiled_kernel.hpp; the same coefficients, about twice as fast
   // at low orders, each tape compiled once per machine by the system C++ compiler).
   bool compiled = false;
-  static constexpr int max_order = 100;  // the scenario accepts 1..100
+  static constexpr int max_order = integrators::max_tsi_order;  // the scenario accepts 1..max_order
 };
 
 // K = ceil(−½ ln ε) + 1 (Jorba & Zou 2005), at least 2.
