@@ -14,6 +14,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/rk4.hpp"
+
 namespace trajopt::ode {
 
 // One extremum so far: its value and when it happened (NaN while nothing is known).
@@ -117,13 +119,7 @@ void locate_interior_extrema(double t0, const std::array<double, N>& x0, const s
   double t = t0;
   for (int j = 0; j < refine_steps; ++j) {
     rhs(t, x.data(), k1.data());
-    for (int i = 0; i < N; ++i) xs[i] = x[i] + 0.5 * h * k1[i];
-    rhs(t + 0.5 * h, xs.data(), k2.data());
-    for (int i = 0; i < N; ++i) xs[i] = x[i] + 0.5 * h * k2[i];
-    rhs(t + 0.5 * h, xs.data(), k3.data());
-    for (int i = 0; i < N; ++i) xs[i] = x[i] + h * k3[i];
-    rhs(t + h, xs.data(), k4.data());
-    for (int i = 0; i < N; ++i) x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    core::classical_rk4_step(rhs, t, x, h, k1, k2, k3, k4, xs, x);
     const double tn = j + 1 == refine_steps ? t1 : t0 + (j + 1) * h;
     const std::array<PathSample, K> cur = sample(tn, x.data());
     for (int k = 0; k < K; ++k) {

@@ -1,11 +1,12 @@
 #pragma once
-// One classical fourth-order Runge–Kutta step, written out (Hairer I §II.1), for the places that
-// need a single step outside a stepper: the TSI start-up step where no Taylor series exists
+// One classical fourth-order Runge–Kutta step (core/rk4.hpp) on a hybrid system's mode, for the
+// places that need a single step outside a stepper: the TSI start-up step where no Taylor series exists
 // (taylor/taylor_stepper.hpp) and the hops of the RK event location (rk/event_predictor.hpp).
 // rk::FixedStepper<Sys, RK4> integrates with the same method from its tableau (rk/tableaus.hpp),
 // in the stage engine's summation order.
 #include <Eigen/Core>
 
+#include "core/rk4.hpp"
 #include "ode/hybrid_system.hpp"
 
 namespace trajopt::integrators::rk {
@@ -15,13 +16,7 @@ namespace trajopt::integrators::rk {
 template <ode::HybridSystem Sys, class State>
 void classical_rk4(const Sys& sys, const typename Sys::Mode& m, double t, const State& x, double h,
                    const State& k1, State& k2, State& k3, State& k4, State& y, State& out) {
-  y = x + (0.5 * h) * k1;
-  sys.rhs(t + 0.5 * h, y.data(), k2.data(), m);
-  y = x + (0.5 * h) * k2;
-  sys.rhs(t + 0.5 * h, y.data(), k3.data(), m);
-  y = x + h * k3;
-  sys.rhs(t + h, y.data(), k4.data(), m);
-  out = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  core::classical_rk4_step([&](double s, const double* z, double* f) { sys.rhs(s, z, f, m); }, t, x, h, k1, k2, k3, k4, y, out);
 }
 
 }  // namespace trajopt::integrators::rk
