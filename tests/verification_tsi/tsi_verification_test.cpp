@@ -202,12 +202,12 @@ TEST(TsiStartFromRest, ExactOneSidedSeriesAndAccurateStepsNearThePad) {
     const auto m = sys.initial_mode(0.0, x0.data());
     ASSERT_TRUE(m.drag_on == drag);
     auto make_tsi = [&] {
-      return taylor::TaylorStepper<ode::AscentSystem>(mission::tolerance_settings(s.integrator),
-                                                      mission::step_control(s.integrator), mission::taylor_options(s.integrator));
+      return taylor::TaylorStepper<ode::AscentSystem>(s.integrator,
+                                                      s.integrator, mission::taylor_options(s.integrator));
     };
     auto reference_at = [&](double t1) {
-      integrators::rk::DOPRI87Stepper<ode::AscentSystem> rk(mission::tolerance_settings(s_ref.integrator),
-                                                            mission::step_control(s_ref.integrator));
+      integrators::rk::DOPRI87Stepper<ode::AscentSystem> rk(s_ref.integrator,
+                                                            s_ref.integrator);
       integrators::PropagateOptions opt;
       opt.t_end = t1;
       opt.initial_step_s = std::min(1e-3, t1);
@@ -252,7 +252,7 @@ TEST(TsiEvents, LocatedOnTheStepPolynomialWithoutExtraTaylorEvaluations) {
     const ode::AscentSystem sys(mission::ascent_config_explicit(s));
     const auto a = sys.initial_state();
     const State7 x0(a.data());
-    taylor::TaylorStepper<ode::AscentSystem> st(mission::tolerance_settings(s.integrator), mission::step_control(s.integrator),
+    taylor::TaylorStepper<ode::AscentSystem> st(s.integrator, s.integrator,
                                                 mission::taylor_options(s.integrator));
     integrators::PropagateOptions opt;
     opt.t_end = sys.config().end.end_time_s;
@@ -261,7 +261,7 @@ TEST(TsiEvents, LocatedOnTheStepPolynomialWithoutExtraTaylorEvaluations) {
     // The only evaluations beyond one per step are the extra sweeps of the exact start at t = 0.
     std::int64_t start_extra = 0;
     {
-      taylor::TaylorStepper<ode::AscentSystem> s0(mission::tolerance_settings(s.integrator), mission::step_control(s.integrator),
+      taylor::TaylorStepper<ode::AscentSystem> s0(s.integrator, s.integrator,
                                                   mission::taylor_options(s.integrator));
       State7 xn = x0;
       double h = 0;
