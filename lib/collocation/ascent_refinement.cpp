@@ -323,7 +323,7 @@ Flight fly_refined(const scenario::Scenario& s, const AscentCollocation& ac, con
   const ode::AscentSystem vsys(refined_steering(ac, p, sol));
   scenario::Integrator integ = s.integrator;
   integ.method = scenario::Method::dopri87;
-  integ.tolerance = 1e-12;
+  integ.rtol = 1e-12;
   ode::AscentOutcome outcome;
   outcome.track_path = true;
   const mission::PropagationReport rep =
