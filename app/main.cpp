@@ -46,11 +46,6 @@ int main(int argc, char** argv) {
   prop_cmd->add_option("--params", prop.params_csv, "parameters.csv of an earlier run, or a name,value file")
       ->check(CLI::ExistingFile);
 
-  RefineOptions refine;
-  auto* refine_cmd = app.add_subcommand("refine", "refine the best design of an earlier run by direct collocation (free steering)");
-  add_common(refine_cmd, refine.common);
-  refine_cmd->add_option("--from", refine.from_dir, "result folder of `trajopt run` on the same scenario")->required();
-
   BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "CPU time and accuracy per integrator/order/tolerance");
   add_common(bench_cmd, bench.common);
@@ -112,6 +107,11 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--latitude", fit.latitude, "launch-site curve latitude [deg]")->expected(1);
   fit_cmd->add_option("--longitude", fit.longitude, "launch-site curve longitude [deg]")->expected(1);
   fit_cmd->add_flag("--quiet,-q", fit.quiet, "no summary on stdout");
+
+  RefineOptions refine;
+  auto* refine_cmd = app.add_subcommand("refine", "refine the best design of an earlier run by direct collocation (free steering)");
+  add_common(refine_cmd, refine.common);
+  refine_cmd->add_option("--from", refine.from_dir, "result folder of `trajopt run` on the same scenario")->required();
 
   // A first word that is no command: say so (CLI11 would only say "A subcommand is required").
   if (argc > 1 && argv[1][0] != '-') {
