@@ -213,7 +213,7 @@ const std::vector<Case>& cases() {
       {"csv_wrong_columns",
        {{"bad.yaml", "include: base.yaml\natmosphere:\n  model: table\n  table: atm.csv\n"},
         {"atm.csv", "altitude_m,temperature_k,density_kgpm3\n0,210,0.015\n1000,209\n"}},
-       "bad.yaml", {}, "atm.csv", 3, "atmosphere.table", "expected 3 columns, found 2"},
+       "bad.yaml", {}, "atm.csv", 3, "atmosphere.table", "expected 3 or 4 columns, found 2"},
       {"latitude_out_of_range", {{"bad.yaml", "include: base.yaml\nlaunch:\n  latitude_deg: 95\n"}},
        "bad.yaml", {}, "bad.yaml", 3, "launch.latitude_deg", "must be in [-90, 90], found 95"},
       {"target_apoapsis_below_periapsis",

@@ -78,7 +78,7 @@ TEST(SchemaSection, OptionRowsRoundTripThroughCheck) {
       "optimiser.local=ipopt", "optimiser.seed=7", "optimiser.hops=9", "optimiser.stop=3", "optimiser.perturb=[0.2, 0.3]",
       "optimiser.perturbation=cauchy", "optimiser.chains=2", "optimiser.max_evaluations=999", "optimiser.max_wall_s=3",
       "optimiser.xtol_rel=1e-7", "optimiser.ftol_rel=1e-9", "optimiser.constraint_tolerance=1e-5",
-      "optimiser.local_max_evaluations=50", "optimiser.gradients=central", "optimiser.refine_tolerance=1e-6",
+      "optimiser.local_max_evaluations=50", "optimiser.local_max_iterations=40", "optimiser.gradients=central", "optimiser.refine_tolerance=1e-6",
       "output.sample_step_s=2", "output.times_s=[0.5, 3]", "output.steps=true"};
   const Scenario s = load_scenario(file, sets);
   EXPECT_EQ(s.integrator.order, 17);
